@@ -68,6 +68,18 @@ struct RunArgs {
     /// Override the case's end time, s.
     #[arg(long, value_name = "SECONDS")]
     end_time: Option<f64>,
+    /// Write a checkpoint (the complete state) every this many simulated seconds into
+    /// OUT/checkpoints/, and one at the end.
+    #[arg(long, value_name = "SECONDS")]
+    checkpoint_every: Option<f64>,
+    /// Periodic checkpoints kept (the newest).
+    #[arg(long, value_name = "K", default_value_t = 3)]
+    keep_checkpoints: usize,
+    /// Continue a run from a checkpoint; the case is the one stored in it (a CASE given too
+    /// must be the same case; only the end time may change). OUT defaults to the run folder
+    /// that holds the checkpoints/ folder.
+    #[arg(long, value_name = "FILE")]
+    restart: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -115,7 +127,13 @@ enum OracleAction {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run(args) => run_case(&args),
+        Command::Run(args) => match run_case(&args) {
+            Ok(()) => Ok(()),
+            Err(f) => {
+                eprintln!("magbed: {}", f.message);
+                return ExitCode::from(f.code);
+            }
+        },
         Command::Bed(args) => bed(&args),
         Command::Regress { json } => regress(json),
         Command::Check {
@@ -204,16 +222,40 @@ impl magbed::run::Progress for RunProgress {
     }
 }
 
-fn run_case(args: &RunArgs) -> Result<(), String> {
+/// What a failed run command tells `main`: the message and the exit code.
+struct Failure {
+    message: String,
+    code: u8,
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure { message, code: 1 }
+    }
+}
+
+fn run_case(args: &RunArgs) -> Result<(), Failure> {
+    use magbed::run::{Checkpoint, RunError, RunOptions};
     use std::io::IsTerminal;
-    let (mut case, base, label) = match &args.case {
-        Some(file) => (
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicUsize;
+    let checkpoint = match &args.restart {
+        Some(path) => Some(Checkpoint::read(path).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let (mut case, base, label) = match (&args.case, &checkpoint, &args.restart) {
+        (Some(file), _, _) => (
             read_case(file, args.particlex, args.timeline.as_deref())?,
             file.parent().map(PathBuf::from).unwrap_or_default(),
             file.file_stem()
                 .map_or("case".into(), |s| s.to_string_lossy().to_string()),
         ),
-        None => (
+        (None, Some(ck), Some(path)) => (
+            ck.case(path).map_err(|e| e.to_string())?,
+            PathBuf::from("."),
+            "restart".to_string(),
+        ),
+        _ => (
             magbed::case::Case::default_case(),
             PathBuf::from("."),
             "default".to_string(),
@@ -226,10 +268,23 @@ fn run_case(args: &RunArgs) -> Result<(), String> {
     for w in case.warnings() {
         eprintln!("warning: {w}");
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(&label));
+    let out = match (&args.out, &args.restart) {
+        (Some(out), _) => out.clone(),
+        (None, Some(path)) => {
+            let dir = path.parent().filter(|d| d.ends_with("checkpoints"));
+            match dir.and_then(|d| d.parent()) {
+                Some(run) => run.to_path_buf(),
+                None => {
+                    return Err(format!(
+                        "{}: not inside a run's checkpoints/ folder; give the run folder with --out",
+                        path.display()
+                    )
+                    .into());
+                }
+            }
+        }
+        (None, None) => PathBuf::from("runs").join(&label),
+    };
     eprintln!(
         "magbed run: {} — {} particles, {} × {} × {} cells, {} s, output in {}",
         if case.name.is_empty() {
@@ -244,6 +299,11 @@ fn run_case(args: &RunArgs) -> Result<(), String> {
         case.control.end_time,
         out.display()
     );
+    let stop = Arc::new(AtomicUsize::new(0));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register_usize(signal, Arc::clone(&stop), signal as usize)
+            .map_err(|e| format!("cannot handle signal {signal}: {e}"))?;
+    }
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(1000);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -258,9 +318,31 @@ fn run_case(args: &RunArgs) -> Result<(), String> {
         interval: case.output.progress_interval,
         last: std::time::Instant::now(),
     };
-    let summary = magbed::run::run(&case, &base, &out, &mut progress).map_err(|e| e.to_string())?;
-    say(&serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
-    Ok(())
+    let options = RunOptions {
+        checkpoint_every: args.checkpoint_every,
+        keep_checkpoints: args.keep_checkpoints,
+        stop: Some(stop),
+    };
+    let restart = checkpoint.as_ref().zip(args.restart.as_deref());
+    match magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress) {
+        Ok(summary) => {
+            say(&serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
+            Ok(())
+        }
+        Err(e) => {
+            let code = match &e {
+                RunError::Interrupted { signal, .. } => 128 + (*signal as u8 & 0x7f),
+                _ => 1,
+            };
+            Err(Failure {
+                message: format!(
+                    "{e}\nthe last good state and summary.json are in {}",
+                    out.display()
+                ),
+                code,
+            })
+        }
+    }
 }
 
 fn properties(args: &BedArgs) -> BedProperties {

@@ -59,6 +59,26 @@ pub struct Case {
     /// Timeline events (App. B.5).
     #[serde(default)]
     pub timeline: Vec<Event>,
+    /// Run-time invariant checks (not in Particle-X; issue 7).
+    #[serde(default)]
+    pub checks: Checks,
+}
+
+/// How often the run checks its invariants (`[checks]`): the solid volume on the grid equals
+/// `N V_p`, the force given to the fluid equals the force taken from the particles, every
+/// particle is inside the column, every fluid field is finite (see
+/// [`crate::run::invariants`]). Each check costs O(N + cells), less than one sub-step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Checks {
+    /// Fluid steps between checks; 0 turns them off. Default 1 (every fluid step).
+    pub every: usize,
+}
+
+impl Default for Checks {
+    fn default() -> Self {
+        Checks { every: 1 }
+    }
 }
 
 /// How particles are first placed (`CHOICEPARTICLEPOSITION`, App. B.2).

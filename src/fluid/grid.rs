@@ -10,7 +10,7 @@
 //!   other two axes — e.g. `u_x` has `(LI+1) × (LJ+2) × (LK+2)` nodes.
 
 use crate::error::{ModelError, Result, positive};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The grid geometry: number of interior cells and uniform spacing along x, y, z.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -136,7 +136,7 @@ impl Grid {
 }
 
 /// A scalar field on one of the grid's arrays, stored row-major `[i][j][k]`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Field {
     /// Array dimensions (ghost layer included).
     pub dims: [usize; 3],

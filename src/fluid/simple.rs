@@ -104,7 +104,7 @@ impl FluidConfig {
 }
 
 /// The fluid fields at one time.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct FluidState {
     /// Time (s).
     pub time: f64,

@@ -28,7 +28,7 @@ use crate::collision::{ContactLaw, soft_sphere_force};
 use crate::error::ModelError;
 
 /// Particle-particle and particle-wall contact counts of one step.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ContactCounts {
     /// Overlapping particle-particle pairs.
     pub particle_particle: usize,
@@ -40,7 +40,7 @@ pub struct ContactCounts {
 
 /// The particle-particle contact list: a neighbour list with cutoff `2 r_p + skin` and one
 /// tangential history per pair (see the module doc).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactList {
     pub(crate) list: NeighbourList,
     pub(crate) delta_t: Vec<Vec3>,
@@ -59,6 +59,19 @@ fn key(a: u32, b: u32) -> (u64, bool) {
 }
 
 impl ContactList {
+    /// Checks the list and its histories for `n` particles (one read from a checkpoint).
+    pub(crate) fn check(&self, n: usize) -> std::result::Result<(), String> {
+        self.list.check(n)?;
+        if self.delta_t.len() != self.list.j.len() {
+            return Err(format!(
+                "{} histories for {} pairs",
+                self.delta_t.len(),
+                self.list.j.len()
+            ));
+        }
+        Ok(())
+    }
+
     /// The neighbour list the contacts are evaluated over.
     pub fn list(&self) -> &NeighbourList {
         &self.list

@@ -103,7 +103,7 @@ impl EngineConfig {
 }
 
 /// What one step did.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepReport {
     /// Steps completed after this one.
     pub step: u64,
@@ -136,6 +136,31 @@ impl PhaseTimes {
     /// Sum of all phases.
     pub fn total(&self) -> Duration {
         self.neighbours + self.contacts + self.walls + self.magnetics + self.integrate
+    }
+}
+
+/// The evolving part of an [`Engine`] ([`Engine::snapshot`], [`Engine::restore`]): what a
+/// checkpoint stores of the particles. The parameters are not in it; they come from the case.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EngineSnapshot {
+    state: ParticleState,
+    contacts: ContactList,
+    mag_list: NeighbourList,
+    verlet: Verlet,
+    built: bool,
+    pending: Option<Vec<HistoryRecord>>,
+    step: u64,
+    last: StepReport,
+}
+
+impl EngineSnapshot {
+    /// The particle state in the snapshot.
+    pub fn state(&self) -> &ParticleState {
+        &self.state
+    }
+    /// Steps completed when the snapshot was taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
     }
 }
 
@@ -321,6 +346,87 @@ impl Engine {
     /// The report of the last step.
     pub fn last_report(&self) -> StepReport {
         self.last
+    }
+
+    /// Everything of the engine that changes as it steps, for a checkpoint (issue 7): the
+    /// whole state (positions, velocities, spins, forces, moments, integrator history, wall
+    /// histories), the contact list with every pair's tangential history, the magnetic list,
+    /// the Verlet reference positions, the step counter and the last report. With the same
+    /// [`EngineConfig`], [`Engine::restore`] of a snapshot continues bit-identically.
+    pub fn snapshot(&self) -> EngineSnapshot {
+        EngineSnapshot {
+            state: self.state.clone(),
+            contacts: self.contacts.clone(),
+            mag_list: self.mag_list.clone(),
+            verlet: self.verlet.clone(),
+            built: self.built,
+            pending: self.pending.clone(),
+            step: self.step,
+            last: self.last,
+        }
+    }
+
+    /// [`Engine::snapshot`] into an existing snapshot, reusing its memory (the run loop keeps
+    /// the last good state this way every fluid step).
+    pub fn snapshot_into(&self, snap: &mut EngineSnapshot) {
+        snap.state.clone_from(&self.state);
+        snap.contacts.clone_from(&self.contacts);
+        snap.mag_list.clone_from(&self.mag_list);
+        snap.verlet.clone_from(&self.verlet);
+        snap.built = self.built;
+        snap.pending.clone_from(&self.pending);
+        snap.step = self.step;
+        snap.last = self.last;
+    }
+
+    /// Puts a snapshot back. The snapshot is checked first, so that one read from a file
+    /// cannot make a later step index out of bounds: the same species as this engine's, every
+    /// per-particle array of one length N, unique ids, every centre finite and inside the
+    /// column, neighbour lists of N particles with partners below N, one history per listed
+    /// pair, Verlet positions for N particles (or none). On an error nothing is changed.
+    pub fn restore(&mut self, snap: &EngineSnapshot) -> Result<()> {
+        let bad = |reason: String| -> ParticleError {
+            ModelError::Undefined {
+                model: ENGINE,
+                reason: format!("snapshot: {reason}"),
+            }
+            .into()
+        };
+        if snap.state.species != self.state.species {
+            return Err(bad("another particle species".into()));
+        }
+        snap.state.check_layout().map_err(bad)?;
+        let n = snap.state.len();
+        snap.contacts
+            .check(n)
+            .map_err(|e| bad(format!("contact list: {e}")))?;
+        snap.mag_list
+            .check(n)
+            .map_err(|e| bad(format!("magnetic list: {e}")))?;
+        if !snap.verlet.reference_len_ok(n) {
+            return Err(bad("Verlet positions of another particle count".into()));
+        }
+        if snap.built && snap.verlet.skin != self.verlet.skin {
+            return Err(bad("another Verlet skin".into()));
+        }
+        for (k, x) in snap.state.x.iter().enumerate() {
+            if !self.config.domain.contains(x) {
+                return Err(ParticleError::LeftDomain {
+                    id: snap.state.id[k],
+                    position: *x,
+                    step: snap.step,
+                });
+            }
+        }
+        self.state.clone_from(&snap.state);
+        self.contacts.clone_from(&snap.contacts);
+        self.mag_list.clone_from(&snap.mag_list);
+        self.verlet.clone_from(&snap.verlet);
+        self.built = snap.built;
+        self.pending.clone_from(&snap.pending);
+        self.step = snap.step;
+        self.last = snap.last;
+        Ok(())
     }
 
     /// Re-sorts the particles: new entry k is old entry `order[k]` (a permutation of `0..N`).

@@ -28,7 +28,7 @@ pub mod state;
 
 pub use crate::collision::soft_sphere_force;
 pub use contacts::{ContactCounts, ContactList};
-pub use engine::{Engine, EngineConfig, PhaseTimes, StepReport};
+pub use engine::{Engine, EngineConfig, EngineSnapshot, PhaseTimes, StepReport};
 
 pub use magnetic::{AppliedField, BedMagnetics, DipoleModel};
 pub use neighbours::{CellGrid, NeighbourList, pairs_all_pairs, pairs_cell_list};

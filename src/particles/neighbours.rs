@@ -164,7 +164,7 @@ impl CellGrid {
 /// `|x_j − x_i| < cutoff`, ascending (see the module doc). Built only by
 /// [`pairs_cell_list`] and [`pairs_all_pairs`], so every partner index is below
 /// [`NeighbourList::particle_count`]; kernels check that count against their arrays.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NeighbourList {
     /// `start[i]..start[i+1]` indexes `j` for particle i; length N + 1.
     pub(crate) start: Vec<u32>,
@@ -176,6 +176,31 @@ impl NeighbourList {
     /// Number of pairs.
     pub fn len(&self) -> usize {
         self.j.len()
+    }
+    /// Checks the compressed rows for `n` particles (a list read from a checkpoint): either
+    /// empty, or `n + 1` non-decreasing row starts from 0 to the number of partners, every
+    /// partner below `n`. Returns what is wrong.
+    pub(crate) fn check(&self, n: usize) -> Result<(), String> {
+        if self.start.is_empty() {
+            return if self.j.is_empty() {
+                Ok(())
+            } else {
+                Err("partners without rows".into())
+            };
+        }
+        if self.start.len() != n + 1 {
+            return Err(format!("{} rows for {n} particles", self.start.len() - 1));
+        }
+        if self.start[0] != 0
+            || self.start.windows(2).any(|w| w[0] > w[1])
+            || self.start[n] as usize != self.j.len()
+        {
+            return Err("row starts out of order".into());
+        }
+        if let Some(j) = self.j.iter().find(|&&j| j as usize >= n) {
+            return Err(format!("partner {j} of {n} particles"));
+        }
+        Ok(())
     }
     /// Number of particles N the list was built for (0 for an empty default list).
     pub fn particle_count(&self) -> usize {
@@ -267,7 +292,7 @@ pub fn pairs_all_pairs(x: &[Vec3], cutoff: f64) -> NeighbourList {
 }
 
 /// The bookkeeping of a Verlet skin: the positions at the last build and the skin `s` (m).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Verlet {
     /// Skin s, m (≥ 0; 0 rebuilds whenever anything moved).
     pub skin: f64,
@@ -281,6 +306,11 @@ impl Verlet {
             skin: if skin.is_finite() { skin.max(0.0) } else { 0.0 },
             x_ref: Vec::new(),
         }
+    }
+
+    /// Whether the recorded positions are for `n` particles (or none were recorded).
+    pub(crate) fn reference_len_ok(&self, n: usize) -> bool {
+        self.x_ref.is_empty() || self.x_ref.len() == n
     }
 
     /// Records `x` as the positions of a fresh build.

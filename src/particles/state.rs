@@ -116,7 +116,7 @@ impl SplitMix64 {
 /// history `a_prev`, `alpha_prev`, `v_prev` (m/s², rad/s², m/s) and the tangential history of
 /// each particle's contact with each of the six walls `wall_delta_t` (m, order of
 /// [`Domain::walls`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ParticleState {
     pub(crate) species: Particle,
     pub(crate) id: Vec<u32>,
@@ -273,6 +273,45 @@ impl ParticleState {
         let t: f64 = self.v.iter().map(|v| v.norm_squared()).sum();
         let r: f64 = self.omega.iter().map(|w| w.norm_squared()).sum();
         0.5 * (m * t + i * r)
+    }
+
+    /// Checks that the arrays fit together (for a state read from a checkpoint): every
+    /// per-particle array of length N (the external force and torque of length N or empty),
+    /// unique ids, finite centres. Returns what is wrong.
+    pub(crate) fn check_layout(&self) -> std::result::Result<(), String> {
+        let n = self.x.len();
+        let lens = [
+            ("id", self.id.len()),
+            ("v", self.v.len()),
+            ("omega", self.omega.len()),
+            ("force", self.force.len()),
+            ("torque", self.torque.len()),
+            ("moment", self.moment.len()),
+            ("a_prev", self.a_prev.len()),
+            ("alpha_prev", self.alpha_prev.len()),
+            ("v_prev", self.v_prev.len()),
+            ("wall_delta_t", self.wall_delta_t.len()),
+            ("wall_touch", self.wall_touch.len()),
+        ];
+        for (name, len) in lens {
+            if len != n {
+                return Err(format!("{name} has {len} entries for {n} particles"));
+            }
+        }
+        for (name, len) in [("f_ext", self.f_ext.len()), ("t_ext", self.t_ext.len())] {
+            if len != n && len != 0 {
+                return Err(format!("{name} has {len} entries for {n} particles"));
+            }
+        }
+        let mut ids = self.id.clone();
+        ids.sort_unstable();
+        if let Some(w) = ids.windows(2).find(|w| w[0] == w[1]) {
+            return Err(format!("particle id {} appears twice", w[0]));
+        }
+        if let Some(k) = self.x.iter().position(|x| !x.iter().all(|c| c.is_finite())) {
+            return Err(format!("particle {} has a non-finite position", self.id[k]));
+        }
+        Ok(())
     }
 
     /// Reorders every array so that the new entry k is the old entry `order[k]`; `order` must

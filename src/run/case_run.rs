@@ -14,12 +14,18 @@
 //!   the mass residual before and after correction, pressure-correction sweeps, lift skips;
 //! - `summary.json` — the final figures and the throughput (particle-steps per second).
 
+use std::fs::File;
+use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::checkpoint::{self, Checkpoint, RunCounters};
 use super::coupled::{Coupled, CoupledConfig, RunError};
+use super::invariants;
 use crate::Vec3;
 use crate::analysis::bed_height;
 use crate::case::{Case, InitialPositions};
@@ -42,6 +48,33 @@ impl From<OutputError> for RunError {
 /// Builds the coupled bed of a case. `base` is the folder relative paths in the case (a
 /// positions file) are read from.
 pub fn build(case: &Case, base: &Path) -> Result<Coupled, RunError> {
+    assemble(case, initial_positions(case, base)?)
+}
+
+/// The initial positions of a case (`method.initial_positions`), m.
+fn initial_positions(case: &Case, base: &Path) -> Result<Vec<Vec3>, RunError> {
+    let p = &case.particles;
+    let d_p = 2.0 * p.radius;
+    let c = &case.column;
+    let domain = Domain::new(Vec3::zeros(), Vec3::new(c.width, c.height, c.depth))?;
+    Ok(match &case.method.initial_positions {
+        InitialPositions::ClosePack => {
+            crate::particles::state::close_pack(&domain, p.count, d_p, 0.01)?
+        }
+        InitialPositions::Random => crate::particles::state::random_without_overlap(
+            &domain,
+            p.count,
+            d_p,
+            case.method.seed,
+        )?,
+        InitialPositions::File { path } => {
+            crate::particles::state::read_positions(&base.join(path))?
+        }
+    })
+}
+
+/// The coupled bed of a case with the particles at `positions` (m), at rest.
+fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
     let p = &case.particles;
     let species = Particle {
         d_p: 2.0 * p.radius,
@@ -55,20 +88,6 @@ pub fn build(case: &Case, base: &Path) -> Result<Coupled, RunError> {
     let c = &case.column;
     let extent = Vec3::new(c.width, c.height, c.depth);
     let domain = Domain::new(Vec3::zeros(), extent)?;
-    let positions = match &case.method.initial_positions {
-        InitialPositions::ClosePack => {
-            crate::particles::state::close_pack(&domain, p.count, species.d_p, 0.01)?
-        }
-        InitialPositions::Random => crate::particles::state::random_without_overlap(
-            &domain,
-            p.count,
-            species.d_p,
-            case.method.seed,
-        )?,
-        InitialPositions::File { path } => {
-            crate::particles::state::read_positions(&base.join(path))?
-        }
-    };
     let m = species.mass();
     let law = |cp: &crate::case::ContactParameters, m_eff: f64| {
         ContactLaw::from_restitution(cp.k_n, cp.k_t, cp.restitution, cp.friction, m_eff)
@@ -168,7 +187,7 @@ pub fn build(case: &Case, base: &Path) -> Result<Coupled, RunError> {
 }
 
 /// One row of `timeseries.csv`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRow {
     /// Simulated time, s.
     pub time: f64,
@@ -230,6 +249,16 @@ pub struct Summary {
     pub frames: usize,
     /// Pre-run warnings (time step, cell size).
     pub warnings: Vec<String>,
+    /// `completed`, `failed` or `interrupted`.
+    pub status: String,
+    /// What stopped the run (which particle or node, which step, which residual), if it
+    /// did not complete.
+    pub error: Option<String>,
+    /// The checkpoint written last (the final one on a failure or an interrupt: the last
+    /// good state), if any.
+    pub final_checkpoint: Option<String>,
+    /// The checkpoint this run was restarted from, if any.
+    pub restarted_from: Option<String>,
 }
 
 /// How progress is shown.
@@ -304,7 +333,13 @@ fn series_row(
     })
 }
 
-fn write_frames(run: &Coupled, out: &Path, frame: usize) -> Result<(), RunError> {
+/// Writes `particles_{label}.vtk` and `fluid_{label}.vtk` (the label a zero-padded frame
+/// number, or `last_good`).
+fn write_frames(run: &Coupled, out: &Path, label: &str) -> Result<(), RunError> {
+    let label = match label.parse::<usize>() {
+        Ok(frame) => format!("{frame:05}"),
+        Err(_) => label.to_string(),
+    };
     let st = run.engine.state();
     let title = format!("magbed t = {} s", run.fluid.state.time);
     let radius = vec![st.species().radius(); st.len()];
@@ -318,7 +353,7 @@ fn write_frames(run: &Coupled, out: &Path, frame: usize) -> Result<(), RunError>
             ("dipole", vtk::Field::Vector(st.moments())),
         ],
     )?;
-    vtk::write(particles, &out.join(format!("particles_{frame:05}.vtk")))?;
+    vtk::write(particles, &out.join(format!("particles_{label}.vtk")))?;
     let g = run.fluid.grid;
     let s = &run.fluid.state;
     let interior = |f: &Field| -> Vec<f64> {
@@ -355,77 +390,357 @@ fn write_frames(run: &Coupled, out: &Path, frame: usize) -> Result<(), RunError>
             ("fluid_velocity", vtk::Field::Vector(&velocity)),
         ],
     )?;
-    vtk::write(grid_frame, &out.join(format!("fluid_{frame:05}.vtk")))?;
+    vtk::write(grid_frame, &out.join(format!("fluid_{label}.vtk")))?;
     Ok(())
 }
 
-/// Runs a case to its end time, writing the outputs into `out` (created if missing).
+/// How a run is driven besides its case (issue 7).
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Simulated seconds between checkpoints; `None` writes only the final one of a failure
+    /// or an interrupt. With checkpoints on, a completed run also ends with one, so that it
+    /// can be extended (`--restart` with a later end time).
+    pub checkpoint_every: Option<f64>,
+    /// How many periodic checkpoints are kept (the newest; at least 1).
+    pub keep_checkpoints: usize,
+    /// A signal number set by a signal handler (0: go on). It is read after every fluid
+    /// step; when set the run writes a checkpoint and a summary and stops with
+    /// [`RunError::Interrupted`].
+    pub stop: Option<Arc<AtomicUsize>>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            checkpoint_every: None,
+            keep_checkpoints: 3,
+            stop: None,
+        }
+    }
+}
+
+/// Runs a case to its end time, writing the outputs into `out` (created if missing);
+/// [`run_with`] with the default options and no restart.
 pub fn run(
     case: &Case,
     base: &Path,
     out: &Path,
     progress: &mut dyn Progress,
 ) -> Result<Summary, RunError> {
-    let io = |e: std::io::Error, path: &Path| RunError::Setup(format!("{}: {e}", path.display()));
-    std::fs::create_dir_all(out).map_err(|e| io(e, out))?;
-    let mut coupled = build(case, base)?;
+    run_with(case, base, out, &RunOptions::default(), None, progress)
+}
+
+/// A writer that counts the bytes passed through it.
+struct Counting<W> {
+    inner: W,
+    bytes: u64,
+}
+
+impl<W: Write> Write for Counting<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
+}
+
+/// The open time series, counting its bytes so that a checkpoint can record where the file
+/// stands.
+struct Series {
+    path: PathBuf,
+    rows: csv::Writer<Counting<BufWriter<File>>>,
+}
+
+impl Series {
+    fn err(&self, e: impl std::fmt::Display) -> RunError {
+        RunError::Setup(format!("{}: {e}", self.path.display()))
+    }
+
+    /// A new `timeseries.csv`, or the one of a restarted run cut back to `bytes`.
+    fn open(out: &Path, restart_bytes: Option<u64>) -> Result<Series, RunError> {
+        let path = out.join("timeseries.csv");
+        let err = |e: std::io::Error| RunError::Setup(format!("{}: {e}", path.display()));
+        let (file, bytes) = match restart_bytes {
+            None => (File::create(&path).map_err(err)?, 0),
+            Some(bytes) => {
+                let mut file = std::fs::OpenOptions::new()
+                    .read(true)
+                    .write(true)
+                    .open(&path)
+                    .map_err(err)?;
+                let len = file.metadata().map_err(err)?.len();
+                if len < bytes {
+                    return Err(RunError::Setup(format!(
+                        "{}: {len} bytes, but the checkpoint was written when it had {bytes}; restart into the run's own output folder",
+                        path.display()
+                    )));
+                }
+                file.set_len(bytes).map_err(err)?;
+                file.seek(SeekFrom::End(0)).map_err(err)?;
+                (file, bytes)
+            }
+        };
+        let rows = csv::WriterBuilder::new()
+            .has_headers(bytes == 0)
+            .from_writer(Counting {
+                inner: BufWriter::new(file),
+                bytes,
+            });
+        Ok(Series { path, rows })
+    }
+
+    /// Bytes of the file so far (after [`Series::append`], all of them are with the file).
+    fn bytes(&self) -> u64 {
+        self.rows.get_ref().bytes
+    }
+
+    fn append(&mut self, row: &SeriesRow) -> Result<(), RunError> {
+        self.rows.serialize(row).map_err(|e| self.err(e))?;
+        // Hands the row to the file (and counts it); the csv writer keeps nothing back.
+        self.rows.flush().map_err(|e| self.err(e))
+    }
+
+    fn flush(&mut self) -> Result<(), RunError> {
+        self.rows.flush().map_err(|e| self.err(e))
+    }
+}
+
+/// Writes a checkpoint of the run's present state into `out/checkpoints/`; returns its path.
+fn write_checkpoint(
+    coupled: &Coupled,
+    case: &Case,
+    counters: &RunCounters,
+    out: &Path,
+) -> Result<PathBuf, RunError> {
+    let dir = out.join("checkpoints");
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| RunError::Setup(format!("{}: {e}", dir.display())))?;
+    let path = dir.join(checkpoint::file_name(counters.fluid_steps));
+    Checkpoint {
+        magbed_version: checkpoint::MAGBED_VERSION.into(),
+        case_hash: checkpoint::case_hash(case),
+        case_toml: checkpoint::case_toml(case),
+        counters: counters.clone(),
+        state: coupled.snapshot(),
+    }
+    .write(&path)?;
+    Ok(path)
+}
+
+/// Runs a case to its end time, writing the outputs into `out` (created if missing), from
+/// its initial state or from a checkpoint (`restart`: the checkpoint and its path).
+///
+/// A restart refuses a checkpoint of another case ([`Checkpoint::check_case`]), cuts
+/// `timeseries.csv` back to where it stood at the checkpoint and continues the frame
+/// numbering: a run of 2T and a run of T restarted to 2T give the same files byte for
+/// byte (`tests/checkpoint_restart.rs`).
+///
+/// On a failure (a particle leaving, a NaN, a fluid solve not converging beyond its cap, a
+/// violated invariant) the last good state (before the failed fluid step) is put back and
+/// written as a checkpoint and as `particles_last_good.vtk` / `fluid_last_good.vtk`; on an
+/// interrupt ([`RunOptions::stop`]) the present state is checkpointed. Either way the time
+/// series is flushed, `summary.json` says what happened, and the error is returned.
+pub fn run_with(
+    case: &Case,
+    base: &Path,
+    out: &Path,
+    options: &RunOptions,
+    restart: Option<(&Checkpoint, &Path)>,
+    progress: &mut dyn Progress,
+) -> Result<Summary, RunError> {
+    if let Some(every) = options.checkpoint_every
+        && !(every.is_finite() && every > 0.0)
+    {
+        return Err(RunError::Setup(format!(
+            "checkpoint interval {every} s: must be a finite number of seconds > 0"
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| RunError::Setup(format!("{}: {e}", out.display())))?;
+    let every = options.checkpoint_every.unwrap_or(f64::INFINITY);
+    let (mut coupled, mut c, restarted_from) = match restart {
+        None => (
+            build(case, base)?,
+            RunCounters {
+                fluid_steps: 0,
+                frames: 0,
+                next_frame: 0.0,
+                next_checkpoint: every,
+                series_bytes: 0,
+                last_row: None,
+            },
+            None,
+        ),
+        Some((ck, path)) => {
+            ck.check_case(case, path)?;
+            let mut coupled = assemble(case, ck.state.engine.state().positions().to_vec())?;
+            coupled.restore(&ck.state)?;
+            let mut counters = ck.counters.clone();
+            if !counters.next_checkpoint.is_finite() {
+                counters.next_checkpoint = coupled.fluid.state.time + every;
+            }
+            (coupled, counters, Some(path.display().to_string()))
+        }
+    };
+    let mut series = Series::open(out, restart.map(|_| c.series_bytes))?;
     let started = Instant::now();
-    let series_path: PathBuf = out.join("timeseries.csv");
-    let mut series = csv::Writer::from_path(&series_path)
-        .map_err(|e| RunError::Setup(format!("{}: {e}", series_path.display())))?;
+    let start_step = coupled.engine.step_count();
     let end = case.control.end_time;
     let frame_dt = if case.output.frame_rate > 0.0 {
         1.0 / case.output.frame_rate
     } else {
         f64::INFINITY
     };
-    let mut next_frame = 0.0;
-    let mut frames = 0;
-    let mut steps = 0;
-    let mut last: Option<SeriesRow> = None;
     let dt = coupled.fluid.config.dt;
+    let mut good = coupled.snapshot();
+    let mut good_c = c.clone();
+    let mut last_checkpoint: Option<PathBuf> = None;
+    // The error that stopped the loop, and whether the state must go back to the last good
+    // one (the failed step left it partly advanced).
+    let mut failure: Option<(RunError, bool)> = None;
     while coupled.fluid.state.time < end - 0.5 * dt {
-        if coupled.fluid.state.time >= next_frame - 1e-12 {
-            write_frames(&coupled, out, frames)?;
-            frames += 1;
-            next_frame += frame_dt;
+        if coupled.fluid.state.time >= c.next_frame - 1e-12 {
+            if let Err(e) = write_frames(&coupled, out, &c.frames.to_string()) {
+                failure = Some((e, false));
+                break;
+            }
+            c.frames += 1;
+            c.next_frame += frame_dt;
         }
-        let report = coupled.fluid_step()?;
-        steps += 1;
-        let row = series_row(&coupled, &report, case)?;
-        series
-            .serialize(&row)
-            .map_err(|e| RunError::Setup(format!("{}: {e}", series_path.display())))?;
+        c.series_bytes = series.bytes();
+        coupled.snapshot_into(&mut good);
+        good_c.clone_from(&c);
+        let report = match coupled.fluid_step() {
+            Ok(r) => r,
+            Err(e) => {
+                failure = Some((e, true));
+                break;
+            }
+        };
+        c.fluid_steps += 1;
+        if case.checks.every > 0
+            && c.fluid_steps % case.checks.every == 0
+            && let Err(v) = invariants::check(&coupled, &report, c.fluid_steps)
+        {
+            failure = Some((v.into(), true));
+            break;
+        }
+        let row = match series_row(&coupled, &report, case).and_then(|row| {
+            series.append(&row)?;
+            Ok(row)
+        }) {
+            Ok(row) => row,
+            Err(e) => {
+                failure = Some((e, true));
+                break;
+            }
+        };
         progress.update(coupled.fluid.state.time, end, &row);
-        last = Some(row);
+        c.last_row = Some(row);
+        c.series_bytes = series.bytes();
+        if coupled.fluid.state.time >= c.next_checkpoint - 1e-12 {
+            while c.next_checkpoint <= coupled.fluid.state.time + 1e-12 {
+                c.next_checkpoint += every;
+            }
+            match series
+                .flush()
+                .and_then(|()| write_checkpoint(&coupled, case, &c, out))
+            {
+                Ok(path) => {
+                    checkpoint::prune(&out.join("checkpoints"), options.keep_checkpoints);
+                    last_checkpoint = Some(path);
+                }
+                Err(e) => {
+                    failure = Some((e, false));
+                    break;
+                }
+            }
+        }
+        if let Some(stop) = &options.stop {
+            let signal = stop.load(Ordering::SeqCst);
+            if signal != 0 {
+                failure = Some((
+                    RunError::Interrupted {
+                        signal: signal as i32,
+                        time: coupled.fluid.state.time,
+                        fluid_step: c.fluid_steps,
+                    },
+                    false,
+                ));
+                break;
+            }
+        }
     }
-    series.flush().map_err(|e| io(e, &series_path))?;
-    write_frames(&coupled, out, frames)?;
-    frames += 1;
+    let mut status = "completed";
+    let mut error = None;
+    let outcome = match failure {
+        None => {
+            series.flush()?;
+            let before_final_frame = c.clone();
+            write_frames(&coupled, out, &c.frames.to_string())?;
+            c.frames += 1;
+            if options.checkpoint_every.is_some() {
+                last_checkpoint = Some(write_checkpoint(&coupled, case, &before_final_frame, out)?);
+            }
+            Ok(())
+        }
+        Some((e, back)) => {
+            if back {
+                // The snapshot was taken of this very bed, so it always fits.
+                let _ = coupled.restore(&good);
+                c = good_c;
+            }
+            status = if matches!(e, RunError::Interrupted { .. }) {
+                "interrupted"
+            } else {
+                "failed"
+            };
+            let mut message = e.to_string();
+            let _ = series.flush();
+            if back && let Err(w) = write_frames(&coupled, out, "last_good") {
+                message.push_str(&format!("; the last good frames could not be written: {w}"));
+            }
+            match write_checkpoint(&coupled, case, &c, out) {
+                Ok(path) => last_checkpoint = Some(path),
+                Err(w) => {
+                    message.push_str(&format!("; the final checkpoint could not be written: {w}"))
+                }
+            }
+            error = Some(message);
+            Err(e)
+        }
+    };
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
     let particle_steps = coupled.engine.step_count();
     let n = coupled.engine.state().len();
+    let last = c.last_row.as_ref();
     let summary = Summary {
         case: case.name.clone(),
         particles: n,
         time: coupled.fluid.state.time,
-        fluid_steps: steps,
+        fluid_steps: c.fluid_steps,
         particle_steps,
-        bed_height: last.as_ref().map_or(0.0, |r| r.bed_height),
-        voidage_from_height: last.as_ref().map_or(1.0, |r| r.voidage_from_height),
+        bed_height: last.map_or(0.0, |r| r.bed_height),
+        voidage_from_height: last.map_or(1.0, |r| r.voidage_from_height),
         drag_factor: coupled.config().forces.drag_factor,
         wall_seconds: wall,
         particle_steps_per_second: if wall > 0.0 {
-            n as f64 * particle_steps as f64 / wall
+            n as f64 * (particle_steps - start_step) as f64 / wall
         } else {
             0.0
         },
-        frames,
+        frames: c.frames,
         warnings: case.warnings(),
+        status: status.into(),
+        error,
+        final_checkpoint: last_checkpoint.map(|p| p.display().to_string()),
+        restarted_from,
     };
     let json =
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Setup(e.to_string()))?;
     crate::output::write_atomically(&out.join("summary.json"), json.as_bytes())?;
-    Ok(summary)
+    outcome.map(|()| summary)
 }

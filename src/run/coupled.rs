@@ -19,8 +19,8 @@
 //! and the relative spin `ω − ½∇×u` use.
 
 use crate::coupling::{FluidForceModel, FluidLattices, VoidageMap, fluid_force};
-use crate::fluid::{Field, FluidError, FluidSolver, StepReport};
-use crate::particles::{Engine, ParticleError};
+use crate::fluid::{Field, FluidError, FluidSolver, FluidState, StepReport};
+use crate::particles::{Engine, EngineSnapshot, ParticleError};
 use crate::{ModelError, Vec3};
 
 /// Why a coupled step stopped.
@@ -35,9 +35,25 @@ pub enum RunError {
     /// A model function refused its input (e.g. a cell's voidage out of range).
     #[error("{0}")]
     Model(#[from] ModelError),
-    /// The parts do not fit together.
+    /// The parts do not fit together, or an output could not be written.
     #[error("setup: {0}")]
     Setup(String),
+    /// A run-time invariant does not hold ([`crate::run::invariants`]).
+    #[error("invariant: {0}")]
+    Invariant(#[from] super::invariants::InvariantViolation),
+    /// A checkpoint could not be written, read or used.
+    #[error("checkpoint: {0}")]
+    Checkpoint(#[from] super::checkpoint::CheckpointError),
+    /// A signal (Ctrl-C, SIGTERM) stopped the run after a fluid step.
+    #[error("interrupted by signal {signal} at t = {time} s after fluid step {fluid_step}")]
+    Interrupted {
+        /// The signal number.
+        signal: i32,
+        /// Simulated time reached, s.
+        time: f64,
+        /// Fluid steps completed.
+        fluid_step: usize,
+    },
 }
 
 /// The coupling settings.
@@ -71,8 +87,33 @@ pub struct CoupledReport {
     pub torque_extrapolated: usize,
     /// Solid volume on the grid at the last sub-step, m³ (equals N V_p to round-off).
     pub solid_volume: f64,
-    /// Total force the particles gave the fluid, averaged over the sub-steps, N.
+    /// Total force the particles gave the fluid, averaged over the sub-steps, N: the sum of
+    /// every particle's reaction `−(drag + lift)`.
     pub force_on_fluid: Vec3,
+    /// The same force as the fluid's momentum equations receive it, N: the sum over every
+    /// momentum CV of the particle-force field (explicit coupling), or of `b − K u_old`
+    /// (implicit drag: the source minus the implicit coefficient times the velocity the
+    /// particles saw). Equal to [`Self::force_on_fluid`] to round-off when the exchange
+    /// conserves momentum (checked by [`crate::run::invariants`]).
+    pub force_in_fluid: Vec3,
+    /// `Σ |reaction|` over particles and components, averaged over the sub-steps, N: the
+    /// scale of the round-off in the two sums above.
+    pub force_scale: f64,
+    /// Particle reactions summed (particles × sub-steps).
+    pub force_terms: usize,
+}
+
+/// The evolving state of a coupled bed (a checkpoint's content besides the run's own
+/// counters): the particle engine's snapshot and every fluid field of the current and the
+/// previous step. The voidage is in `fluid` (`eps`, `eps_old`); the sub-step accumulators
+/// and the vorticity are recomputed at the start of every fluid step, and the timeline is a
+/// function of `fluid.time`, so nothing else carries over.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CoupledSnapshot {
+    /// The particles.
+    pub engine: EngineSnapshot,
+    /// The fluid fields and the time.
+    pub fluid: FluidState,
 }
 
 /// A coupled bed: the particle engine and the fluid solver on the same column.
@@ -146,6 +187,52 @@ impl Coupled {
         &self.config
     }
 
+    /// The state to checkpoint ([`CoupledSnapshot`]).
+    pub fn snapshot(&self) -> CoupledSnapshot {
+        CoupledSnapshot {
+            engine: self.engine.snapshot(),
+            fluid: self.fluid.state.clone(),
+        }
+    }
+
+    /// [`Coupled::snapshot`] into an existing snapshot, reusing its memory.
+    pub fn snapshot_into(&self, snap: &mut CoupledSnapshot) {
+        self.engine.snapshot_into(&mut snap.engine);
+        snap.fluid.clone_from(&self.fluid.state);
+    }
+
+    /// Puts a snapshot back (checked first: the particles as [`Engine::restore`], every
+    /// fluid field with this grid's dimensions, a finite time). On an error nothing changes.
+    pub fn restore(&mut self, snap: &CoupledSnapshot) -> Result<(), RunError> {
+        let now = &self.fluid.state;
+        let f = &snap.fluid;
+        let pairs = [
+            ("p", &now.p, &f.p),
+            ("eps", &now.eps, &f.eps),
+            ("eps_old", &now.eps_old, &f.eps_old),
+        ]
+        .into_iter()
+        .chain((0..3).map(|d| ("u", &now.u[d], &f.u[d])))
+        .chain((0..3).map(|d| ("force", &now.force[d], &f.force[d])))
+        .chain((0..3).map(|d| ("drag", &now.drag[d], &f.drag[d])));
+        for (name, a, b) in pairs {
+            if a.dims != b.dims || b.data.len() != b.dims.iter().product::<usize>() {
+                return Err(RunError::Setup(format!(
+                    "snapshot: fluid field {name} has dimensions {:?} ({} values), the grid needs {:?}",
+                    b.dims,
+                    b.data.len(),
+                    a.dims
+                )));
+            }
+        }
+        if !f.time.is_finite() {
+            return Err(RunError::Setup(format!("snapshot: time {}", f.time)));
+        }
+        self.engine.restore(&snap.engine)?;
+        self.fluid.state.clone_from(&snap.fluid);
+        Ok(())
+    }
+
     /// Recomputes the voidage field from the particles; returns the solid volume, m³.
     fn update_voidage(&mut self) -> Result<f64, RunError> {
         let solid = self.voidage.compute(
@@ -179,6 +266,7 @@ impl Coupled {
         let mut torque_extrapolated = 0;
         let mut solid = 0.0;
         let mut total = Vec3::zeros();
+        let mut scale = 0.0;
         for _ in 0..self.config.dt_ratio {
             solid = self.update_voidage()?;
             let n = self.engine.state().len();
@@ -200,6 +288,7 @@ impl Coupled {
                 torque_extrapolated += usize::from(f.torque_extrapolated);
                 let reaction = f.on_fluid();
                 total += reaction;
+                scale += reaction.abs().sum();
                 let slip = (u - v).norm();
                 if self.config.implicit_drag && slip > 0.0 {
                     // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
@@ -216,6 +305,15 @@ impl Coupled {
             self.engine.step()?;
         }
         let k = 1.0 / self.config.dt_ratio as f64;
+        let mut given = Vec3::zeros();
+        for d in 0..3 {
+            let u = &self.fluid.state.u[d].data;
+            let b: f64 = self.accumulated[d].data.iter().sum();
+            let ku: f64 = (self.accumulated_drag[d].data.iter().zip(u))
+                .map(|(kd, u)| kd * u)
+                .sum();
+            given[d] = b - ku;
+        }
         for d in 0..3 {
             let s = &mut self.fluid.state;
             for (dst, src) in s.force[d].data.iter_mut().zip(&self.accumulated[d].data) {
@@ -236,6 +334,9 @@ impl Coupled {
             torque_extrapolated,
             solid_volume: solid,
             force_on_fluid: total * k,
+            force_in_fluid: given * k,
+            force_scale: scale * k,
+            force_terms: self.config.dt_ratio * self.engine.state().len(),
         })
     }
 }

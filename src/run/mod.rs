@@ -5,10 +5,17 @@
 //!   forces and advancing the particle engine, with the particles' reaction accumulated for
 //!   the fluid; then the averaged reaction and one SIMPLE step of the fluid.
 //! - [`case_run`]: a case file turned into a coupled bed, run to its end with VTK frames, a
-//!   CSV time series and a JSON summary.
+//!   CSV time series and a JSON summary, checkpoints and restarts.
+//! - [`checkpoint`]: the checkpoint file (complete state, format version, case hash).
+//! - [`invariants`]: the run-time checks (solid volume, momentum exchange, containment,
+//!   finite fields).
 
 pub mod case_run;
+pub mod checkpoint;
 pub mod coupled;
+pub mod invariants;
 
-pub use case_run::{Progress, Quiet, SeriesRow, Summary, build, run};
-pub use coupled::{Coupled, CoupledConfig, CoupledReport, RunError};
+pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
+pub use checkpoint::{Checkpoint, CheckpointError};
+pub use coupled::{Coupled, CoupledConfig, CoupledReport, CoupledSnapshot, RunError};
+pub use invariants::InvariantViolation;
