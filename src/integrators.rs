@@ -38,6 +38,61 @@ pub fn adams_bashforth2(y: Vec3, dydt: Vec3, dydt_prev: Vec3, dt: f64) -> Vec3 {
     y + (3.0 * dydt - dydt_prev) * (0.5 * dt)
 }
 
+/// Per-step amplification of a linear damped oscillator under an integrator (D-10): the
+/// largest modulus of the step's eigenvalues for
+///
+/// ```text
+/// δ'' = −ω² δ − 2ζω δ'      (a Hooke contact with its Eq. 2.2-24 dashpot)
+/// ```
+///
+/// - [`Integrator::AdamsBashforth2`] (Eq. 4.2-23, K-9) on `y' = λy`, `λ = ω(−ζ ± i√(1−ζ²))`:
+///   the larger root of `ρ² − (1 + 3z/2)ρ + z/2 = 0`, `z = λΔt`;
+/// - [`Integrator::Euler`] (Eq. 4.2-22, semi-implicit as the engine runs it, R-1): the
+///   eigenvalues of `[[1 − ω²Δt², Δt(1 − 2ζωΔt)], [−ω²Δt, 1 − 2ζωΔt]]`.
+///
+/// Above 1 the contact's oscillation grows every step. Symbols: `omega` ω = √(k_n/m_eff)
+/// (rad/s, > 0), `zeta` ζ (1, in [0, 1)), `dt` Δt (s, > 0); errors outside these ranges.
+///
+/// ```
+/// use magbed::integrators::{Integrator, oscillator_amplification};
+/// // A thesis bead on a wall at the sample's step (tests/integrator_stability.rs):
+/// let g = oscillator_amplification(Integrator::AdamsBashforth2, 2666.78, 0.033518, 2e-4).unwrap();
+/// assert!((g - 1.0114).abs() < 1e-4);
+/// ```
+pub fn oscillator_amplification(
+    integrator: Integrator,
+    omega: f64,
+    zeta: f64,
+    dt: f64,
+) -> crate::Result<f64> {
+    const WHAT: &str = "oscillator amplification (D-10)";
+    crate::error::positive(WHAT, "omega", omega)?;
+    crate::error::positive(WHAT, "dt", dt)?;
+    crate::error::finite(WHAT, "zeta", zeta)?;
+    crate::error::in_range(WHAT, "zeta", zeta, "0 <= zeta < 1", |z| {
+        (0.0..1.0).contains(&z)
+    })?;
+    use nalgebra::Complex;
+    let lambda = Complex::new(-zeta * omega, (1.0 - zeta * zeta).sqrt() * omega);
+    let roots = match integrator {
+        Integrator::AdamsBashforth2 => {
+            let z = lambda * dt;
+            let b = -(Complex::new(1.0, 0.0) + 1.5 * z);
+            let c = 0.5 * z;
+            let d = (b * b - 4.0 * c).sqrt();
+            [(-b + d) * 0.5, (-b - d) * 0.5]
+        }
+        Integrator::Euler => {
+            let (w2, damp) = (omega * omega * dt * dt, 2.0 * zeta * omega * dt);
+            // Trace and determinant of the step matrix.
+            let (tr, det) = (2.0 - w2 - damp, 1.0 - damp);
+            let d = Complex::new(tr * tr - 4.0 * det, 0.0).sqrt();
+            [(d + tr) * 0.5, (-d + tr) * 0.5]
+        }
+    };
+    Ok(roots[0].norm().max(roots[1].norm()))
+}
+
 /// The integrator choice of the thesis's input (`INTEGRATOR` in Particle-X).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

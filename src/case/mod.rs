@@ -623,6 +623,43 @@ impl Case {
         if let Ok(Some(w)) = crate::timestep::timestep_warning(self.control.dt, mass, k_n) {
             out.push(w);
         }
+        if self.method.integrator == Integrator::AdamsBashforth2 {
+            for (what, law, m_eff) in [
+                ("pair", &self.collision.pair, mass / 2.0),
+                ("wall", &self.collision.wall, mass),
+            ] {
+                let omega = (law.k_n / m_eff).sqrt();
+                let ln_e = law.restitution.ln();
+                let zeta = -ln_e / (std::f64::consts::PI.powi(2) + ln_e * ln_e).sqrt();
+                let growth = |dt: f64| {
+                    crate::integrators::oscillator_amplification(
+                        Integrator::AdamsBashforth2,
+                        omega,
+                        zeta,
+                        dt,
+                    )
+                };
+                if let Ok(g) = growth(self.control.dt)
+                    && g > 1.0
+                {
+                    // The largest stable step, by bisection on (0, dt].
+                    let (mut lo, mut hi) = (0.0, self.control.dt);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if growth(mid).is_ok_and(|g| g <= 1.0) {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    out.push(format!(
+                        "method.integrator = adams-bashforth2 with control.dt = {:e} s: a {what} contact's oscillation grows by {g:.4} per step (AB2 is unstable for lightly damped contacts, docs/DEVIATIONS.md D-10); use dt below {lo:.3e} s or euler",
+                        self.control.dt
+                    ));
+                    break;
+                }
+            }
+        }
         let c = &self.column;
         let sizes = [
             c.width / c.cells[0] as f64,

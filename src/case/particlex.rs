@@ -327,6 +327,9 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
     let mut table = Table::new();
     let mut notes = Vec::new();
     let mut seen: Vec<&'static str> = Vec::new();
+    // Where each case value came from (case key, Particle-X key, line): a range error of
+    // the case validation is reported at the Particle-X key and line that set it.
+    let mut origin: Vec<(&'static str, &'static str, Place)> = Vec::new();
     let mut section: Option<String> = None;
     for (place, line) in content_lines(text, file) {
         if let Some(name) = line.strip_prefix('[') {
@@ -398,6 +401,9 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
                 .ok_or_else(|| bad("a non-negative integer"))
         };
         let logical = || parse_logical(value).ok_or_else(|| bad(".TRUE. or .FALSE. (.T, .F)"));
+        if let Target::Real(path) | Target::Count(path) | Target::Logical(path) = *target {
+            origin.push((path, canonical, place.clone()));
+        }
         match *target {
             Target::Real(path) => set(&mut table, path, Value::Float(real()?)),
             Target::Count(path) => set(&mut table, path, Value::Integer(count()?)),
@@ -486,12 +492,61 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
     fill_array_defaults(&mut table);
     let case: Case = Value::Table(table)
         .try_into()
-        .map_err(|e: toml::de::Error| CaseError::Toml {
-            file: file.to_string(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
-    case.validate(file)?;
+        .map_err(|e: toml::de::Error| missing_key(file, &e.to_string()))?;
+    case.validate(file).map_err(|e| match e {
+        CaseError::BadValue {
+            place,
+            key,
+            value,
+            allowed,
+        } => match origin.iter().find(|(path, _, _)| *path == key) {
+            Some((_, canonical, at)) => CaseError::BadValue {
+                place: at.clone(),
+                key: format!("{canonical} ({key})"),
+                value,
+                allowed,
+            },
+            None => CaseError::BadValue {
+                place,
+                key,
+                value,
+                allowed,
+            },
+        },
+        other => other,
+    })?;
     Ok(ParticlexCase { case, notes })
+}
+
+/// The error of a case table that does not convert: a field the schema needs and no
+/// Particle-X key gave is named by its Particle-X key and section (toml's message says
+/// "missing field `ux`" … "in `tolerances.absolute`"); anything else is toml's message.
+fn missing_key(file: &str, message: &str) -> CaseError {
+    let quoted = |after: &str| -> Option<String> {
+        let rest = &message[message.find(after)? + after.len()..];
+        let rest = rest.strip_prefix('`')?;
+        Some(rest[..rest.find('`')?].to_string())
+    };
+    if let (Some(field), Some(parent)) = (quoted("missing field "), quoted("in ")) {
+        let path = format!("{parent}.{field}");
+        let found = KEYS.iter().find(|(_, _, t)| {
+            matches!(t, Target::Real(p) | Target::Count(p) | Target::Logical(p) if *p == path)
+        });
+        if let Some((section, key, _)) = found {
+            return CaseError::Missing {
+                place: Place {
+                    file: file.to_string(),
+                    line: None,
+                },
+                key: (*key).to_string(),
+                what: format!("in [{section}] (case key {path})"),
+            };
+        }
+    }
+    CaseError::Toml {
+        file: file.to_string(),
+        message: message.trim_end().to_string(),
+    }
 }
 
 /// Particle-X's defaults for arrays given only in part: gravity (0, −9.81, 0), a zero field

@@ -17,6 +17,9 @@
 //!    components and the particle-force fields finite at every node; positions, velocities
 //!    and spins of every particle finite.
 //!
+//! The bounds are worst cases, so that no N gives a false alarm; on the small default case
+//! the errors measured are below 10⁻³ of them (`tests/run_invariants.rs` prints them).
+//!
 //! A violated invariant is an [`InvariantViolation`] carrying the numbers.
 
 use super::coupled::{Coupled, CoupledReport};
