@@ -18,6 +18,8 @@
 //! [`crate::coupling::fluid_fields::vorticity`], interpolated like ε), which the lift forces
 //! and the relative spin `ω − ½∇×u` use.
 
+use std::time::{Duration, Instant};
+
 use crate::coupling::{FluidForceModel, FluidLattices, VoidageMap, fluid_force};
 use crate::fluid::{Field, FluidError, FluidSolver, StepReport};
 use crate::particles::{Engine, ParticleError};
@@ -75,6 +77,27 @@ pub struct CoupledReport {
     pub force_on_fluid: Vec3,
 }
 
+/// Wall-clock time spent in each phase of [`Coupled::fluid_step`], summed over all steps
+/// (for the coupled benchmark, `src/bin/bench_coupled.rs`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CoupledTimes {
+    /// Particle engine steps (collisions, magnetic forces, gravity, integration).
+    pub particles: Duration,
+    /// Voidage from the particles (and its boundary conditions).
+    pub voidage: Duration,
+    /// Interpolation to the particles, fluid forces and their reaction (with the vorticity).
+    pub coupling: Duration,
+    /// The fluid step (momentum and pressure-correction solves).
+    pub fluid: Duration,
+}
+
+impl CoupledTimes {
+    /// The sum of the four phases.
+    pub fn total(&self) -> Duration {
+        self.particles + self.voidage + self.coupling + self.fluid
+    }
+}
+
 /// A coupled bed: the particle engine and the fluid solver on the same column.
 pub struct Coupled {
     /// The particles.
@@ -88,6 +111,7 @@ pub struct Coupled {
     accumulated_drag: [Field; 3],
     vorticity: [Field; 3],
     radius: f64,
+    times: CoupledTimes,
 }
 
 impl Coupled {
@@ -135,6 +159,7 @@ impl Coupled {
             accumulated_drag,
             vorticity,
             radius,
+            times: CoupledTimes::default(),
         };
         run.update_voidage()?;
         run.fluid.state.eps_old.clone_from(&run.fluid.state.eps);
@@ -144,6 +169,11 @@ impl Coupled {
     /// The coupling settings.
     pub fn config(&self) -> &CoupledConfig {
         &self.config
+    }
+
+    /// Time spent per phase in all fluid steps so far.
+    pub fn times(&self) -> CoupledTimes {
+        self.times
     }
 
     /// Recomputes the voidage field from the particles; returns the solid volume, m³.
@@ -159,6 +189,7 @@ impl Coupled {
 
     /// Advances the bed by one fluid step (`DTRATIO` particle steps), as the module doc says.
     pub fn fluid_step(&mut self) -> Result<CoupledReport, RunError> {
+        let mut clock = Instant::now();
         let s = &mut self.fluid.state;
         s.eps_old.clone_from(&s.eps);
         for field in self
@@ -180,7 +211,9 @@ impl Coupled {
         let mut solid = 0.0;
         let mut total = Vec3::zeros();
         for _ in 0..self.config.dt_ratio {
+            self.times.coupling += lap(&mut clock);
             solid = self.update_voidage()?;
+            self.times.voidage += lap(&mut clock);
             let n = self.engine.state().len();
             for i in 0..n {
                 let st = self.engine.state();
@@ -213,7 +246,9 @@ impl Coupled {
                 f_ext[i] = f.drag + f.lift;
                 t_ext[i] = f.torque;
             }
+            self.times.coupling += lap(&mut clock);
             self.engine.step()?;
+            self.times.particles += lap(&mut clock);
         }
         let k = 1.0 / self.config.dt_ratio as f64;
         for d in 0..3 {
@@ -229,7 +264,9 @@ impl Coupled {
                 *dst = src * k;
             }
         }
+        self.times.coupling += lap(&mut clock);
         let report = self.fluid.step()?;
+        self.times.fluid += lap(&mut clock);
         Ok(CoupledReport {
             fluid: report,
             lift_skipped,
@@ -238,4 +275,12 @@ impl Coupled {
             force_on_fluid: total * k,
         })
     }
+}
+
+/// The time since `clock`, which is reset to now.
+fn lap(clock: &mut Instant) -> Duration {
+    let now = Instant::now();
+    let d = now - *clock;
+    *clock = now;
+    d
 }
