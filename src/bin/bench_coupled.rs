@@ -1,0 +1,135 @@
+//! Coupled benchmark (issue 6, item 9): particle-steps per second of the coupled CFD-DPM step
+//! (Fig. 4.1) on the thesis's geometry, and the share of each phase.
+//!
+//! ```text
+//! cargo run --release --bin bench_coupled -- [--n 10000,50000] [--field off|on|both] [--warm 2] [--steps 3] [--repeats 3]
+//! ```
+//!
+//! The case is the thesis's sample input (`fixtures/cases/thesis_sample.toml`, App. B.4/B.5:
+//! 0.10 × 0.45 × 0.05 m on 20 × 90 × 10 cells, Δt 2·10⁻⁴ s, DTRATIO 50, 9 LPM with the inlet
+//! ramp, Hooke contacts, lift and torque) with `NP` set to each N, the drag treated
+//! implicitly (`method.implicit_drag = true`; the sample's explicit coupling diverges,
+//! docs/DEVIATIONS.md R-11) and the field off (`magnetic_field.enabled = false`) or on
+//! (15.3 mT along +y, non-interacting dipoles). Beads start close-packed.
+//!
+//! For each N and field: `--warm` fluid steps untimed (the first builds the neighbour lists),
+//! then `--repeats` timed blocks of `--steps` fluid steps (`DTRATIO` particle steps each).
+//! Printed: the median particle-steps per wall-clock second over the blocks, the median share
+//! of each phase of `Coupled::fluid_step` (particles, voidage, interpolation and coupling,
+//! fluid), and the engine's own step on the same state and settings (no fluid forces) timed
+//! over the same number of particle steps, with the ratio coupled / engine per particle step
+//! (the issue's target is ≤ 1.5).
+
+use std::time::Instant;
+
+use magbed::case::Case;
+use magbed::particles::Engine;
+
+fn arg(args: &[String], name: &str) -> Option<String> {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|k| args.get(k + 1).cloned())
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    let ns: Vec<usize> = arg(&args, "--n")
+        .unwrap_or_else(|| "10000,50000".to_string())
+        .split(',')
+        .map(|s| s.trim().parse())
+        .collect::<Result<_, _>>()?;
+    let warm: usize = arg(&args, "--warm").map_or(Ok(2), |s| s.parse())?;
+    let steps: usize = arg(&args, "--steps").map_or(Ok(3), |s| s.parse())?;
+    let repeats: usize = arg(&args, "--repeats").map_or(Ok(3), |s| s.parse())?;
+    let fields: Vec<bool> = match arg(&args, "--field").as_deref() {
+        Some("off") => vec![false],
+        Some("on") => vec![true],
+        _ => vec![false, true],
+    };
+    println!(
+        "magbed bench_coupled: thesis sample geometry 20 x 90 x 10 cells, DTRATIO 50, implicit drag; warm {warm}, {repeats} x {steps} fluid steps, one thread"
+    );
+    for &n in &ns {
+        for &field_on in &fields {
+            let mut case = Case::thesis_sample();
+            case.particles.count = n;
+            case.method.implicit_drag = true;
+            case.magnetic_field.enabled = field_on;
+            let mut run = magbed::run::build(&case, std::path::Path::new("."))?;
+            for _ in 0..warm {
+                run.fluid_step()?;
+            }
+            let sub = case.control.dt_ratio;
+            let mut rates = Vec::new();
+            let mut shares = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+            let mut per_step = Vec::new();
+            for _ in 0..repeats {
+                let before = run.times();
+                let t = Instant::now();
+                for _ in 0..steps {
+                    run.fluid_step()?;
+                }
+                let secs = t.elapsed().as_secs_f64();
+                let particle_steps = (n * sub * steps) as f64;
+                rates.push(particle_steps / secs);
+                per_step.push(secs / (sub * steps) as f64);
+                let after = run.times();
+                let total = (after.total() - before.total()).as_secs_f64();
+                for (k, d) in [
+                    after.particles - before.particles,
+                    after.voidage - before.voidage,
+                    after.coupling - before.coupling,
+                    after.fluid - before.fluid,
+                ]
+                .iter()
+                .enumerate()
+                {
+                    shares[k].push(100.0 * d.as_secs_f64() / total);
+                }
+            }
+            // The engine alone on the same state and settings (gravity, buoyancy, contacts,
+            // magnetics; no fluid forces), over as many particle steps.
+            let mut engine = Engine::new(run.engine.state().clone(), *run.engine.config())?;
+            engine.step()?; // list build: set-up
+            let mut engine_per_step = Vec::new();
+            for _ in 0..repeats {
+                let t = Instant::now();
+                engine.run((sub * steps) as u64)?;
+                engine_per_step.push(t.elapsed().as_secs_f64() / (sub * steps) as f64);
+            }
+            let (lo, hi) = rates
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), &r| (a.min(r), b.max(r)));
+            let med = median(&mut rates);
+            let s: Vec<f64> = shares.iter_mut().map(|v| median(v)).collect();
+            let coupled_step = median(&mut per_step);
+            let engine_step = median(&mut engine_per_step);
+            println!(
+                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1}; engine alone {:.3} M/s; coupled/engine per particle step {:.2}",
+                if field_on { "on " } else { "off" },
+                med / 1e6,
+                lo / 1e6,
+                hi / 1e6,
+                s[0],
+                s[1],
+                s[2],
+                s[3],
+                n as f64 / engine_step / 1e6,
+                coupled_step / engine_step
+            );
+        }
+    }
+    Ok(())
+}
