@@ -175,7 +175,7 @@ fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
     }
     // The inner beads of the two interior rows, where neither the inlet nor the surface
     // enters their stencils: on average the drag carries their weight. Tolerance 15 %: the
-    // measured spread (1.00 in row 2, 1.21 in row 3 at 0.05–0.1 s) is the flow the wall
+    // measured spread (1.00 in row 2, 1.21 in row 3 at 0.05–0.1 s; 1.11 together) is the flow the wall
     // ring gives up (below) moving to the centre; this is the spread the findings explain,
     // not a discretisation error bound.
     let inner = (rows[1].inner.1 + rows[2].inner.1) / (rows[1].inner.0 + rows[2].inner.0) as f64;
@@ -186,11 +186,15 @@ fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
     // inner beads'. Asserted: the ring carries less than 0.8 of the inner beads' force in each
     // interior row. The bottom row's inner beads interpolate between the inlet face (u0, not
     // u0/ε) and ε = 1 in the inlet ghost: below 0.8 W.
-    for j in 1..3 {
-        let ratio = mean(rows[j].ring) / mean(rows[j].inner);
+    for (j, row) in rows.iter().enumerate().take(3).skip(1) {
+        let ratio = mean(row.ring) / mean(row.inner);
         assert!(ratio < 0.8, "row {}: ring/inner = {ratio}", j + 1);
     }
-    assert!(mean(rows[0].inner) < 0.8, "bottom row: {}", mean(rows[0].inner));
+    assert!(
+        mean(rows[0].inner) < 0.8,
+        "bottom row: {}",
+        mean(rows[0].inner)
+    );
 }
 
 /// Fluid steps of the lattice test (0.1 s); forces sampled over the second half.
