@@ -17,5 +17,5 @@ pub mod invariants;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
 pub use checkpoint::{Checkpoint, CheckpointError};
-pub use coupled::{Coupled, CoupledConfig, CoupledReport, CoupledSnapshot, RunError};
+pub use coupled::{Coupled, CoupledConfig, CoupledReport, CoupledSnapshot, CoupledTimes, RunError};
 pub use invariants::InvariantViolation;
