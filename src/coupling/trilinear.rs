@@ -91,32 +91,34 @@ impl Lattice {
     /// The stencil of point `p` (m). Points outside the lattice take the values of its
     /// boundary (the fractions are clamped), so no weight is ever negative.
     pub fn stencil(&self, p: Vec3) -> Stencil {
-        let mut base = [0usize; 3];
+        let mut base = 0usize;
         let mut step = [0usize; 3];
-        let mut frac = [0.0f64; 3];
+        // Per axis the weights of the lower and the upper node.
+        let mut w = [[1.0f64, 0.0]; 3];
         for a in 0..3 {
             if self.nodes[a] < 2 {
                 // A single node along this axis: the field is constant along it.
                 continue;
             }
             let s = (p[a] - self.origin[a]) / self.spacing[a];
-            let b = s.floor().clamp(0.0, (self.nodes[a] - 2) as f64);
-            base[a] = b as usize;
-            step[a] = 1;
-            frac[a] = (s - b).clamp(0.0, 1.0);
+            // ⌊s⌋ clamped to [0, nodes − 2]; for s ≥ 0 truncation is the floor (and costs no
+            // library call on the baseline x86-64 target).
+            let b = if s >= 0.0 {
+                (s as usize).min(self.nodes[a] - 2)
+            } else {
+                0
+            };
+            base += b * self.strides[a];
+            step[a] = self.strides[a];
+            let f = (s - b as f64).clamp(0.0, 1.0);
+            w[a] = [1.0 - f, f];
         }
         let mut index = [0usize; 8];
         let mut weight = [0.0f64; 8];
-        for (c, (idx, w)) in index.iter_mut().zip(weight.iter_mut()).enumerate() {
+        for c in 0..8 {
             let d = [c & 1, (c >> 1) & 1, (c >> 2) & 1];
-            *idx = self.index(
-                base[0] + d[0] * step[0],
-                base[1] + d[1] * step[1],
-                base[2] + d[2] * step[2],
-            );
-            *w = (0..3)
-                .map(|a| if d[a] == 1 { frac[a] } else { 1.0 - frac[a] })
-                .product();
+            index[c] = base + d[0] * step[0] + d[1] * step[1] + d[2] * step[2];
+            weight[c] = w[0][d[0]] * w[1][d[1]] * w[2][d[2]];
         }
         Stencil { index, weight }
     }

@@ -54,11 +54,12 @@ impl UniformGrid {
 
     /// The cell index along `axis` that contains coordinate `x`, clamped to the grid.
     fn cell_of(&self, axis: usize, x: f64) -> usize {
-        let s = ((x - self.origin[axis]) / self.spacing[axis]).floor();
-        if s < 0.0 {
-            0
-        } else {
+        // For s ≥ 0 truncation is the floor (no library call on the baseline target).
+        let s = (x - self.origin[axis]) / self.spacing[axis];
+        if s >= 0.0 {
             (s as usize).min(self.cells[axis] - 1)
+        } else {
+            0
         }
     }
 }
@@ -68,6 +69,9 @@ impl UniformGrid {
 pub struct SolidVolume {
     grid: UniformGrid,
     volume: Vec<f64>,
+    /// Orthant volumes at the corner lattice of the sphere being added (work memory, so
+    /// that a sphere costs no allocation and no clearing).
+    corners: Vec<f64>,
 }
 
 impl SolidVolume {
@@ -90,6 +94,7 @@ impl SolidVolume {
         Ok(SolidVolume {
             grid,
             volume: vec![0.0; grid.len()],
+            corners: vec![0.0; (MAX_CUTS + 2).pow(3)],
         })
     }
 
@@ -150,29 +155,25 @@ impl SolidVolume {
             self.volume[idx] += whole;
             return Ok(());
         }
-        // Orthant volumes on the corner lattice; corner index 0 is "−∞" (no cut) and
-        // n_cuts + 1 is "+∞" (nothing beyond).
+        // Orthant volumes on the corner lattice; corner index 0 is "−∞" (no cut: −r) and
+        // n_cuts + 1 is "+∞" (nothing beyond: 0). Every entry used is written first.
         let n = [n_cuts[0] + 2, n_cuts[1] + 2, n_cuts[2] + 2];
-        let mut w = [[[0.0f64; MAX_CUTS + 2]; MAX_CUTS + 2]; MAX_CUTS + 2];
-        let coord = |axis: usize, c: usize| -> Option<f64> {
-            if c == 0 {
-                Some(-radius)
-            } else if c == n[axis] - 1 {
-                None
-            } else {
-                Some(cuts[axis][c - 1])
-            }
-        };
-        for (ix, plane_x) in w.iter_mut().enumerate().take(n[0]) {
-            for (iy, row) in plane_x.iter_mut().enumerate().take(n[1]) {
-                for (iz, cell) in row.iter_mut().enumerate().take(n[2]) {
-                    *cell = if ix + iy + iz == 0 {
+        let at = |ix: usize, iy: usize, iz: usize| (ix * n[1] + iy) * n[2] + iz;
+        let mut coord = [[0.0f64; MAX_CUTS + 1]; 3];
+        for axis in 0..3 {
+            coord[axis][0] = -radius;
+            coord[axis][1..=n_cuts[axis]].copy_from_slice(&cuts[axis][..n_cuts[axis]]);
+        }
+        let w = &mut self.corners;
+        for ix in 0..n[0] {
+            for iy in 0..n[1] {
+                for iz in 0..n[2] {
+                    w[at(ix, iy, iz)] = if ix + iy + iz == 0 {
                         whole
+                    } else if ix == n[0] - 1 || iy == n[1] - 1 || iz == n[2] - 1 {
+                        0.0
                     } else {
-                        match (coord(0, ix), coord(1, iy), coord(2, iz)) {
-                            (Some(x), Some(y), Some(z)) => sphere_orthant_volume(x, y, z, radius),
-                            _ => 0.0,
-                        }
+                        sphere_orthant_volume(coord[0][ix], coord[1][iy], coord[2][iz], radius)
                     };
                 }
             }
@@ -180,12 +181,14 @@ impl SolidVolume {
         for cx in 0..n[0] - 1 {
             for cy in 0..n[1] - 1 {
                 for cz in 0..n[2] - 1 {
-                    let v =
-                        w[cx][cy][cz] - w[cx + 1][cy][cz] - w[cx][cy + 1][cz] - w[cx][cy][cz + 1]
-                            + w[cx + 1][cy + 1][cz]
-                            + w[cx + 1][cy][cz + 1]
-                            + w[cx][cy + 1][cz + 1]
-                            - w[cx + 1][cy + 1][cz + 1];
+                    let v = w[at(cx, cy, cz)]
+                        - w[at(cx + 1, cy, cz)]
+                        - w[at(cx, cy + 1, cz)]
+                        - w[at(cx, cy, cz + 1)]
+                        + w[at(cx + 1, cy + 1, cz)]
+                        + w[at(cx + 1, cy, cz + 1)]
+                        + w[at(cx, cy + 1, cz + 1)]
+                        - w[at(cx + 1, cy + 1, cz + 1)];
                     let idx = g.index(first[0] + cx, first[1] + cy, first[2] + cz);
                     self.volume[idx] += v;
                 }

@@ -43,16 +43,45 @@ use crate::error::{ModelError, Result, finite_vec, positive};
 ///
 /// `W(−r, −r, −r)` is the whole ball `4πr³/3` (to round-off), `W(0, 0, 0)` an eighth of it.
 pub fn sphere_orthant_volume(a: f64, b: f64, c: f64, r: f64) -> f64 {
-    if a < 0.0 {
-        return 2.0 * sphere_orthant_volume(0.0, b, c, r) - sphere_orthant_volume(-a, b, c, r);
+    // A bound at or beyond +r leaves nothing; one at or below −r cuts nothing and is taken
+    // as −r ("free").
+    if a >= r || b >= r || c >= r {
+        return 0.0;
     }
-    if b < 0.0 {
-        return 2.0 * sphere_orthant_volume(a, 0.0, c, r) - sphere_orthant_volume(a, -b, c, r);
+    let (a, b, c) = (a.max(-r), b.max(-r), c.max(-r));
+    let free = |h: f64| h <= -r;
+    // The cap beyond one plane, π (r − h)² (2r + h)/3 (−r ≤ h < r).
+    let cap = |h: f64| PI * (r - h) * (r - h) * (2.0 * r + h) / 3.0;
+    match (free(a), free(b), free(c)) {
+        (true, true, true) => return 4.0 / 3.0 * PI * r * r * r,
+        (_, true, true) => return cap(a),
+        (true, _, true) => return cap(b),
+        (true, true, _) => return cap(c),
+        _ => {}
     }
-    if c < 0.0 {
-        return 2.0 * sphere_orthant_volume(a, b, 0.0, r) - sphere_orthant_volume(a, b, -c, r);
+    // A negative bound reflects: {x > a} is everything but {x < a} = {−x > −a} mirrored, so
+    // W(a, b, c) = W(−r, b, c) − W(−a, b, c). Each reflection makes one bound free or
+    // positive; at most four positive orthants are evaluated (three negative bounds).
+    if a < 0.0 && !free(a) {
+        return sphere_orthant_volume(-r, b, c, r) - sphere_orthant_volume(-a, b, c, r);
     }
-    positive_orthant(a, b, c, r)
+    if b < 0.0 && !free(b) {
+        return sphere_orthant_volume(a, -r, c, r) - sphere_orthant_volume(a, -b, c, r);
+    }
+    if c < 0.0 && !free(c) {
+        return sphere_orthant_volume(a, b, -r, r) - sphere_orthant_volume(a, b, -c, r);
+    }
+    // Every bound is now ≥ 0 or free, at most one free: a free bound with the other two
+    // ≥ 0 is twice the half ball's orthant (the ball is symmetric in that axis).
+    if free(a) {
+        2.0 * positive_orthant(0.0, b, c, r)
+    } else if free(b) {
+        2.0 * positive_orthant(a, 0.0, c, r)
+    } else if free(c) {
+        2.0 * positive_orthant(a, b, 0.0, r)
+    } else {
+        positive_orthant(a, b, c, r)
+    }
 }
 
 /// [`sphere_orthant_volume`] for `a, b, c ≥ 0`.
