@@ -11,7 +11,7 @@
 //!
 //! Cases per property: `MAGBED_FUZZ_CASES` (default 256), from a fixed seed, so a run is
 //! reproducible. The long run recorded in the README is
-//! `MAGBED_FUZZ_CASES=20000 cargo test --release --test fuzz_inputs`.
+//! `MAGBED_FUZZ_CASES=200000 cargo test --release --test fuzz_inputs -- --nocapture`.
 
 use std::cell::Cell;
 

@@ -596,8 +596,27 @@ impl Case {
             check(&format!("{prefix}.k_n"), cp.k_n, cp.k_n > 0.0, "> 0 N/m")?;
             check(&format!("{prefix}.k_t"), cp.k_t, cp.k_t >= 0.0, "≥ 0 N/m")?;
         }
-        for e in &self.timeline {
-            e.validate(&place)?;
+        for (k, e) in self.timeline.iter().enumerate() {
+            // The event's checks name Particle-X's fields; in a TOML case name the entry of
+            // the `[[timeline]]` array and its keys.
+            e.validate(&place).map_err(|err| match err {
+                CaseError::BadValue {
+                    place,
+                    key,
+                    value,
+                    allowed,
+                } => CaseError::BadValue {
+                    place,
+                    key: match key.as_str() {
+                        "timeline START/END" => format!("timeline[{k}].start / end"),
+                        "timeline PARAMETERS" => format!("timeline[{k}].parameters"),
+                        other => format!("timeline[{k}] ({other})"),
+                    },
+                    value,
+                    allowed,
+                },
+                other => other,
+            })?;
         }
         if let InitialPositions::File { path } = &self.method.initial_positions
             && path.trim().is_empty()
