@@ -93,3 +93,40 @@ fn the_embedded_cases_are_valid() {
     let t = Case::thesis_sample();
     assert_eq!(t.particles.count, 48_750);
 }
+
+#[test]
+fn the_run_writes_app_e_radial_map_of_its_bed() {
+    // App. E's map of the frames at t = 0 and at the end (0.01 s) of the default case's
+    // 3000 beads, which start in a hexagonal close pack of spacing a = 2.02 r_p (gap 1 %):
+    // every bead 8 r_p inside the bed has exactly 12 neighbours at a, and none closer than
+    // the contact, the next shell being at √2 a = 2.86 r_p. In 0.01 s the pack moves as a
+    // block by < 0.5 mm and compresses by the 1 % gap at most, far less than the 0.25 r_p
+    // (0.33 mm) a neighbour must move to leave the 1.75–2.25 r_p shell: the count is 12 up
+    // to the rounding of the printed CSV.
+    let out = out_dir("radial");
+    let mut case = Case::default_case();
+    case.control.end_time = 0.01;
+    case.output.frame_rate = 0.0;
+    run(&case, Path::new("."), &out, &mut Quiet).unwrap();
+    let text = std::fs::read_to_string(out.join("radial_map.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("r_lo_rp,r_hi_rp,theta_lo_deg,theta_hi_deg,mean_count,density")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 32 * 18, "r_p/4 × 10° sectors out to 8 r_p");
+    let shell = |lo: f64, hi: f64| -> f64 {
+        rows.iter()
+            .filter(|r| r[0] >= lo - 1e-9 && r[1] <= hi + 1e-9)
+            .map(|r| r[4])
+            .sum()
+    };
+    assert_eq!(shell(0.0, 1.75), 0.0, "no neighbour inside the contact");
+    let first = shell(1.75, 2.25);
+    assert!((first - 12.0).abs() < 1e-9, "HCP coordination: {first}");
+    assert_eq!(shell(2.25, 2.75), 0.0, "the next HCP shell is at 2.86 r_p");
+    let _ = std::fs::remove_dir_all(out);
+}

@@ -18,7 +18,7 @@ use crate::Vec3;
 use crate::error::{ModelError, Result, finite_vec, positive};
 
 /// An accumulating radial distribution map (App. E).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RadialMap {
     /// Search distance r_max, m.
     pub r_max: f64,

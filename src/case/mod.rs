@@ -286,6 +286,9 @@ pub struct Output {
     /// Heights (m) between which the virtual pressure probe fits the dynamic-pressure slope
     /// (Eq. 5.1-2): the thesis's region of uniform field, 0.05–0.25 m.
     pub probe_window: [f64; 2],
+    /// Simulated time (s) from which each frame also goes into the run's radial
+    /// distribution map (App. E, `radial_map.csv`); beyond the end time, no map.
+    pub radial_start: f64,
 }
 
 impl Default for Output {
@@ -294,6 +297,7 @@ impl Default for Output {
             frame_rate: 60.0,
             progress_interval: 7.0,
             probe_window: [0.05, 0.25],
+            radial_start: 0.0,
         }
     }
 }
@@ -522,6 +526,12 @@ impl Case {
                 && o.probe_window[0] >= 0.0
                 && o.probe_window[1] > o.probe_window[0],
             "0 ≤ probe_window[0] < probe_window[1], m",
+        )?;
+        check(
+            "output.radial_start",
+            o.radial_start,
+            o.radial_start >= 0.0,
+            "≥ 0 s",
         )?;
         check(
             "output.progress_interval",

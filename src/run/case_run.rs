@@ -12,6 +12,9 @@
 //!   virtual pressure probe (Eq. 5.1-2 on the centre line; under the thesis's formulation the
 //!   fluid's dynamic pressure gradient is `(1−ε)Δρg/ε`, so this reads low — K-3), p-p and p-w contacts,
 //!   the mass residual before and after correction, pressure-correction sweeps, lift skips;
+//! - `radial_map.csv` — App. E's radial distribution map of the bed (neighbours around
+//!   each bead by distance and angle from the field), accumulated at every frame from
+//!   `output.radial_start`;
 //! - `summary.json` — the final figures and the throughput (particle-steps per second).
 
 use std::fs::File;
@@ -27,7 +30,7 @@ use super::checkpoint::{self, Checkpoint, RunCounters};
 use super::coupled::{Coupled, CoupledConfig, RunError};
 use super::invariants;
 use crate::Vec3;
-use crate::analysis::bed_height;
+use crate::analysis::{RadialMap, bed_height};
 use crate::case::{Case, InitialPositions};
 use crate::collision::{ContactLaw, effective_mass};
 use crate::coupling::{FluidForceModel, drag_factor_for_field};
@@ -282,12 +285,7 @@ fn series_row(
 ) -> Result<SeriesRow, RunError> {
     let st = run.engine.state();
     let c = &case.column;
-    let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
-    let height = if !st.is_empty() {
-        bed_height(st.positions(), c.width, c.depth, columns, 0.95)?
-    } else {
-        0.0
-    };
+    let height = bed_height_of(run, case)?;
     let solid = st.len() as f64 * st.species().volume();
     let voidage = if height > 0.0 {
         1.0 - solid / (c.width * c.depth * height)
@@ -331,6 +329,80 @@ fn series_row(
         lift_skipped: report.lift_skipped,
         torque_extrapolated: report.torque_extrapolated,
     })
+}
+
+/// The bed height of the run's present state, m: per column of 2 × 2 fluid cells the height
+/// below which 95 % of its particles lie, averaged over the columns (0 without particles).
+fn bed_height_of(run: &Coupled, case: &Case) -> Result<f64, RunError> {
+    let st = run.engine.state();
+    let c = &case.column;
+    let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
+    Ok(if st.is_empty() {
+        0.0
+    } else {
+        bed_height(st.positions(), c.width, c.depth, columns, 0.95)?
+    })
+}
+
+/// Sectors of the run's radial map: out to 8 r_p (four diameters, the "multiples of the
+/// particle radius" of Fig. E.2), 32 radial sectors of r_p/4 and 18 polar sectors of 10°.
+fn radial_map(case: &Case) -> Result<RadialMap, RunError> {
+    Ok(RadialMap::new(8.0 * case.particles.radius, 32, 18)?)
+}
+
+/// Adds the present frame to the run's radial map if `output.radial_start` is reached: the
+/// polar axis is the applied field (y without a field), the box the bed (the column up to
+/// its present bed height), so the number density is the bed's and no centre sits within
+/// r_max of a wall, the floor or the bed's surface.
+fn add_radial_frame(run: &Coupled, case: &Case, c: &mut RunCounters) -> Result<(), RunError> {
+    if run.fluid.state.time < case.output.radial_start - 1e-12 {
+        return Ok(());
+    }
+    let b0 = Vec3::from(case.magnetic_field.b0);
+    let axis = if case.magnetic_field.enabled && b0.norm() > 0.0 {
+        b0
+    } else {
+        Vec3::y()
+    };
+    let domain = run.engine.config().domain;
+    let mut hi = domain.hi;
+    let height = bed_height_of(run, case)?;
+    if height > domain.lo.y {
+        hi.y = height.min(domain.hi.y);
+    }
+    c.radial
+        .add_frame(run.engine.state().positions(), axis, domain.lo, hi)?;
+    Ok(())
+}
+
+/// Writes `radial_map.csv` (atomically): one row per sector, `r_lo`, `r_hi` (in particle
+/// radii), `theta_lo`, `theta_hi` (degrees from the field axis), the mean neighbour count
+/// per particle (App. E's map) and the count normalised by the sector volume and the bed's
+/// number density (1 for a random bed; docs/DEVIATIONS.md R-8).
+fn write_radial_map(map: &RadialMap, out: &Path) -> Result<(), RunError> {
+    if map.centres == 0 {
+        return Ok(());
+    }
+    let (counts, density) = (map.mean_counts(), map.density());
+    let mut text = String::from("r_lo_rp,r_hi_rp,theta_lo_deg,theta_hi_deg,mean_count,density\n");
+    let dr = 8.0 / map.n_r as f64;
+    let dt = 180.0 / map.n_theta as f64;
+    for ir in 0..map.n_r {
+        for it in 0..map.n_theta {
+            let k = ir * map.n_theta + it;
+            text.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                ir as f64 * dr,
+                (ir + 1) as f64 * dr,
+                it as f64 * dt,
+                (it + 1) as f64 * dt,
+                counts[k],
+                density[k]
+            ));
+        }
+    }
+    crate::output::write_atomically(&out.join("radial_map.csv"), text.as_bytes())?;
+    Ok(())
 }
 
 /// Writes `particles_{label}.vtk` and `fluid_{label}.vtk` (the label a zero-padded frame
@@ -570,6 +642,7 @@ pub fn run_with(
                 next_checkpoint: every,
                 series_bytes: 0,
                 last_row: None,
+                radial: radial_map(case)?,
             },
             None,
         ),
@@ -602,7 +675,9 @@ pub fn run_with(
     let mut failure: Option<(RunError, bool)> = None;
     while coupled.fluid.state.time < end - 0.5 * dt {
         if coupled.fluid.state.time >= c.next_frame - 1e-12 {
-            if let Err(e) = write_frames(&coupled, out, &c.frames.to_string()) {
+            if let Err(e) = write_frames(&coupled, out, &c.frames.to_string())
+                .and_then(|()| add_radial_frame(&coupled, case, &mut c))
+            {
                 failure = Some((e, false));
                 break;
             }
@@ -680,6 +755,9 @@ pub fn run_with(
             series.flush()?;
             let before_final_frame = c.clone();
             write_frames(&coupled, out, &c.frames.to_string())?;
+            let mut with_last = c.clone();
+            add_radial_frame(&coupled, case, &mut with_last)?;
+            write_radial_map(&with_last.radial, out)?;
             c.frames += 1;
             if options.checkpoint_every.is_some() {
                 last_checkpoint = Some(write_checkpoint(&coupled, case, &before_final_frame, out)?);

@@ -29,6 +29,7 @@ use sha2::{Digest, Sha256};
 
 use super::case_run::SeriesRow;
 use super::coupled::CoupledSnapshot;
+use crate::analysis::RadialMap;
 use crate::case::Case;
 
 /// The first eight bytes of every checkpoint.
@@ -116,6 +117,8 @@ pub struct RunCounters {
     pub series_bytes: u64,
     /// The last row of the time series.
     pub last_row: Option<SeriesRow>,
+    /// The radial distribution map accumulated so far (App. E).
+    pub radial: RadialMap,
 }
 
 /// Everything a checkpoint file holds.
