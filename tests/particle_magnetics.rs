@@ -9,6 +9,11 @@
 //!   force is the same closed form rearranged, four terms whose sizes are bounded by
 //!   8·3μ0|m_i||m_j|/(4π r⁴) and which may cancel, each with a few roundings, and each
 //!   addition of the sum rounds once;
+//! - the blocked aligned kernel (partners in blocks of `BLOCK`, branch-free, with a path for
+//!   `m0` along one axis) on a dense pack where some beads have more than `BLOCK` partners,
+//!   for `m0` along x, y, z and oblique: the same tolerance against `pair_force`, the exact
+//!   pair count, and bit-for-bit the pair-by-pair loop of the formula written here (same
+//!   roundings in the same order: tolerance zero);
 //! - the listed Jacobi solve with a cutoff beyond the group equals
 //!   `magnetics::interacting_moments_direct` (dense LU) to `ρ/(1 − ρ)·tol` plus round-off
 //!   (bound 10⁻¹¹ |m0| for tol 10⁻¹³); through the engine, a two-bead chain's moments equal
@@ -24,7 +29,7 @@ use magbed::constants::MU0;
 use magbed::error::ModelError;
 use magbed::magnetics::{interacting_moments_direct, pair_force};
 use magbed::particles::magnetic::{
-    AppliedField, aligned_dipole_forces, dipole_pair_forces, interacting_moments_listed,
+    AppliedField, BLOCK, aligned_dipole_forces, dipole_pair_forces, interacting_moments_listed,
 };
 use magbed::particles::state::random_without_overlap;
 use magbed::particles::{
@@ -99,6 +104,77 @@ proptest! {
         let (fr, sr) = reference(&x, &m, cutoff);
         for i in 0..n {
             prop_assert!((f[i] - fr[i]).norm() <= 16.0 * f64::EPSILON * sr[i]);
+        }
+    }
+}
+
+/// Eq. 2.2-44 with `m_i = m_j = m0`, pair by pair in list order, as the kernel's doc writes
+/// it: each row's forces on i summed in a local and added to `f[i]` after the row; prefactor
+/// `3 · (μ0/(4π))`.
+fn aligned_pair_by_pair(x: &[Vec3], list: &NeighbourList, m0: Vec3, cutoff: f64) -> Vec<Vec3> {
+    let pre = 3.0 * (MU0 / (4.0 * PI));
+    let mut f = vec![Vec3::zeros(); x.len()];
+    for i in 0..x.len() {
+        let mut fi = Vec3::zeros();
+        for &j in list.partners(i) {
+            let j = j as usize;
+            let r = x[i] - x[j];
+            let r2 = r.norm_squared();
+            if r2 < cutoff * cutoff && r2 > 0.0 {
+                let inv_r2 = 1.0 / r2;
+                let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
+                let s = m0.dot(&r);
+                let p = (pre * inv_r5)
+                    * (2.0 * s * m0 + (m0.norm_squared() - 5.0 * s * s * inv_r2) * r);
+                fi += p;
+                f[j] -= p;
+            }
+        }
+        f[i] += fi;
+    }
+    f
+}
+
+#[test]
+fn blocked_aligned_kernel_on_a_dense_pack() {
+    // ≈ 0.3 volume fraction in a 12 d_p cube; a 5 d_p cutoff (plus a skin of 0.3 d_p in
+    // the list) gives the low-index beads more than BLOCK partners j > i.
+    let region = Domain::new(Vec3::zeros(), Vec3::repeat(12.0 * D)).unwrap();
+    let x = random_without_overlap(&region, 900, D, 11).unwrap();
+    let cutoff = 5.0 * D;
+    let mut list = NeighbourList::default();
+    pairs_cell_list(&x, cutoff + 0.3 * D, &mut CellGrid::default(), &mut list);
+    let longest = (0..x.len()).map(|i| list.partners(i).len()).max().unwrap();
+    assert!(
+        longest > BLOCK,
+        "longest row {longest}: blocks not exercised"
+    );
+    let inside = list
+        .pairs()
+        .iter()
+        .filter(|&&(i, j)| (x[i as usize] - x[j as usize]).norm_squared() < cutoff * cutoff)
+        .count();
+    assert!(
+        inside < list.len(),
+        "the skin holds pairs outside the cutoff"
+    );
+    let m = 3e-5;
+    for m0 in [
+        Vec3::new(m, 0.0, 0.0),
+        Vec3::new(0.0, m, 0.0),
+        Vec3::new(0.0, 0.0, -m),
+        Vec3::new(0.3 * m, -0.5 * m, 0.8 * m),
+    ] {
+        let mut f = vec![Vec3::zeros(); x.len()];
+        let count = aligned_dipole_forces(&x, &list, m0, cutoff, &mut f).unwrap();
+        assert_eq!(count, inside, "m0 = {m0:?}");
+        let (fr, sr) = reference(&x, &vec![m0; x.len()], cutoff);
+        let exact = aligned_pair_by_pair(&x, &list, m0, cutoff);
+        for i in 0..x.len() {
+            // Tolerance as in the proptest above (rearranged closed form, summed).
+            assert!((f[i] - fr[i]).norm() <= 16.0 * f64::EPSILON * sr[i]);
+            // Same roundings, same order: equal (== also equates ±0).
+            assert_eq!(f[i], exact[i], "bead {i}, m0 = {m0:?}");
         }
     }
 }

@@ -7,6 +7,7 @@
 //!
 //! ```text
 //! cargo run --release --bin bench_dem -- [--n 10000,50000] [--steps 200] [--repeats 5] [--settle 4000] [--field off|on|both]
+//!     [--save-settled PREFIX | --load-settled PREFIX]
 //! ```
 //!
 //! For each N: a hexagonal close pack (gap 0.1 %) on the floor is settled for `--settle`
@@ -18,6 +19,13 @@
 //! the process (from `/proc/self/stat`; on a shared machine the wall clock also counts time
 //! spent waiting for the CPU), the median share of each phase (`Engine::phase_times`) and the
 //! number of magnetic pairs within the cutoff in the last step.
+//!
+//! `--save-settled PREFIX` writes each settled bed to `PREFIX.<N>.txt` (one particle a line:
+//! position, velocity, spin, nine numbers in Rust's shortest round-trip notation), and
+//! `--load-settled PREFIX` starts from such a file instead of settling — to profile the timed
+//! steps alone (e.g. under `valgrind --tool=callgrind`, where settling would take most of the
+//! run). A loaded bed lacks the wall-contact histories of the settled one (the engine
+//! has no setter for them), so its first steps differ slightly from an in-process settle.
 
 use std::time::Instant;
 
@@ -43,6 +51,44 @@ fn cpu_seconds() -> Option<f64> {
     let utime: f64 = f.get(11)?.parse().ok()?;
     let stime: f64 = f.get(12)?.parse().ok()?;
     Some((utime + stime) / 100.0)
+}
+
+/// Writes positions, velocities and spins, one particle a line.
+fn save_state(path: &str, s: &ParticleState) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    for k in 0..s.len() {
+        let (x, v, w) = (s.positions()[k], s.velocities()[k], s.spins()[k]);
+        let _ = writeln!(
+            out,
+            "{} {} {} {} {} {} {} {} {}",
+            x.x, x.y, x.z, v.x, v.y, v.z, w.x, w.y, w.z
+        );
+    }
+    std::fs::write(path, out)
+}
+
+/// Reads a file of [`save_state`] back into a bed at rest with those velocities and spins.
+fn load_state(path: &str, bead: Particle) -> Result<ParticleState, Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(path)?;
+    let mut rows: Vec<[f64; 9]> = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let f: Vec<f64> = line
+            .split_whitespace()
+            .map(|t| t.parse())
+            .collect::<Result<_, _>>()?;
+        let row: [f64; 9] = f
+            .try_into()
+            .map_err(|_| format!("{path}:{}: expected 9 numbers", k + 1))?;
+        rows.push(row);
+    }
+    let x = rows.iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect();
+    let mut s = ParticleState::at_rest(bead, x)?;
+    for (k, r) in rows.iter().enumerate() {
+        s.velocities_mut()[k] = Vec3::new(r[3], r[4], r[5]);
+        s.spins_mut()[k] = Vec3::new(r[6], r[7], r[8]);
+    }
+    Ok(s)
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -72,31 +118,43 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("on") => vec![true],
         _ => vec![false, true],
     };
+    let save = arg(&args, "--save-settled");
+    let load = arg(&args, "--load-settled");
     let bead = Particle::thesis();
     let domain = Domain::column();
     println!(
         "magbed bench_dem: steps {steps} x repeats {repeats}, settle {settle}, dt 2e-4 s, one thread"
     );
     for &n in &ns {
-        let x = close_pack(&domain, n, bead.d_p, 1.0e-3)?;
         let base = EngineConfig::thesis(&bead, domain)?;
-        let mut settling = Engine::new(ParticleState::at_rest(bead, x)?, base)?;
-        let t = Instant::now();
-        settling.run(settle)?;
-        let top = settling
-            .state()
-            .positions()
-            .iter()
-            .fold(0.0f64, |m, p| m.max(p.y));
-        println!(
-            "N = {n}: settled {settle} steps in {:.1} s, bed top {:.4} m, KE {:.3e} J, contacts p-p {} p-w {}",
-            t.elapsed().as_secs_f64(),
-            top,
-            settling.state().kinetic_energy(),
-            settling.last_report().counts.particle_particle,
-            settling.last_report().counts.particle_wall
-        );
-        let settled = settling.state().clone();
+        let settled = if let Some(prefix) = &load {
+            let path = format!("{prefix}.{n}.txt");
+            let s = load_state(&path, bead)?;
+            println!("N = {n}: loaded {path} ({} particles)", s.len());
+            s
+        } else {
+            let x = close_pack(&domain, n, bead.d_p, 1.0e-3)?;
+            let mut settling = Engine::new(ParticleState::at_rest(bead, x)?, base)?;
+            let t = Instant::now();
+            settling.run(settle)?;
+            let top = settling
+                .state()
+                .positions()
+                .iter()
+                .fold(0.0f64, |m, p| m.max(p.y));
+            println!(
+                "N = {n}: settled {settle} steps in {:.1} s, bed top {:.4} m, KE {:.3e} J, contacts p-p {} p-w {}",
+                t.elapsed().as_secs_f64(),
+                top,
+                settling.state().kinetic_energy(),
+                settling.last_report().counts.particle_particle,
+                settling.last_report().counts.particle_wall
+            );
+            settling.state().clone()
+        };
+        if let Some(prefix) = &save {
+            save_state(&format!("{prefix}.{n}.txt"), &settled)?;
+        }
         for &field_on in &fields {
             let mut cfg = base;
             if field_on {

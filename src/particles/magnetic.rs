@@ -135,6 +135,17 @@ impl BedMagnetics {
 /// skipped (the dipole force is singular there; contacts keep centres apart). A list or
 /// `force` whose length does not match `x` is [`ModelError::Undefined`] (nothing is added).
 ///
+/// # Evaluation
+/// Each particle's partners are taken in blocks of up to [`BLOCK`]: the separations are
+/// gathered into three coordinate arrays, the forces computed over the block in one
+/// branch-free loop (a pair outside the cutoff, in the list's skin, gets a force of exactly
+/// zero by a select, not a branch, so the compiler can evaluate two pairs per instruction),
+/// and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
+/// order. When `m0` lies along one axis (the thesis's field along y) the terms of the other
+/// two components of `m0` vanish and are not computed. Either way every non-zero force
+/// component is rounded exactly as in the formula above, in the same order, so the result is
+/// the same as a pair-by-pair loop (up to the sign of an exactly zero component).
+///
 /// ```
 /// use magbed::Vec3;
 /// use magbed::particles::{magnetic::aligned_dipole_forces, pairs_all_pairs};
@@ -152,31 +163,150 @@ pub fn aligned_dipole_forces(
     force: &mut [Vec3],
 ) -> Result<usize> {
     check_lengths(x.len(), list, &[force.len()])?;
-    let c2 = cutoff * cutoff;
-    let m2 = m0.norm_squared();
-    let pre = 3.0 * K;
+    let k = AlignedKernel {
+        c2: cutoff * cutoff,
+        m2: m0.norm_squared(),
+        pre: 3.0 * K,
+        m0,
+    };
+    let zero = |a: f64| a == 0.0;
+    let axis = match (zero(m0.x), zero(m0.y), zero(m0.z)) {
+        (false, true, true) => Some(0),
+        (true, false, true) => Some(1),
+        (true, true, false) => Some(2),
+        _ => None,
+    };
+    let mut b = Block::new();
     let mut count = 0;
     for i in 0..x.len() {
         let xi = x[i];
         let mut fi = Vec3::zeros();
-        for &j in list.partners(i) {
-            let j = j as usize;
-            let r = xi - x[j];
-            let r2 = r.norm_squared();
-            if !(r2 < c2 && r2 > 0.0) {
-                continue;
-            }
-            count += 1;
-            let inv_r2 = 1.0 / r2;
-            let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
-            let s = m0.dot(&r);
-            let f = (pre * inv_r5) * (2.0 * s * m0 + (m2 - 5.0 * s * s * inv_r2) * r);
-            fi += f;
-            force[j] -= f;
+        let (a, e) = (list.start[i] as usize, list.start[i + 1] as usize);
+        for chunk in list.j[a..e].chunks(BLOCK) {
+            b.gather(xi, x, chunk);
+            count += match axis {
+                Some(0) => k.block_on_axis::<0>(&mut b, chunk.len()),
+                Some(1) => k.block_on_axis::<1>(&mut b, chunk.len()),
+                Some(_) => k.block_on_axis::<2>(&mut b, chunk.len()),
+                None => k.block(&mut b, chunk.len()),
+            };
+            b.scatter(chunk, &mut fi, force);
         }
         force[i] += fi;
     }
     Ok(count)
+}
+
+/// Partners per block of [`aligned_dipole_forces`] (the thesis's dense pack has about 70
+/// listed partners `j > i` per bead at 6 r_p plus the skin, so most beads take one block).
+pub const BLOCK: usize = 128;
+
+/// Work arrays of one block: separations `r = x_i − x_j` (m) and forces (N) by component.
+struct Block {
+    r: [[f64; BLOCK]; 3],
+    f: [[f64; BLOCK]; 3],
+}
+
+impl Block {
+    fn new() -> Self {
+        Block {
+            r: [[0.0; BLOCK]; 3],
+            f: [[0.0; BLOCK]; 3],
+        }
+    }
+
+    /// `r[·][k] = x_i − x[j_k]` for the partners `chunk` (at most [`BLOCK`]).
+    fn gather(&mut self, xi: Vec3, x: &[Vec3], chunk: &[u32]) {
+        let [rx, ry, rz] = &mut self.r;
+        for (((&j, rx), ry), rz) in chunk.iter().zip(rx).zip(ry).zip(rz) {
+            let r = xi - x[j as usize];
+            *rx = r.x;
+            *ry = r.y;
+            *rz = r.z;
+        }
+    }
+
+    /// `f_i += f_k`, `force[j_k] −= f_k`, in list order.
+    fn scatter(&self, chunk: &[u32], fi: &mut Vec3, force: &mut [Vec3]) {
+        let [fx, fy, fz] = &self.f;
+        for (((&j, fx), fy), fz) in chunk.iter().zip(fx).zip(fy).zip(fz) {
+            let f = Vec3::new(*fx, *fy, *fz);
+            *fi += f;
+            force[j as usize] -= f;
+        }
+    }
+}
+
+/// The constants of [`aligned_dipole_forces`]: squared cutoff (m²), `|m0|²` (A²·m⁴),
+/// `3μ0/(4π)` (T·m/A) and `m0` (A·m²).
+struct AlignedKernel {
+    c2: f64,
+    m2: f64,
+    pre: f64,
+    m0: Vec3,
+}
+
+impl AlignedKernel {
+    /// Forces of the first `m` pairs of the block for any `m0`; returns how many are within
+    /// the cutoff. The arithmetic is the formula of [`aligned_dipole_forces`] term by term
+    /// (`m0·r` and `|r|²` summed x, y, z as nalgebra does).
+    fn block(&self, b: &mut Block, m: usize) -> usize {
+        let (c2, m2, pre) = (self.c2, self.m2, self.pre);
+        let (mx, my, mz) = (self.m0.x, self.m0.y, self.m0.z);
+        let [rx, ry, rz] = &b.r;
+        let [fx, fy, fz] = &mut b.f;
+        let mut count = 0;
+        for k in 0..m.min(BLOCK) {
+            let (x, y, z) = (rx[k], ry[k], rz[k]);
+            let r2 = x * x + y * y + z * z;
+            let inside = r2 < c2 && r2 > 0.0;
+            count += inside as usize;
+            // Outside the cutoff (or coincident): any finite r2 keeps the lane finite; the
+            // force is then replaced by zero.
+            let inv_r2 = 1.0 / if inside { r2 } else { 1.0 };
+            let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
+            let s = mx * x + my * y + mz * z;
+            let w = pre * inv_r5;
+            let s2 = 2.0 * s;
+            let q = m2 - 5.0 * s * s * inv_r2;
+            let (gx, gy, gz) = (
+                w * (s2 * mx + q * x),
+                w * (s2 * my + q * y),
+                w * (s2 * mz + q * z),
+            );
+            fx[k] = if inside { gx } else { 0.0 };
+            fy[k] = if inside { gy } else { 0.0 };
+            fz[k] = if inside { gz } else { 0.0 };
+        }
+        count
+    }
+
+    /// As [`AlignedKernel::block`] for `m0` along axis `AX` alone: `m0·r = m0[AX] r[AX]` and
+    /// `2 (m0·r) m0` has only the component `AX`; the terms dropped are exact zeros, so every
+    /// non-zero result is rounded as in the general case.
+    fn block_on_axis<const AX: usize>(&self, b: &mut Block, m: usize) -> usize {
+        let (c2, m2, pre, ma) = (self.c2, self.m2, self.pre, self.m0[AX]);
+        let [rx, ry, rz] = &b.r;
+        let [fx, fy, fz] = &mut b.f;
+        let mut count = 0;
+        for k in 0..m.min(BLOCK) {
+            let r = [rx[k], ry[k], rz[k]];
+            let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            let inside = r2 < c2 && r2 > 0.0;
+            count += inside as usize;
+            let inv_r2 = 1.0 / if inside { r2 } else { 1.0 };
+            let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
+            let s = ma * r[AX];
+            let w = pre * inv_r5;
+            let c = m2 - 5.0 * s * s * inv_r2;
+            let mut g = [w * (c * r[0]), w * (c * r[1]), w * (c * r[2])];
+            g[AX] = w * (2.0 * s * ma + c * r[AX]);
+            fx[k] = if inside { g[0] } else { 0.0 };
+            fy[k] = if inside { g[1] } else { 0.0 };
+            fz[k] = if inside { g[2] } else { 0.0 };
+        }
+        count
+    }
 }
 
 /// Pair forces of arbitrary dipoles `moments` (A·m²), Eq. 2.2-44, added to `force` (N) for
