@@ -12,7 +12,11 @@
 //!   outside) — counted by hand;
 //! - Verlet skin: a list built with cutoff r_c + s still contains every pair closer than r_c
 //!   after every particle moved less than s/2, and `needs_rebuild` reports a move beyond s/2;
-//! - the grid never has more than 2N + 64 cells, and its cell order is a permutation.
+//! - the grid never has more than 2N + 64 cells, and its cell order is a permutation;
+//! - particles re-sorted into cell order (as the engine does) take the half-stencil path of
+//!   `pairs_cell_list` — on the cells of the list's own cutoff, and on a finer grid left by
+//!   an earlier build (several cells out along each axis) — and it gives exactly the
+//!   all-pairs result too.
 
 use magbed::Vec3;
 use magbed::particles::neighbours::Verlet;
@@ -104,6 +108,29 @@ proptest! {
     #[test]
     fn cell_list_equals_all_pairs((x, cutoff) in config()) {
         prop_assert_eq!(cell_list(&x, cutoff), pairs_all_pairs(&x, cutoff));
+    }
+
+    #[test]
+    fn sorted_particles_give_the_all_pairs_result(
+        (x, cutoff) in config(),
+        fine in 0.2f64..1.0,
+    ) {
+        // Sort by cells `fine · cutoff` wide, keep that grid, then list at `cutoff` (reusing
+        // the finer grid) and at `fine · cutoff` (its own cells).
+        let mut grid = CellGrid::build(&x, fine * cutoff);
+        let sorted: Vec<Vec3> = grid.order().iter().map(|&k| x[k as usize]).collect();
+        grid.rebuild(&sorted, fine * cutoff);
+        prop_assert!(grid.is_sorted());
+        let fine_dims = grid.dims();
+        let mut out = NeighbourList::default();
+        pairs_cell_list(&sorted, cutoff, &mut grid, &mut out);
+        prop_assert!(grid.is_sorted() && grid.dims() == fine_dims, "the finer grid was reused");
+        prop_assert_eq!(&out, &pairs_all_pairs(&sorted, cutoff));
+        pairs_cell_list(&sorted, fine * cutoff, &mut grid, &mut out);
+        prop_assert_eq!(&out, &pairs_all_pairs(&sorted, fine * cutoff));
+        // Unsorted input: the other path, same answer.
+        pairs_cell_list(&x, cutoff, &mut grid, &mut out);
+        prop_assert_eq!(&out, &pairs_all_pairs(&x, cutoff));
     }
 
     #[test]

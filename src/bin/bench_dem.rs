@@ -17,8 +17,9 @@
 //! is not timed; list rebuilds during the timed steps are. Prints the median particle-steps per
 //! second of wall-clock time over the repeats (and min/max), the median per CPU second of
 //! the process (from `/proc/self/stat`; on a shared machine the wall clock also counts time
-//! spent waiting for the CPU), the median share of each phase (`Engine::phase_times`) and the
-//! number of magnetic pairs within the cutoff in the last step.
+//! spent waiting for the CPU), the median share of each phase (`Engine::phase_times`), the
+//! number of magnetic pairs within the cutoff in the last step and the number of list
+//! rebuilds in the last repeat's timed steps.
 //!
 //! `--save-settled PREFIX` writes each settled bed to `PREFIX.<N>.txt` (one particle a line:
 //! position, velocity, spin, nine numbers in Rust's shortest round-trip notation), and
@@ -164,6 +165,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut cpu_rates = Vec::new();
             let mut shares = [Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new()];
             let mut pairs = 0;
+            let mut rebuilds = 0;
             for _ in 0..repeats {
                 let mut e = Engine::new(settled.clone(), cfg)?;
                 // The first step builds the lists from scratch: set-up, not timed.
@@ -171,7 +173,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let before = e.phase_times();
                 let c0 = cpu_seconds();
                 let t = Instant::now();
-                e.run(steps)?;
+                rebuilds = 0;
+                for _ in 0..steps {
+                    rebuilds += e.step()?.rebuilt as usize;
+                }
                 let secs = t.elapsed().as_secs_f64();
                 rates.push((n as f64) * steps as f64 / secs);
                 if let (Some(a), Some(b)) = (c0, cpu_seconds())
@@ -203,7 +208,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let cpu_med = median(&mut cpu_rates);
             let s: Vec<f64> = shares.iter_mut().map(|v| median(v)).collect();
             println!(
-                "N = {n} field {}: median {:.3} M particle-steps/s (min {:.3}, max {:.3}; per CPU second {:.3}); phases % neighbours {:.1} contacts {:.1} walls {:.1} magnetics {:.1} integrate {:.1}; magnetic pairs {}",
+                "N = {n} field {}: median {:.3} M particle-steps/s (min {:.3}, max {:.3}; per CPU second {:.3}); phases % neighbours {:.1} contacts {:.1} walls {:.1} magnetics {:.1} integrate {:.1}; magnetic pairs {}, list rebuilds {}",
                 if field_on { "on " } else { "off" },
                 med / 1e6,
                 lo / 1e6,
@@ -214,7 +219,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 s[2],
                 s[3],
                 s[4],
-                pairs
+                pairs,
+                rebuilds
             );
         }
     }

@@ -29,6 +29,10 @@ pub struct CellGrid {
     lo: Vec3,
     inv_w: Vec3,
     dims: [usize; 3],
+    /// The width asked for at the last build (0 before the first), m.
+    h: f64,
+    /// Whether the particles are in cell order (`items` is the identity).
+    sorted: bool,
     /// `start[c]..start[c+1]` indexes `items` for cell c.
     start: Vec<u32>,
     /// Particle indices ordered by cell (stable within a cell).
@@ -48,6 +52,7 @@ impl CellGrid {
     /// [`CellGrid::build`] reusing this grid's memory.
     pub fn rebuild(&mut self, x: &[Vec3], h: f64) {
         let n = x.len();
+        self.h = h;
         let mut lo = Vec3::repeat(f64::INFINITY);
         let mut hi = Vec3::repeat(f64::NEG_INFINITY);
         for p in x {
@@ -94,11 +99,16 @@ impl CellGrid {
         self.start.clear();
         self.start.resize(ncell + 1, 0);
         self.cell_of.clear();
+        let mut sorted = true;
+        let mut last = 0;
         for p in x {
             let c = self.flat(self.coords(p));
+            sorted &= c >= last;
+            last = c;
             self.cell_of.push(c as u32);
             self.start[c + 1] += 1;
         }
+        self.sorted = sorted;
         for c in 0..ncell {
             self.start[c + 1] += self.start[c];
         }
@@ -138,6 +148,36 @@ impl CellGrid {
     /// cell): the permutation that sorts particles for memory locality.
     pub fn order(&self) -> &[u32] {
         &self.items
+    }
+
+    /// Whether the particles were already in cell order at the last build (then
+    /// [`CellGrid::order`] is the identity and [`pairs_cell_list`] takes its sorted path).
+    pub fn is_sorted(&self) -> bool {
+        self.sorted
+    }
+
+    /// The rows of cells around the cell of particle `i` that come after it in cell order,
+    /// `s[a]` cells out along each axis, as ranges of particle indices — valid only when the
+    /// particles are in cell order. Each range is one row of cells along x (consecutive cells,
+    /// so consecutive particles); the ranges ascend and do not overlap, the first starts at
+    /// `i + 1`.
+    fn for_each_forward_row(&self, i: usize, s: [usize; 3], mut f: impl FnMut(usize, usize)) {
+        let c = self.cell_of[i] as usize;
+        let [dx, dy, dz] = self.dims;
+        let (cx, cy, cz) = (c % dx, (c / dx) % dy, c / (dx * dy));
+        let (x0, x1) = (cx.saturating_sub(s[0]), (cx + s[0]).min(dx - 1));
+        let end = |y: usize, z: usize| self.start[self.flat([x1, y, z]) + 1] as usize;
+        let begin = |y: usize, z: usize| self.start[self.flat([x0, y, z])] as usize;
+        // The own row from i + 1: the rest of i's cell and the cells after it.
+        f(i + 1, end(cy, cz));
+        for y in cy + 1..=(cy + s[1]).min(dy - 1) {
+            f(begin(y, cz), end(y, cz));
+        }
+        for z in cz + 1..=(cz + s[2]).min(dz - 1) {
+            for y in cy.saturating_sub(s[1])..=(cy + s[1]).min(dy - 1) {
+                f(begin(y, z), end(y, z));
+            }
+        }
     }
 
     /// The particles in the 27 cells around (and including) the cell of particle `i`.
@@ -212,6 +252,18 @@ impl NeighbourList {
 /// be finite (the engine checks them every step). A non-finite or non-positive cutoff gives no
 /// pairs.
 ///
+/// Two paths give the same list:
+/// - **sorted**: when the particles are in the cell order of the grid (as the engine leaves
+///   them after re-sorting), the cells after i's cell in that order hold exactly the indices
+///   above i's cell, so only those are searched (half the stencil), row of cells by row of
+///   cells: each row is one range of consecutive indices, and the ranges ascend, so the
+///   partners come out sorted. The grid `grid` was last built with is reused when it is no
+///   wider than `cutoff` (the engine builds the contact list, then the longer magnetic list,
+///   on the cells it sorted by), with `⌊cutoff/w_a⌋ + 1` cells along each axis a (w_a the cell
+///   width; one cell more than the distance needs when `cutoff/w_a` is a whole number, against
+///   round-off in the binning);
+/// - **unsorted**: cells at least `cutoff` wide, the 27 around i's searched, each row sorted.
+///
 /// ```
 /// use magbed::Vec3;
 /// use magbed::particles::{CellGrid, NeighbourList, pairs_all_pairs, pairs_cell_list};
@@ -230,8 +282,42 @@ pub fn pairs_cell_list(x: &[Vec3], cutoff: f64, grid: &mut CellGrid, out: &mut N
         out.start.resize(n + 1, 0);
         return;
     }
-    grid.rebuild(x, cutoff);
     let c2 = cutoff * cutoff;
+    // A finer grid from the last build first (the particles may be sorted by it).
+    let reuse = grid.h > 0.0 && grid.h < cutoff && grid.cell_of.len() == n;
+    grid.rebuild(x, if reuse { grid.h } else { cutoff });
+    if reuse && !grid.sorted {
+        grid.rebuild(x, cutoff);
+    }
+    if grid.sorted {
+        let mut s = [1usize; 3];
+        for (a, sa) in s.iter_mut().enumerate() {
+            let k = (cutoff * grid.inv_w[a]).floor();
+            // A flat axis (inv_w 0) has one cell; cap the stencil at the grid.
+            *sa = if k.is_finite() && k >= 0.0 {
+                (k as usize).saturating_add(1).min(grid.dims[a])
+            } else {
+                grid.dims[a]
+            };
+        }
+        for (i, &xi) in x.iter().enumerate() {
+            grid.for_each_forward_row(i, s, |a, b| {
+                // Every candidate gets a slot; the count advances only for a partner (no
+                // branch on the distance).
+                let base = out.j.len();
+                out.j.resize(base + (b - a), 0);
+                let slots = &mut out.j[base..];
+                let mut len = 0;
+                for (k, xj) in x[a..b].iter().enumerate() {
+                    slots[len] = (a + k) as u32;
+                    len += ((xj - xi).norm_squared() < c2) as usize;
+                }
+                out.j.truncate(base + len);
+            });
+            out.start.push(out.j.len() as u32);
+        }
+        return;
+    }
     for (i, xi) in x.iter().enumerate() {
         let first = out.j.len();
         grid.for_each_near(i, |j| {
