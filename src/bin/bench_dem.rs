@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! cargo run --release --bin bench_dem -- [--n 10000,50000] [--steps 200] [--repeats 5] [--settle 4000] [--field off|on|both]
-//!     [--save-settled PREFIX | --load-settled PREFIX]
+//!     [--skin S] [--save-settled PREFIX | --load-settled PREFIX]
 //! ```
 //!
 //! For each N: a hexagonal close pack (gap 0.1 %) on the floor is settled for `--settle`
@@ -20,6 +20,9 @@
 //! spent waiting for the CPU), the median share of each phase (`Engine::phase_times`), the
 //! number of magnetic pairs within the cutoff in the last step and the number of list
 //! rebuilds in the last repeat's timed steps.
+//!
+//! `--skin S` sets the Verlet skin of the timed runs to `S d_p` (default: the engine's
+//! 0.1 d_p; settling always uses the default).
 //!
 //! `--save-settled PREFIX` writes each settled bed to `PREFIX.<N>.txt` (one particle a line:
 //! position, velocity, spin, nine numbers in Rust's shortest round-trip notation), and
@@ -119,6 +122,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("on") => vec![true],
         _ => vec![false, true],
     };
+    let skin: Option<f64> = arg(&args, "--skin").map(|s| s.parse()).transpose()?;
     let save = arg(&args, "--save-settled");
     let load = arg(&args, "--load-settled");
     let bead = Particle::thesis();
@@ -158,6 +162,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         for &field_on in &fields {
             let mut cfg = base;
+            if let Some(s) = skin {
+                cfg.skin = s * bead.d_p;
+            }
             if field_on {
                 cfg.magnetics = Some(BedMagnetics::thesis(Vec3::new(0.0, 0.0153, 0.0), bead.d_p));
             }

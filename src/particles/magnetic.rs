@@ -139,8 +139,8 @@ impl BedMagnetics {
 /// Each particle's partners are taken in blocks of up to [`BLOCK`]: the separations are
 /// gathered into three coordinate arrays, the forces computed over the block in one
 /// branch-free loop (a pair outside the cutoff, in the list's skin, gets a force of exactly
-/// zero by a select, not a branch, so the compiler can evaluate two pairs per instruction),
-/// and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
+/// zero by a select, not a branch, so the compiler can vectorise the loop: two pairs per
+/// instruction with the baseline SSE2, in the axis path below), and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
 /// order. When `m0` lies along one axis (the thesis's field along y) the terms of the other
 /// two components of `m0` vanish and are not computed. Either way every non-zero force
 /// component is rounded exactly as in the formula above, in the same order, so the result is
