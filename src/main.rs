@@ -68,6 +68,10 @@ struct RunArgs {
     /// Override the case's end time, s.
     #[arg(long, value_name = "SECONDS")]
     end_time: Option<f64>,
+    /// Treat the particles' drag on the fluid implicitly (method.implicit_drag = true; not
+    /// the thesis's explicit coupling, which diverges on the sample input: DEVIATIONS R-11).
+    #[arg(long)]
+    implicit_drag: bool,
     /// Write a checkpoint (the complete state) every this many simulated seconds into
     /// OUT/checkpoints/, and one at the end.
     #[arg(long, value_name = "SECONDS")]
@@ -264,6 +268,9 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
     if let Some(t) = args.end_time {
         case.control.end_time = t;
         case.validate("--end-time").map_err(|e| e.to_string())?;
+    }
+    if args.implicit_drag {
+        case.method.implicit_drag = true;
     }
     for w in case.warnings() {
         eprintln!("warning: {w}");

@@ -328,3 +328,47 @@ fn a_failed_run_writes_the_last_good_state_and_says_what_happened() {
     assert_eq!(again.to_string(), msg);
     let _ = std::fs::remove_dir_all(out);
 }
+
+#[test]
+fn the_checkpoint_layout_is_pinned_to_its_format_version() {
+    // Postcard is not self-describing: a field added to any stored type changes the layout,
+    // and an old file would then fail to decode as "corrupt" instead of being refused by its
+    // version. This pins the bytes of a fixed small checkpoint (10 beads, no step taken)
+    // together with FORMAT_VERSION: when the snapshot changes, bump FORMAT_VERSION (and
+    // MAGBED_VERSION moves with the crate version) before accepting the new snapshot.
+    use sha2::Digest;
+    let mut case = Case::default_case();
+    case.particles.count = 10;
+    let run = magbed::run::build(&case, Path::new(".")).unwrap();
+    let ck = Checkpoint {
+        magbed_version: "pinned".into(),
+        case_hash: checkpoint::case_hash(&case),
+        case_toml: checkpoint::case_toml(&case),
+        counters: checkpoint::RunCounters {
+            fluid_steps: 0,
+            frames: 0,
+            next_frame: 0.0,
+            next_checkpoint: f64::INFINITY,
+            series_bytes: 0,
+            last_row: None,
+            radial: magbed::analysis::RadialMap::new(1e-2, 2, 2).unwrap(),
+        },
+        state: run.snapshot(),
+    };
+    // The voidage is the one value here from the C library's arctangent (its last bit may
+    // differ between machines); the layout test must not depend on it.
+    let mut ck = ck;
+    for f in [&mut ck.state.fluid.eps, &mut ck.state.fluid.eps_old] {
+        f.data.iter_mut().for_each(|e| *e = 1.0);
+    }
+    let bytes = ck.to_bytes().unwrap();
+    let sum: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    insta::assert_snapshot!(format!(
+        "format version {}: {} bytes, sha256 {sum}",
+        checkpoint::FORMAT_VERSION,
+        bytes.len()
+    ));
+}

@@ -61,7 +61,7 @@ fn no_field_case() -> Case {
     case
 }
 
-/// Vertical fluid force over W (the last sub-step's drag + lift, as handed to the engine),
+/// Vertical fluid force over W (the last sub-step's drag + lift, as the engine applied it),
 /// summed per fluid cell row, separately for the beads between a side wall and the first
 /// cell centres (`ring`, within `half` of a wall) and the others (`inner`).
 #[derive(Debug, Clone, Copy, Default)]
@@ -72,7 +72,12 @@ struct RowForce {
 
 fn add_force_per_row(run: &mut Coupled, cell: f64, width: f64, weight: f64, rows: &mut [RowForce]) {
     let x: Vec<Vec3> = run.engine.state().positions().to_vec();
-    let (f, _) = run.engine.external_mut();
+    let v: Vec<Vec3> = run.engine.state().velocities().to_vec();
+    // With the implicit drag the external force holds `K u + lift` and the engine adds
+    // `−K v'` at the new velocity: the fluid force the bead felt is their sum.
+    let k: Vec<f64> = run.engine.implicit_drag_mut().to_vec();
+    let (f_ext, _) = run.engine.external_mut();
+    let f: Vec<Vec3> = (0..x.len()).map(|i| f_ext[i] - k[i] * v[i]).collect();
     let half = 0.5 * cell;
     for (p, fi) in x.iter().zip(f.iter()) {
         let j = ((p.y / cell) as usize).min(rows.len() - 1);

@@ -176,11 +176,11 @@ impl VoidageMap {
                             .interpolate(&self.coarse_eps)
                     };
                     if value <= 0.0 || !value.is_finite() {
-                        return Err(ModelError::OutOfRange {
+                        return Err(ModelError::Undefined {
                             model: "voidage of a fluid cell",
-                            quantity: "ε",
-                            value,
-                            allowed: "0 < ε ≤ 1 (particles overlap beyond the cell's volume)",
+                            reason: format!(
+                                "ε = {value} at fluid cell ({i}, {j}, {k}) (1-based), allowed 0 < ε ≤ 1: the particles overlap beyond the cell's volume"
+                            ),
                         });
                     }
                     eps.set([i, j, k], value);

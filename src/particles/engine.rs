@@ -292,6 +292,13 @@ impl Engine {
         self.state.external_mut()
     }
 
+    /// Implicit drag coefficients (kg/s) of the next steps (see
+    /// [`ParticleState::implicit_drag_mut`]); like [`Engine::external_mut`], it cannot re-order
+    /// the state.
+    pub fn implicit_drag_mut(&mut self) -> &mut [f64] {
+        self.state.implicit_drag_mut()
+    }
+
     /// Saves the histories by id (once) and marks the lists stale.
     fn invalidate(&mut self) {
         if self.built {
@@ -594,6 +601,7 @@ impl Engine {
         let keep_history = cfg.integrator == Integrator::AdamsBashforth2;
         let ab2 = keep_history && st.has_history;
         let (lo, hi) = (cfg.domain.lo, cfg.domain.hi);
+        let implicit = st.k_ext.len() == st.x.len();
         for k in 0..st.x.len() {
             let bad = |quantity: &'static str, position: Vec3| ParticleError::NonFinite {
                 id: st.id[k],
@@ -616,7 +624,15 @@ impl Engine {
                 st.omega[k] = adams_bashforth2(st.omega[k], alpha, st.alpha_prev[k], dt);
                 st.x[k] = adams_bashforth2(st.x[k], v_old, st.v_prev[k], dt);
             } else {
-                st.v[k] = euler(v_old, a, dt);
+                let drag_k = if implicit { st.k_ext[k] } else { 0.0 };
+                if drag_k > 0.0 {
+                    // m v' = m v + Δt (F − K v'): the implicit drag (the caller put K u in F).
+                    let v_new = euler(v_old, a, dt) / (1.0 + dt * drag_k * inv_m);
+                    st.v[k] = v_new;
+                    st.force[k] -= drag_k * v_new;
+                } else {
+                    st.v[k] = euler(v_old, a, dt);
+                }
                 st.omega[k] = euler(st.omega[k], alpha, dt);
                 st.x[k] = euler(st.x[k], st.v[k], dt);
             }

@@ -127,6 +127,11 @@ pub struct ParticleState {
     pub(crate) torque: Vec<Vec3>,
     pub(crate) f_ext: Vec<Vec3>,
     pub(crate) t_ext: Vec<Vec3>,
+    /// Caller-supplied implicit drag coefficient `K` per particle (kg/s): the forward-Euler
+    /// step solves `m v' = m v + Δt (F − K v')` (empty or zero: none). Set before every step
+    /// by its user, so not part of a checkpoint.
+    #[serde(skip)]
+    pub(crate) k_ext: Vec<f64>,
     pub(crate) moment: Vec<Vec3>,
     pub(crate) a_prev: Vec<Vec3>,
     pub(crate) alpha_prev: Vec<Vec3>,
@@ -182,6 +187,7 @@ impl ParticleState {
             force: z.clone(),
             torque: z.clone(),
             f_ext: Vec::new(),
+            k_ext: Vec::new(),
             t_ext: Vec::new(),
             moment: z.clone(),
             a_prev: z.clone(),
@@ -251,6 +257,17 @@ impl ParticleState {
         }
         (&mut self.f_ext, &mut self.t_ext)
     }
+    /// Implicit drag coefficients `K` (kg/s) of the next steps, one per particle (zero unless
+    /// set; allocated on the first call). With forward Euler the velocity step becomes
+    /// `v' = (v + Δt F/m) / (1 + Δt K/m)`: a drag `K (u − v')` taken at the new velocity, whose
+    /// `K u` part the caller puts into the external force. Adams–Bashforth 2 ignores it.
+    pub fn implicit_drag_mut(&mut self) -> &mut [f64] {
+        let n = self.len();
+        if self.k_ext.len() != n {
+            self.k_ext = vec![0.0; n];
+        }
+        &mut self.k_ext
+    }
     /// Tangential histories of the contacts with the six walls (order of [`Domain::walls`]), m.
     pub fn wall_histories(&self) -> &[[Vec3; 6]] {
         &self.wall_delta_t
@@ -298,7 +315,11 @@ impl ParticleState {
                 return Err(format!("{name} has {len} entries for {n} particles"));
             }
         }
-        for (name, len) in [("f_ext", self.f_ext.len()), ("t_ext", self.t_ext.len())] {
+        for (name, len) in [
+            ("f_ext", self.f_ext.len()),
+            ("t_ext", self.t_ext.len()),
+            ("k_ext", self.k_ext.len()),
+        ] {
             if len != n && len != 0 {
                 return Err(format!("{name} has {len} entries for {n} particles"));
             }
@@ -345,6 +366,9 @@ impl ParticleState {
         if !self.f_ext.is_empty() {
             apply(&mut self.f_ext, order);
             apply(&mut self.t_ext, order);
+        }
+        if !self.k_ext.is_empty() {
+            apply(&mut self.k_ext, order);
         }
         apply(&mut self.moment, order);
         apply(&mut self.a_prev, order);

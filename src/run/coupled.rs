@@ -70,10 +70,11 @@ pub struct CoupledConfig {
     /// Treat the particles' drag on the fluid implicitly: each particle's drag coefficient
     /// `K = |F_D|/|u − v|` (kg/s) goes into a_P of the momentum CVs around it and `K v` into
     /// their source, so the fluid sees `−K (u_new − v)` instead of the explicit
-    /// `−K (u_old − v)` of App. B.2. Off reproduces the thesis; on lifts the stability limit of
-    /// the explicit coupling (docs/DEVIATIONS.md R-11). The particles still feel the drag of
-    /// the interpolated previous fluid velocity, so the two phases' momenta agree to
-    /// `K (u_new − u_old)`, not to round-off.
+    /// `−K (u_old − v)` of App. B.2. With forward Euler the particles' drag is implicit too:
+    /// `K (u_old − v_new)` (the engine solves for `v_new`, R-15). Off reproduces the thesis;
+    /// on lifts the stability limits of the explicit coupling (docs/DEVIATIONS.md ).
+    /// The two phases' momenta then agree to `K (u_new − u_old)` and `K (v_new − v_old)`, not
+    /// to round-off.
     pub implicit_drag: bool,
 }
 
@@ -298,6 +299,10 @@ impl Coupled {
         let mut solid = 0.0;
         let mut total = Vec3::zeros();
         let mut scale = 0.0;
+        // The implicit drag acts on the particles too when they are integrated by forward
+        // Euler; Adams–Bashforth 2 keeps its explicit drag.
+        let euler = self.engine.config().integrator == crate::integrators::Integrator::Euler;
+        let implicit_particles = self.config.implicit_drag && euler;
         for _ in 0..self.config.dt_ratio {
             self.times.coupling += lap(&mut clock);
             solid = self.update_voidage()?;
@@ -323,16 +328,29 @@ impl Coupled {
                 total += reaction;
                 scale += reaction.abs().sum();
                 let slip = (u - v).norm();
+                let mut k_particle = 0.0;
                 if self.config.implicit_drag && slip > 0.0 {
                     // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
                     let k = f.drag.norm() / slip;
                     stencils.give_force(k * v - f.lift, &mut self.accumulated);
                     stencils.give_force(Vec3::repeat(k), &mut self.accumulated_drag);
+                    if euler {
+                        k_particle = k;
+                    }
                 } else {
                     stencils.give_force(reaction, &mut self.accumulated);
                 }
+                if implicit_particles {
+                    self.engine.implicit_drag_mut()[i] = k_particle;
+                }
                 let (f_ext, t_ext) = self.engine.external_mut();
-                f_ext[i] = f.drag + f.lift;
+                // With the implicit drag the engine takes −K v at the new velocity: only K u
+                // goes in here.
+                f_ext[i] = if k_particle > 0.0 {
+                    k_particle * u + f.lift
+                } else {
+                    f.drag + f.lift
+                };
                 t_ext[i] = f.torque;
             }
             self.times.coupling += lap(&mut clock);

@@ -155,6 +155,57 @@ impl SolidVolume {
             self.volume[idx] += whole;
             return Ok(());
         }
+        if n_cuts.iter().all(|&c| c <= 1) {
+            // At most one plane per axis (always so when a cell is wider than a sphere):
+            // corners and cells are subsets of the cut axes, `t` a bit mask over x, y, z.
+            let mask = (0..3).fold(0usize, |m, a| m | (n_cuts[a] << a));
+            let mut w = [0.0f64; 8];
+            for (t, wt) in w.iter_mut().enumerate() {
+                if t & !mask != 0 {
+                    continue;
+                }
+                let c = |a: usize| if t >> a & 1 == 1 { cuts[a][0] } else { -radius };
+                *wt = if t == 0 {
+                    whole
+                } else {
+                    sphere_orthant_volume(c(0), c(1), c(2), radius)
+                };
+            }
+            // Cell `u` (upper side along the axes in u): the inclusion–exclusion of the
+            // general path below, in its order, without its terms at "+∞" (exact zeros).
+            const TERMS: [(usize, f64); 8] = [
+                (0, 1.0),
+                (1, -1.0),
+                (2, -1.0),
+                (4, -1.0),
+                (3, 1.0),
+                (5, 1.0),
+                (6, 1.0),
+                (7, -1.0),
+            ];
+            for u in 0..8usize {
+                if u & !mask != 0 {
+                    continue;
+                }
+                let mut v = 0.0;
+                for (add, sign) in TERMS {
+                    if add & (u | !mask) == 0 {
+                        v = if sign > 0.0 {
+                            v + w[u | add]
+                        } else {
+                            v - w[u | add]
+                        };
+                    }
+                }
+                let idx = g.index(
+                    first[0] + (u & 1),
+                    first[1] + (u >> 1 & 1),
+                    first[2] + (u >> 2 & 1),
+                );
+                self.volume[idx] += v;
+            }
+            return Ok(());
+        }
         // Orthant volumes on the corner lattice; corner index 0 is "−∞" (no cut: −r) and
         // n_cuts + 1 is "+∞" (nothing beyond: 0). Every entry used is written first.
         let n = [n_cuts[0] + 2, n_cuts[1] + 2, n_cuts[2] + 2];
