@@ -67,8 +67,8 @@ impl RadialMap {
     /// * `axis` — polar axis (any non-zero vector; normalised here)
     /// * `lo`, `hi` — the box the particles fill, m (the number density is `N / volume`)
     ///
-    /// O(N k): the particles are sorted along the axis of the box's longest side and each
-    /// centre scans only the neighbours within r_max along it.
+    /// O(N k), k the neighbours within r_max: the particles are binned in cells of side
+    /// ≥ r_max and each centre scans its own and the 26 adjacent cells.
     pub fn add_frame(&mut self, positions: &[Vec3], axis: Vec3, lo: Vec3, hi: Vec3) -> Result<()> {
         const MODEL: &str = "App. E radial distribution map";
         finite_vec(MODEL, "axis", axis)?;
@@ -82,42 +82,66 @@ impl RadialMap {
         for p in positions {
             finite_vec(MODEL, "position", *p)?;
         }
-        let sweep = extent.imax();
-        let mut order: Vec<usize> = (0..positions.len()).collect();
-        order.sort_by(|&a, &b| positions[a][sweep].total_cmp(&positions[b][sweep]));
+        // Cells of side ≥ r_max over the box (particles outside it in the edge cells): the
+        // neighbours of a centre lie in its own and the 26 adjacent cells.
         let (r_max, r2_max) = (self.r_max, self.r_max * self.r_max);
+        let dims: [usize; 3] =
+            std::array::from_fn(|k| ((extent[k] / r_max).floor() as usize).clamp(1, 1 << 10));
+        let cell_of = |p: &Vec3| -> [usize; 3] {
+            std::array::from_fn(|k| {
+                let s = (p[k] - lo[k]) / extent[k] * dims[k] as f64;
+                if s >= 0.0 {
+                    (s as usize).min(dims[k] - 1)
+                } else {
+                    0
+                }
+            })
+        };
+        let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+        let n_cells = dims[0] * dims[1] * dims[2];
+        // Counting sort of the particle indices by cell.
+        let mut start = vec![0usize; n_cells + 1];
+        for p in positions {
+            start[flat(cell_of(p)) + 1] += 1;
+        }
+        for c in 0..n_cells {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0usize; positions.len()];
+        for (k, p) in positions.iter().enumerate() {
+            let c = flat(cell_of(p));
+            items[fill[c]] = k;
+            fill[c] += 1;
+        }
         let dr = r_max / self.n_r as f64;
         let dtheta = PI / self.n_theta as f64;
         let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
-        for (rank, &i) in order.iter().enumerate() {
-            let pi = positions[i];
-            if !inside(&pi) {
+        for pi in positions {
+            if !inside(pi) {
                 continue;
             }
             self.centres += 1;
-            let mut tally = |j: usize| {
-                let d = positions[j] - pi;
-                let r2 = d.norm_squared();
-                if r2 == 0.0 || r2 >= r2_max {
-                    return;
+            let c = cell_of(pi);
+            let range = |k: usize| c[k].saturating_sub(1)..=(c[k] + 1).min(dims[k] - 1);
+            for cz in range(2) {
+                for cy in range(1) {
+                    for cx in range(0) {
+                        let cell = flat([cx, cy, cz]);
+                        for &j in &items[start[cell]..start[cell + 1]] {
+                            let d = positions[j] - pi;
+                            let r2 = d.norm_squared();
+                            if r2 == 0.0 || r2 >= r2_max {
+                                continue;
+                            }
+                            let r = r2.sqrt();
+                            let cos_t = (d.dot(&e) / r).clamp(-1.0, 1.0);
+                            let ir = ((r / dr) as usize).min(self.n_r - 1);
+                            let it = ((cos_t.acos() / dtheta) as usize).min(self.n_theta - 1);
+                            self.counts[ir * self.n_theta + it] += 1;
+                        }
+                    }
                 }
-                let r = r2.sqrt();
-                let cos_t = (d.dot(&e) / r).clamp(-1.0, 1.0);
-                let ir = ((r / dr) as usize).min(self.n_r - 1);
-                let it = ((cos_t.acos() / dtheta) as usize).min(self.n_theta - 1);
-                self.counts[ir * self.n_theta + it] += 1;
-            };
-            for &j in order[rank + 1..].iter() {
-                if positions[j][sweep] - pi[sweep] >= r_max {
-                    break;
-                }
-                tally(j);
-            }
-            for &j in order[..rank].iter().rev() {
-                if pi[sweep] - positions[j][sweep] >= r_max {
-                    break;
-                }
-                tally(j);
             }
         }
         self.density_sum += positions.len() as f64 / (extent.x * extent.y * extent.z);
