@@ -17,6 +17,8 @@
 //! format version or magbed version, or a truncated or altered file is refused with a
 //! message naming the file and what differs.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use magbed::case::Case;
@@ -73,32 +75,6 @@ fn restart(case: &Case, out: &Path, opts: &RunOptions, file: &Path) -> Result<Su
     )
 }
 
-/// Every output file of a run folder but `summary.json` (wall-clock figures), by name.
-fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .filter(|e| e.path().is_file())
-        .map(|e| e.file_name().to_string_lossy().to_string())
-        .filter(|n| n != "summary.json")
-        .map(|n| {
-            let bytes = std::fs::read(dir.join(&n)).unwrap();
-            (n, bytes)
-        })
-        .collect();
-    files.sort();
-    files
-}
-
-fn assert_same_outputs(a: &Path, b: &Path) {
-    let (fa, fb) = (outputs(a), outputs(b));
-    let names = |f: &[(String, Vec<u8>)]| f.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
-    assert_eq!(names(&fa), names(&fb), "the same files");
-    for ((name, x), (_, y)) in fa.iter().zip(&fb) {
-        assert!(x == y, "{name} differs between the runs");
-    }
-}
-
 #[rstest::rstest]
 #[case::thesis_method(false)]
 #[case::ab2_interacting_implicit(true)]
@@ -131,7 +107,7 @@ fn a_run_of_2t_equals_a_run_of_t_restarted_for_t(#[case] heavy: bool) {
     let rest = restart(&case, &two, &options(t), &at_t).unwrap();
     assert_eq!(rest.fluid_steps, steps);
     assert_eq!(rest.restarted_from.as_deref(), Some(at_t.to_str().unwrap()));
-    assert_same_outputs(&one, &two);
+    common::assert_same_outputs(&one, &two);
 
     // The final checkpoints hold the same state and counters, bit for bit.
     let end_a = Checkpoint::read(Path::new(&whole.final_checkpoint.unwrap())).unwrap();

@@ -12,6 +12,8 @@
 //! fluid steps; the child needs seconds per step in a debug build), so the run is still
 //! going when it arrives.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -23,22 +25,6 @@ fn dir(tag: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .filter(|e| e.path().is_file())
-        .map(|e| e.file_name().to_string_lossy().to_string())
-        .filter(|n| n != "summary.json")
-        .map(|n| {
-            let bytes = std::fs::read(dir.join(&n)).unwrap();
-            (n, bytes)
-        })
-        .collect();
-    files.sort();
-    files
 }
 
 #[test]
@@ -117,14 +103,7 @@ fn sigterm_then_restart_equals_an_uninterrupted_run() {
         "{}",
         String::from_utf8_lossy(&resumed.stderr)
     );
-    let (a, b) = (outputs(&whole), outputs(&cut));
-    assert_eq!(
-        a.iter().map(|f| &f.0).collect::<Vec<_>>(),
-        b.iter().map(|f| &f.0).collect::<Vec<_>>()
-    );
-    for ((name, x), (_, y)) in a.iter().zip(&b) {
-        assert!(x == y, "{name} differs after the SIGTERM and restart");
-    }
+    common::assert_same_outputs(&whole, &cut);
     let end = |d: &Path| std::fs::read(d.join("checkpoints").join("checkpoint_00000010.mbck"));
     assert_eq!(end(&whole).unwrap(), end(&cut).unwrap(), "final state");
     let _ = std::fs::remove_dir_all(work);
