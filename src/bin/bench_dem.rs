@@ -21,6 +21,13 @@
 //! number of magnetic pairs within the cutoff in the last step and the number of list
 //! rebuilds in the last repeat's timed steps.
 //!
+//! After each field's runs it prints two SHA-256 digests of the final engine (the same for
+//! every repeat, which is checked): `state` over the bits of the ids, positions, velocities,
+//! spins, forces, torques and wall histories in array order, and `snapshot` over the postcard
+//! bytes of [`Engine::snapshot`] (which adds the contact list with every pair's history, the
+//! magnetic list and the Verlet positions). A change meant to be bit-identical must leave both
+//! unchanged (issue 5: the engine is a reference others compare against).
+//!
 //! `--skin S` sets the Verlet skin of the timed runs to `S d_p` (default: the engine's
 //! 0.1 d_p; settling always uses the default).
 //!
@@ -32,6 +39,8 @@
 //! has no setter for them), so its first steps differ slightly from an in-process settle.
 
 use std::time::Instant;
+
+use sha2::{Digest, Sha256};
 
 use magbed::Vec3;
 use magbed::particles::state::close_pack;
@@ -93,6 +102,42 @@ fn load_state(path: &str, bead: Particle) -> Result<ParticleState, Box<dyn std::
         s.spins_mut()[k] = Vec3::new(r[6], r[7], r[8]);
     }
     Ok(s)
+}
+
+/// Lower-case hex of a digest.
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The two digests of the module doc: `(state, snapshot)`.
+fn digests(e: &Engine) -> Result<(String, String), Box<dyn std::error::Error>> {
+    let s = e.state();
+    let mut h = Sha256::new();
+    for id in s.ids() {
+        h.update(id.to_le_bytes());
+    }
+    for arr in [
+        s.positions(),
+        s.velocities(),
+        s.spins(),
+        s.forces(),
+        s.torques(),
+    ] {
+        for v in arr {
+            for c in v.iter() {
+                h.update(c.to_bits().to_le_bytes());
+            }
+        }
+    }
+    for w in s.wall_histories() {
+        for v in w {
+            for c in v.iter() {
+                h.update(c.to_bits().to_le_bytes());
+            }
+        }
+    }
+    let bytes = postcard::to_stdvec(&e.snapshot())?;
+    Ok((hex(&h.finalize()), hex(&Sha256::digest(&bytes))))
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -173,6 +218,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut shares = [Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new()];
             let mut pairs = 0;
             let mut rebuilds = 0;
+            let mut digest: Option<(String, String)> = None;
             for _ in 0..repeats {
                 let mut e = Engine::new(settled.clone(), cfg)?;
                 // The first step builds the lists from scratch: set-up, not timed.
@@ -207,6 +253,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     shares[k].push(100.0 * d.as_secs_f64() / tot);
                 }
                 pairs = e.last_report().magnetic_pairs;
+                let d = digests(&e)?;
+                if let Some(first) = &digest
+                    && *first != d
+                {
+                    return Err(format!("N = {n}: repeats ended in different states").into());
+                }
+                digest = Some(d);
             }
             let (lo, hi) = rates
                 .iter()
@@ -229,6 +282,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 pairs,
                 rebuilds
             );
+            if let Some((state, snap)) = &digest {
+                println!(
+                    "N = {n} field {}: digest state {state} snapshot {snap}",
+                    if field_on { "on " } else { "off" }
+                );
+            }
         }
     }
     Ok(())
