@@ -13,7 +13,8 @@
 //!   `m0` along one axis) on a dense pack where some beads have more than `BLOCK` partners,
 //!   for `m0` along x, y, z and oblique: the same tolerance against `pair_force`, the exact
 //!   pair count, and bit-for-bit the pair-by-pair loop of the formula written here (same
-//!   roundings in the same order: tolerance zero);
+//!   roundings in the same order: tolerance zero), for every instruction set the kernel is
+//!   compiled for that the processor has (`Isa::supported`: SSE2, AVX2, AVX-512F);
 //! - the listed Jacobi solve with a cutoff beyond the group equals
 //!   `magnetics::interacting_moments_direct` (dense LU) to `ρ/(1 − ρ)·tol` plus round-off
 //!   (bound 10⁻¹¹ |m0| for tol 10⁻¹³); through the engine, a two-bead chain's moments equal
@@ -29,11 +30,12 @@ use magbed::constants::MU0;
 use magbed::error::ModelError;
 use magbed::magnetics::{interacting_moments_direct, pair_force};
 use magbed::particles::magnetic::{
-    AppliedField, BLOCK, aligned_dipole_forces, dipole_pair_forces, interacting_moments_listed,
+    AppliedField, BLOCK, aligned_dipole_forces, aligned_dipole_forces_isa, dipole_pair_forces,
+    interacting_moments_listed,
 };
 use magbed::particles::state::random_without_overlap;
 use magbed::particles::{
-    BedMagnetics, CellGrid, DipoleModel, Domain, Engine, EngineConfig, NeighbourList,
+    BedMagnetics, CellGrid, DipoleModel, Domain, Engine, EngineConfig, Isa, NeighbourList,
     ParticleError, ParticleState, pairs_all_pairs, pairs_cell_list,
 };
 use magbed::properties::Particle;
@@ -165,16 +167,32 @@ fn blocked_aligned_kernel_on_a_dense_pack() {
         Vec3::new(0.0, 0.0, -m),
         Vec3::new(0.3 * m, -0.5 * m, 0.8 * m),
     ] {
+        let (fr, sr) = reference(&x, &vec![m0; x.len()], cutoff);
+        let exact = aligned_pair_by_pair(&x, &list, m0, cutoff);
         let mut f = vec![Vec3::zeros(); x.len()];
         let count = aligned_dipole_forces(&x, &list, m0, cutoff, &mut f).unwrap();
         assert_eq!(count, inside, "m0 = {m0:?}");
-        let (fr, sr) = reference(&x, &vec![m0; x.len()], cutoff);
-        let exact = aligned_pair_by_pair(&x, &list, m0, cutoff);
         for i in 0..x.len() {
             // Tolerance as in the proptest above (rearranged closed form, summed).
             assert!((f[i] - fr[i]).norm() <= 16.0 * f64::EPSILON * sr[i]);
             // Same roundings, same order: equal (== also equates ±0).
             assert_eq!(f[i], exact[i], "bead {i}, m0 = {m0:?}");
+        }
+        // Every compiled version (baseline SSE2, AVX2, AVX-512F where the processor has
+        // them): the same bits as the pair-by-pair loop, sign of zero included.
+        for isa in Isa::supported() {
+            let mut g = vec![Vec3::zeros(); x.len()];
+            let count = aligned_dipole_forces_isa(isa, &x, &list, m0, cutoff, &mut g).unwrap();
+            assert_eq!(count, inside, "{isa:?}, m0 = {m0:?}");
+            for i in 0..x.len() {
+                for a in 0..3 {
+                    assert_eq!(
+                        g[i][a].to_bits(),
+                        exact[i][a].to_bits(),
+                        "{isa:?}, bead {i}, m0 = {m0:?}"
+                    );
+                }
+            }
         }
     }
 }

@@ -12,6 +12,7 @@
 
 use nalgebra::Matrix3;
 
+use super::isa::Isa;
 use super::neighbours::NeighbourList;
 use crate::constants::MU0;
 use crate::error::{ModelError, Result, finite, finite_vec, positive};
@@ -140,7 +141,8 @@ impl BedMagnetics {
 /// gathered into three coordinate arrays, the forces computed over the block in one
 /// branch-free loop (a pair outside the cutoff, in the list's skin, gets a force of exactly
 /// zero by a select, not a branch, so the compiler can vectorise the loop: two pairs per
-/// instruction with the baseline SSE2, in the axis path below), and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
+/// instruction with the baseline SSE2, four with AVX2, eight with AVX-512F — the widest the
+/// processor has is chosen at run time, [`super::isa`], with the same bits), and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
 /// order. When `m0` lies along one axis (the thesis's field along y) the terms of the other
 /// two components of `m0` vanish and are not computed. Either way every non-zero force
 /// component is rounded exactly as in the formula above, in the same order, so the result is
@@ -162,6 +164,20 @@ pub fn aligned_dipole_forces(
     cutoff: f64,
     force: &mut [Vec3],
 ) -> Result<usize> {
+    aligned_dipole_forces_isa(Isa::best(), x, list, m0, cutoff, force)
+}
+
+/// [`aligned_dipole_forces`] compiled for the instruction set `isa` (see [`super::isa`]; an
+/// unsupported one falls back to [`Isa::Baseline`]). Every version gives the same bits;
+/// [`aligned_dipole_forces`] takes [`Isa::best`].
+pub fn aligned_dipole_forces_isa(
+    isa: Isa,
+    x: &[Vec3],
+    list: &NeighbourList,
+    m0: Vec3,
+    cutoff: f64,
+    force: &mut [Vec3],
+) -> Result<usize> {
     check_lengths(x.len(), list, &[force.len()])?;
     let k = AlignedKernel {
         c2: cutoff * cutoff,
@@ -169,6 +185,46 @@ pub fn aligned_dipole_forces(
         pre: 3.0 * K,
         m0,
     };
+    Ok(match isa.or_baseline() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
+        Isa::Avx2 => unsafe { aligned_rows_avx2(&k, x, list, force) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, for AVX-512F.
+        Isa::Avx512 => unsafe { aligned_rows_avx512(&k, x, list, force) },
+        _ => aligned_rows(&k, x, list, force),
+    })
+}
+
+/// [`aligned_rows`] with AVX2 enabled (four pairs per vector instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn aligned_rows_avx2(
+    k: &AlignedKernel,
+    x: &[Vec3],
+    list: &NeighbourList,
+    force: &mut [Vec3],
+) -> usize {
+    aligned_rows(k, x, list, force)
+}
+
+/// [`aligned_rows`] with AVX-512F enabled (eight pairs per vector instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn aligned_rows_avx512(
+    k: &AlignedKernel,
+    x: &[Vec3],
+    list: &NeighbourList,
+    force: &mut [Vec3],
+) -> usize {
+    aligned_rows(k, x, list, force)
+}
+
+/// The loop of [`aligned_dipole_forces`] over the rows of `list` (lengths already checked),
+/// inlined into each compiled version.
+#[inline(always)]
+fn aligned_rows(k: &AlignedKernel, x: &[Vec3], list: &NeighbourList, force: &mut [Vec3]) -> usize {
+    let m0 = k.m0;
     let zero = |a: f64| a == 0.0;
     let axis = match (zero(m0.x), zero(m0.y), zero(m0.z)) {
         (false, true, true) => Some(0),
@@ -194,12 +250,22 @@ pub fn aligned_dipole_forces(
         }
         force[i] += fi;
     }
-    Ok(count)
+    count
 }
 
 /// Partners per block of [`aligned_dipole_forces`] (the thesis's dense pack has about 70
 /// listed partners `j > i` per bead at 6 r_p plus the skin, so most beads take one block).
 pub const BLOCK: usize = 128;
+
+/// Pairs per group of the block kernels: the loops over a block run over whole groups (the
+/// gather pads with `r = 0`, which counts as outside the cutoff and gets force zero), so the
+/// compiled loop has no scalar remainder whatever the vector width (8 = AVX-512F's `f64`s).
+const LANES: usize = 8;
+
+/// `m` rounded up to a whole number of [`LANES`], at most [`BLOCK`].
+fn padded(m: usize) -> usize {
+    m.min(BLOCK).div_ceil(LANES) * LANES
+}
 
 /// Work arrays of one block: separations `r = x_i − x_j` (m) and forces (N) by component.
 struct Block {
@@ -215,18 +281,26 @@ impl Block {
         }
     }
 
-    /// `r[·][k] = x_i − x[j_k]` for the partners `chunk` (at most [`BLOCK`]).
+    /// `r[·][k] = x_i − x[j_k]` for the partners `chunk` (at most [`BLOCK`]), and `r = 0`
+    /// after them up to a whole number of [`LANES`].
+    #[inline(always)]
     fn gather(&mut self, xi: Vec3, x: &[Vec3], chunk: &[u32]) {
         let [rx, ry, rz] = &mut self.r;
-        for (((&j, rx), ry), rz) in chunk.iter().zip(rx).zip(ry).zip(rz) {
+        for (((&j, rx), ry), rz) in chunk.iter().zip(&mut *rx).zip(&mut *ry).zip(&mut *rz) {
             let r = xi - x[j as usize];
             *rx = r.x;
             *ry = r.y;
             *rz = r.z;
         }
+        // Up to the next whole group of LANES: r = 0, a lane the kernels count as outside.
+        let (m, end) = (chunk.len(), padded(chunk.len()));
+        for r in [rx, ry, rz] {
+            r[m..end].fill(0.0);
+        }
     }
 
     /// `f_i += f_k`, `force[j_k] −= f_k`, in list order.
+    #[inline(always)]
     fn scatter(&self, chunk: &[u32], fi: &mut Vec3, force: &mut [Vec3]) {
         let [fx, fy, fz] = &self.f;
         for (((&j, fx), fy), fz) in chunk.iter().zip(fx).zip(fy).zip(fz) {
@@ -250,33 +324,37 @@ impl AlignedKernel {
     /// Forces of the first `m` pairs of the block for any `m0`; returns how many are within
     /// the cutoff. The arithmetic is the formula of [`aligned_dipole_forces`] term by term
     /// (`m0·r` and `|r|²` summed x, y, z as nalgebra does).
+    #[inline(always)]
     fn block(&self, b: &mut Block, m: usize) -> usize {
         let (c2, m2, pre) = (self.c2, self.m2, self.pre);
         let (mx, my, mz) = (self.m0.x, self.m0.y, self.m0.z);
         let [rx, ry, rz] = &b.r;
         let [fx, fy, fz] = &mut b.f;
         let mut count = 0;
-        for k in 0..m.min(BLOCK) {
-            let (x, y, z) = (rx[k], ry[k], rz[k]);
-            let r2 = x * x + y * y + z * z;
-            let inside = r2 < c2 && r2 > 0.0;
-            count += inside as usize;
-            // Outside the cutoff (or coincident): any finite r2 keeps the lane finite; the
-            // force is then replaced by zero.
-            let inv_r2 = 1.0 / if inside { r2 } else { 1.0 };
-            let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
-            let s = mx * x + my * y + mz * z;
-            let w = pre * inv_r5;
-            let s2 = 2.0 * s;
-            let q = m2 - 5.0 * s * s * inv_r2;
-            let (gx, gy, gz) = (
-                w * (s2 * mx + q * x),
-                w * (s2 * my + q * y),
-                w * (s2 * mz + q * z),
-            );
-            fx[k] = if inside { gx } else { 0.0 };
-            fy[k] = if inside { gy } else { 0.0 };
-            fz[k] = if inside { gz } else { 0.0 };
+        // Whole groups (see `LANES`): one vector loop, no remainder.
+        for g in 0..padded(m) / LANES {
+            for k in g * LANES..(g + 1) * LANES {
+                let (x, y, z) = (rx[k], ry[k], rz[k]);
+                let r2 = x * x + y * y + z * z;
+                let inside = r2 < c2 && r2 > 0.0;
+                count += inside as usize;
+                // Outside the cutoff (or coincident): any finite r2 keeps the lane finite; the
+                // force is then replaced by zero.
+                let inv_r2 = 1.0 / if inside { r2 } else { 1.0 };
+                let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
+                let s = mx * x + my * y + mz * z;
+                let w = pre * inv_r5;
+                let s2 = 2.0 * s;
+                let q = m2 - 5.0 * s * s * inv_r2;
+                let (gx, gy, gz) = (
+                    w * (s2 * mx + q * x),
+                    w * (s2 * my + q * y),
+                    w * (s2 * mz + q * z),
+                );
+                fx[k] = if inside { gx } else { 0.0 };
+                fy[k] = if inside { gy } else { 0.0 };
+                fz[k] = if inside { gz } else { 0.0 };
+            }
         }
         count
     }
@@ -284,26 +362,30 @@ impl AlignedKernel {
     /// As [`AlignedKernel::block`] for `m0` along axis `AX` alone: `m0·r = m0[AX] r[AX]` and
     /// `2 (m0·r) m0` has only the component `AX`; the terms dropped are exact zeros, so every
     /// non-zero result is rounded as in the general case.
+    #[inline(always)]
     fn block_on_axis<const AX: usize>(&self, b: &mut Block, m: usize) -> usize {
         let (c2, m2, pre, ma) = (self.c2, self.m2, self.pre, self.m0[AX]);
         let [rx, ry, rz] = &b.r;
         let [fx, fy, fz] = &mut b.f;
         let mut count = 0;
-        for k in 0..m.min(BLOCK) {
-            let r = [rx[k], ry[k], rz[k]];
-            let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-            let inside = r2 < c2 && r2 > 0.0;
-            count += inside as usize;
-            let inv_r2 = 1.0 / if inside { r2 } else { 1.0 };
-            let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
-            let s = ma * r[AX];
-            let w = pre * inv_r5;
-            let c = m2 - 5.0 * s * s * inv_r2;
-            let mut g = [w * (c * r[0]), w * (c * r[1]), w * (c * r[2])];
-            g[AX] = w * (2.0 * s * ma + c * r[AX]);
-            fx[k] = if inside { g[0] } else { 0.0 };
-            fy[k] = if inside { g[1] } else { 0.0 };
-            fz[k] = if inside { g[2] } else { 0.0 };
+        // Whole groups (see `LANES`): one vector loop, no remainder.
+        for g in 0..padded(m) / LANES {
+            for k in g * LANES..(g + 1) * LANES {
+                let r = [rx[k], ry[k], rz[k]];
+                let r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                let inside = r2 < c2 && r2 > 0.0;
+                count += inside as usize;
+                let inv_r2 = 1.0 / if inside { r2 } else { 1.0 };
+                let inv_r5 = inv_r2 * inv_r2 * inv_r2.sqrt();
+                let s = ma * r[AX];
+                let w = pre * inv_r5;
+                let c = m2 - 5.0 * s * s * inv_r2;
+                let mut g = [w * (c * r[0]), w * (c * r[1]), w * (c * r[2])];
+                g[AX] = w * (2.0 * s * ma + c * r[AX]);
+                fx[k] = if inside { g[0] } else { 0.0 };
+                fy[k] = if inside { g[1] } else { 0.0 };
+                fz[k] = if inside { g[2] } else { 0.0 };
+            }
         }
         count
     }

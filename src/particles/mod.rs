@@ -22,6 +22,7 @@
 
 pub mod contacts;
 pub mod engine;
+pub mod isa;
 pub mod magnetic;
 pub mod neighbours;
 pub mod state;
@@ -30,6 +31,7 @@ pub use crate::collision::soft_sphere_force;
 pub use contacts::{ContactCounts, ContactList};
 pub use engine::{Engine, EngineConfig, EngineSnapshot, PhaseTimes, StepReport};
 
+pub use isa::Isa;
 pub use magnetic::{AppliedField, BedMagnetics, DipoleModel};
 pub use neighbours::{CellGrid, NeighbourList, pairs_all_pairs, pairs_cell_list};
 pub use state::{Domain, ParticleState, SplitMix64};
