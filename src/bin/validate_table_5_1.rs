@@ -4,19 +4,39 @@
 //! and writes measured against simulated voidage.
 //!
 //! ```text
-//! cargo run --release --bin validate_table_5_1 -- [--cases "5LPM 0A,5LPM 60A,8LPM 0A,8LPM 60A"] [--n 2000] [--time 3] [--avg 1] [--out validation/results]
+//! cargo run --release --bin validate_table_5_1 -- [--cases "5LPM 0A,5LPM 60A,8LPM 0A,8LPM 60A"]
+//!     [--column reduced|tall] [--formulation thesis|consistent] [--start packed|random|steady]
+//!     [--n N] [--time 3] [--avg 1]
+//!     [--out validation/results]
 //! ```
 //!
 //! Each run: the embedded default case's settings (`fixtures/cases/default.toml`: thesis
-//! beads, Hooke contacts, DTRATIO 50, lift) in a 0.03 × 0.15 × 0.03 m column on 5 mm cells with
-//! 10 mm voidage cells (CELLRATIO 2), `--n` beads close-packed, a constant inlet at the row's
-//! u0, the field B0 along +y (non-interacting dipoles) and the drag treated implicitly (the
-//! explicit coupling diverges without the field's drag reduction, docs/DEVIATIONS.md R-14).
+//! beads, Hooke contacts, DTRATIO 50, lift) on 5 mm cells with 10 mm voidage cells
+//! (CELLRATIO 2), `--n` beads close-packed, a constant inlet at the row's u0, the field B0
+//! along +y (non-interacting dipoles) and the drag treated implicitly (the explicit coupling
+//! diverges without the field's drag reduction, docs/DEVIATIONS.md R-14). The column:
+//!
+//! - `reduced` (default): 0.03 × 0.15 × 0.03 m, 2000 beads; the virtual probe (Eq. 5.1-2) is
+//!   read on the centre line over 0.2 H .. 0.7 H (H the 95 % bed height), since the bed is
+//!   lower than the experiment's window;
+//! - `tall`: the thesis's height on the reduced cross-section, 0.03 × 0.45 × 0.03 m, with the
+//!   thesis sample's beads per cross-section area (48 750 on 0.10 × 0.05 m², so 8775 beads):
+//!   the bed is as high as the thesis's, and the probe is read as the experiment was, over
+//!   0.05 < y < 0.25 m (Eq. 5.1-2).
+//!
+//! `--start` places the beads: `packed` (default) close-packed on the floor, the bed
+//! expanding from below; `random` at random in the whole column, settling onto the bed from
+//! above; `steady` on a jittered lattice filled to the steady-bed model's voidage of the run
+//! (with or without the correction), so the bed only relaxes to the 3-D model's own state.
+//! Both `packed` and `random` take more than 5 s of simulated time to settle in the tall
+//! column; the reported height drift says how steady the averaging window was.
+//!
+//! `--formulation` picks the fluid equations' form (K-3): the thesis's (default) or the
+//! consistent one, whose dynamic pressure gradient is the manometer's.
 //! Over the last `--avg` seconds of `--time`, averaged per fluid step: the voidage from the 95 %
 //! bed height `1 − N V_p/(A H)`, the interior voidage (bead count between 0.2 H and 0.7 H),
-//! the virtual probe's voidage (Eq. 5.1-2 on the centre line over 0.2 H .. 0.7 H, where it is
-//! defined), and the share of the bed's weight the fluid carries.
-//! Writes `table_5_1_3d.csv` and `table_5_1_3d.md` into `--out`.
+//! the virtual probe's voidage, and the share of the bed's weight the fluid carries.
+//! Writes `table_5_1_3d[_tall][_consistent].csv` and `.md` into `--out`.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -44,20 +64,166 @@ struct Row {
     probe: Option<f64>,
     support: f64,
     wall_seconds: f64,
+    /// The 95 % bed height's change between the two halves of the averaging window, relative
+    /// to its mean: how far the bed still was from steady.
+    drift: f64,
+}
+
+/// The column and fluid form of a validation run (see the module doc).
+struct Setup {
+    /// The thesis's column height (`tall`) instead of the reduced 0.15 m.
+    tall: bool,
+    /// The consistent fluid form (K-3) instead of the thesis's.
+    consistent: bool,
+    /// Beads.
+    n: usize,
+    /// How the beads start.
+    start: Start,
+}
+
+/// The initial bed of a validation run.
+#[derive(Clone, Copy, PartialEq)]
+enum Start {
+    /// Close-packed on the floor (the case's default): the bed expands from below.
+    Packed,
+    /// At random in the whole column: the beads settle onto the bed from above.
+    Random,
+    /// A lattice with a random jitter, filled to the steady-bed model's voidage (Eq. 5.2-4
+    /// with or without the correction, as the run): the bed only relaxes to the 3-D model's
+    /// own state.
+    Steady,
+}
+
+/// `n` beads of diameter `d_p` (m) in a `width` × `depth` (m) column on a lattice whose mean
+/// solid fraction is `1 − eps`: `m × m` beads per layer, `m` the count nearest to a cubic
+/// lattice (spacing `(V_p/(1 − ε))^⅓`) among those whose spacings are all at least `d_p`,
+/// layers spaced to give the fraction, each bead moved at random by up to ± half the gap to
+/// its lattice neighbours (so no two overlap). Returns the positions, m, or an error when no
+/// lattice of that fraction fits (solid fraction above ≈ 0.5).
+fn steady_lattice(
+    n: usize,
+    d_p: f64,
+    width: f64,
+    depth: f64,
+    eps: f64,
+    seed: u64,
+) -> Result<Vec<Vec3>, String> {
+    let vp = std::f64::consts::PI / 6.0 * d_p.powi(3);
+    let solid = 1.0 - eps;
+    let side = width.min(depth);
+    let layer_spacing = |m: usize| vp * (m * m) as f64 / (solid * width * depth);
+    let cubic = (vp / solid).cbrt();
+    let m_max = (side / d_p).floor() as usize;
+    let m = ((side / cubic).round() as usize).clamp(1, m_max.max(1));
+    // More beads per layer spread the layers (their spacing grows as m²).
+    let m = (m..=m_max)
+        .find(|&m| layer_spacing(m) >= d_p)
+        .ok_or_else(|| format!("no lattice of solid fraction {solid:.3} fits beads of {d_p} m"))?;
+    let (ax, ay, az) = (width / m as f64, layer_spacing(m), depth / m as f64);
+    let mut rng = magbed::particles::SplitMix64::new(seed);
+    let mut jitter = |gap: f64| (rng.next_f64() - 0.5) * gap;
+    Ok((0..n)
+        .map(|k| {
+            let (layer, cell) = (k / (m * m), k % (m * m));
+            let (i, j) = (cell % m, cell / m);
+            Vec3::new(
+                (i as f64 + 0.5) * ax + jitter(ax - d_p),
+                (layer as f64 + 0.5) * ay + jitter(ay - d_p),
+                (j as f64 + 0.5) * az + jitter(az - d_p),
+            )
+        })
+        .collect())
+}
+
+impl Setup {
+    /// The probe's window (m) for a bed of 95 % height `h`.
+    fn probe_window(&self, h: f64) -> (f64, f64) {
+        if self.tall {
+            (0.05, 0.25)
+        } else {
+            (0.2 * h, 0.7 * h)
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "{} beads {}, 0.03 × {} × 0.03 m, {} form (K-3), probe over {}",
+            self.n,
+            match self.start {
+                Start::Packed => "from a close pack",
+                Start::Random => "from random positions in the column",
+                Start::Steady => "from a jittered lattice at the steady-bed voidage",
+            },
+            if self.tall { "0.45" } else { "0.15" },
+            if self.consistent {
+                "consistent"
+            } else {
+                "thesis"
+            },
+            if self.tall {
+                "0.05 < y < 0.25 m (Eq. 5.1-2)"
+            } else {
+                "0.2 H .. 0.7 H"
+            }
+        )
+    }
 }
 
 fn simulate(
     c: &magbed::experiment::Condition,
     correction: bool,
-    n: usize,
+    setup: &Setup,
     time: f64,
     avg: f64,
 ) -> Result<Row, Box<dyn std::error::Error>> {
+    let n = setup.n;
     let mut case = Case::default_case();
     case.name = format!("{} 3-D", c.case);
     case.particles.count = n;
-    case.column.height = 0.15;
-    case.column.cells = [6, 30, 6];
+    if setup.tall {
+        case.column.height = 0.45;
+        case.column.cells = [6, 90, 6];
+    } else {
+        case.column.height = 0.15;
+        case.column.cells = [6, 30, 6];
+    }
+    match setup.start {
+        Start::Packed => {}
+        Start::Random => case.method.initial_positions = magbed::case::InitialPositions::Random,
+        Start::Steady => {
+            let corr = if correction {
+                Correction::Chaining(DragCorrection::THESIS)
+            } else {
+                Correction::None
+            };
+            let eps = solve(&BedProperties::thesis(), c.u0, c.b0, corr)?.voidage;
+            let col = &case.column;
+            let x = steady_lattice(
+                n,
+                2.0 * case.particles.radius,
+                col.width,
+                col.depth,
+                eps,
+                case.method.seed,
+            )?;
+            let file = std::env::temp_dir().join(format!(
+                "magbed_validate_{}_{}.txt",
+                std::process::id(),
+                c.case.replace(' ', "_")
+            ));
+            let text: String = x
+                .iter()
+                .map(|p| format!("{:e} {:e} {:e}\n", p.x, p.y, p.z))
+                .collect();
+            std::fs::write(&file, text)?;
+            case.method.initial_positions = magbed::case::InitialPositions::File {
+                path: file.display().to_string(),
+            };
+        }
+    }
+    if setup.consistent {
+        case.method.formulation = magbed::case::Formulation::Consistent;
+    }
     case.column.cell_ratio = 2;
     case.column.u_inlet = c.u0;
     case.timeline.clear();
@@ -77,6 +243,8 @@ fn simulate(
     let from = steps.saturating_sub((avg / dt).round() as usize);
     let (mut eh, mut ei, mut sup, mut k) = (0.0, 0.0, 0.0, 0.0);
     let (mut ep, mut kp) = (0.0, 0.0);
+    // 95 % heights summed over the first and second half of the averaging window.
+    let (mut h_first, mut h_second, mut k_first, mut k_second) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let g = run.fluid.grid;
     for step in 0..steps {
         let report = run.fluid_step()?;
@@ -87,7 +255,15 @@ fn simulate(
         let h = magbed::analysis::bed_height(x, col.width, col.depth, [3, 3], 0.95)?;
         let (lo, hi) = (0.2 * h, 0.7 * h);
         let inside = x.iter().filter(|p| p.y >= lo && p.y < hi).count();
+        let window = setup.probe_window(h);
         eh += 1.0 - n as f64 * vp / (area * h);
+        if 2 * (step - from) < steps - from {
+            h_first += h;
+            k_first += 1.0;
+        } else {
+            h_second += h;
+            k_second += 1.0;
+        }
         ei += 1.0 - inside as f64 * vp / (area * (hi - lo));
         sup += -report.force_on_fluid.y / (n as f64 * weight);
         k += 1.0;
@@ -102,7 +278,7 @@ fn simulate(
                 )
             })
             .collect();
-        if let Ok(slope) = magbed::bed::pressure::dynamic_pressure_slope(&profile, (lo, hi))
+        if let Ok(slope) = magbed::bed::pressure::dynamic_pressure_slope(&profile, window)
             && let Ok(e) =
                 magbed::bed::voidage_from_gradient(slope, bead.rho_p, case.fluid.density, 9.81)
         {
@@ -130,6 +306,10 @@ fn simulate(
         probe: (kp > 0.0).then(|| ep / kp),
         support: sup / k,
         wall_seconds: started.elapsed().as_secs_f64(),
+        drift: {
+            let (a, b) = (h_first / k_first.max(1.0), h_second / k_second.max(1.0));
+            (b - a) / (0.5 * (a + b))
+        },
     })
 }
 
@@ -140,7 +320,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .split(',')
         .map(|s| s.trim().to_string())
         .collect();
-    let n: usize = arg(&args, "--n").map_or(Ok(2000), |s| s.parse())?;
+    let tall = match arg(&args, "--column").as_deref() {
+        None | Some("reduced") => false,
+        Some("tall") => true,
+        Some(other) => return Err(format!("--column {other}: allowed reduced or tall").into()),
+    };
+    let consistent = match arg(&args, "--formulation").as_deref() {
+        None | Some("thesis") => false,
+        Some("consistent") => true,
+        Some(other) => {
+            return Err(format!("--formulation {other}: allowed thesis or consistent").into());
+        }
+    };
+    let n: usize = arg(&args, "--n").map_or(Ok(if tall { 8775 } else { 2000 }), |s| s.parse())?;
+    let start = match arg(&args, "--start").as_deref() {
+        None | Some("packed") => Start::Packed,
+        Some("random") => Start::Random,
+        Some("steady") => Start::Steady,
+        Some(other) => {
+            return Err(format!("--start {other}: allowed packed, random or steady").into());
+        }
+    };
+    let setup = Setup {
+        tall,
+        consistent,
+        n,
+        start,
+    };
     let time: f64 = arg(&args, "--time").map_or(Ok(3.0), |s| s.parse())?;
     let avg: f64 = arg(&args, "--avg").map_or(Ok(1.0), |s| s.parse())?;
     let out = arg(&args, "--out").unwrap_or_else(|| "validation/results".to_string());
@@ -153,9 +359,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok_or_else(|| format!("no condition `{name}` in Table 5.1"))?;
         let variants: &[bool] = if c.b0 > 0.0 { &[true, false] } else { &[false] };
         for &correction in variants {
-            let row = simulate(c, correction, n, time, avg)?;
+            let row = simulate(c, correction, &setup, time, avg)?;
             println!(
-                "{} correction {}: measured {:.3}, steady bed {:.4}, 3-D interior {:.4}, from 95 % height {:.4}, probe {}, fluid carries {:.3} of the weight ({:.0} s)",
+                "{} correction {}: measured {:.3}, steady bed {:.4}, 3-D interior {:.4}, from 95 % height {:.4}, probe {}, fluid carries {:.3} of the weight, bed height drift {:+.1} % ({:.0} s)",
                 row.case,
                 if correction { "on " } else { "off" },
                 row.measured,
@@ -164,6 +370,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 row.from_height,
                 row.probe.map_or("—".to_string(), |p| format!("{p:.4}")),
                 row.support,
+                100.0 * row.drift,
                 row.wall_seconds
             );
             rows.push(row);
@@ -171,15 +378,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     std::fs::create_dir_all(&out)?;
     let mut csv = String::from(
-        "case,u0,b0,correction,voidage_measured,voidage_steady_bed,voidage_3d_interior,voidage_3d_from_height,voidage_3d_probe,fluid_share_of_weight,wall_seconds\n",
+        "case,u0,b0,correction,voidage_measured,voidage_steady_bed,voidage_3d_interior,voidage_3d_from_height,voidage_3d_probe,fluid_share_of_weight,height_drift,wall_seconds\n",
     );
     let mut md = format!(
-        "{n} beads, 0.03 × 0.15 × 0.03 m, {time} s, averaged over the last {avg} s\n\n| case | Д correction | ε measured | ε steady bed | ε 3-D interior | ε 3-D from 95 % height | ε 3-D probe | fluid carries |\n|---|---|---|---|---|---|---|---|\n"
+        "{}, {time} s, averaged over the last {avg} s\n\n| case | Д correction | ε measured | ε steady bed | ε 3-D interior | ε 3-D from 95 % height | ε 3-D probe | fluid carries | height drift |\n|---|---|---|---|---|---|---|---|---|\n",
+        setup.describe()
     );
     for r in &rows {
         writeln!(
             csv,
-            "{},{},{},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.1}",
+            "{},{},{},{},{},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.1}",
             r.case,
             r.u0,
             r.b0,
@@ -190,11 +398,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.from_height,
             r.probe.map_or(String::new(), |p| format!("{p:.4}")),
             r.support,
+            r.drift,
             r.wall_seconds
         )?;
         writeln!(
             md,
-            "| {} | {} | {:.3} | {:.4} | {:.4} | {:.4} | {} | {:.3} |",
+            "| {} | {} | {:.3} | {:.4} | {:.4} | {:.4} | {} | {:.3} | {:+.1} % |",
             r.case,
             if r.b0 == 0.0 {
                 "— (no field)"
@@ -208,10 +417,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.interior,
             r.from_height,
             r.probe.map_or("—".to_string(), |p| format!("{p:.4}")),
-            r.support
+            r.support,
+            100.0 * r.drift
         )?;
     }
-    std::fs::write(Path::new(&out).join("table_5_1_3d.csv"), csv)?;
-    std::fs::write(Path::new(&out).join("table_5_1_3d.md"), md)?;
+    let stem = format!(
+        "table_5_1_3d{}{}{}",
+        if tall { "_tall" } else { "" },
+        match start {
+            Start::Packed => "",
+            Start::Random => "_random",
+            Start::Steady => "_steady",
+        },
+        if consistent { "_consistent" } else { "" }
+    );
+    std::fs::write(Path::new(&out).join(format!("{stem}.csv")), csv)?;
+    std::fs::write(Path::new(&out).join(format!("{stem}.md")), md)?;
     Ok(())
 }
