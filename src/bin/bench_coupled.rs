@@ -18,9 +18,13 @@
 //! of each phase of `Coupled::fluid_step` (particles, voidage, interpolation and coupling,
 //! fluid), and the engine's own step on the same state and settings (no fluid forces) timed
 //! over the same number of particle steps, with the ratio coupled / engine per particle step
-//! (the target is ≤ 1.5).
+//! (the target is ≤ 1.5). Then the SHA-256 of the final coupled state (the postcard
+//! bytes of `Coupled::snapshot()`, floats as their IEEE bits) after the warm-up and timed
+//! steps, so that a change meant to be bit-identical is checked on the same run.
 
 use std::time::Instant;
+
+use sha2::{Digest, Sha256};
 
 use magbed::case::Case;
 use magbed::particles::Engine;
@@ -99,6 +103,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     shares[k].push(100.0 * d.as_secs_f64() / total);
                 }
             }
+            let bytes = postcard::to_stdvec(&run.snapshot())?;
+            let digest: String = Sha256::digest(&bytes)
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect();
             // The engine alone on the same state and settings (gravity, buoyancy, contacts,
             // magnetics; no fluid forces), over as many particle steps.
             let mut engine = Engine::new(run.engine.state().clone(), *run.engine.config())?;
@@ -117,7 +126,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let coupled_step = median(&mut per_step);
             let engine_step = median(&mut engine_per_step);
             println!(
-                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1}; engine alone {:.3} M/s; coupled/engine per particle step {:.2}",
+                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1}; engine alone {:.3} M/s; coupled/engine per particle step {:.2}; state sha256 {digest}",
                 if field_on { "on " } else { "off" },
                 med / 1e6,
                 lo / 1e6,
