@@ -102,6 +102,216 @@ impl FluidStencils {
     }
 }
 
+impl FluidStencils {
+    /// [`Self::give_force`] of `f` into `force` and of `(k, k, k)` into `drag`, in one pass
+    /// over each velocity stencil (the implicit drag's source and coefficient, Eq. 4.2-19 with
+    /// every node receives the same products in the same order as from the two calls.
+    pub fn give_force_and_coefficient(
+        &self,
+        f: Vec3,
+        k: f64,
+        force: &mut [Field; 3],
+        drag: &mut [Field; 3],
+    ) {
+        for (d, (fd, kd)) in force.iter_mut().zip(drag.iter_mut()).enumerate() {
+            let st = &self.velocity[d];
+            for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
+                fd.data[i] += w * f[d];
+                kd.data[i] += w * k;
+            }
+        }
+    }
+}
+
+/// One axis of a lattice as [`Lattice::stencil`] sees it: node 0's coordinate, the spacing
+/// and the node count.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Axis {
+    origin: f64,
+    spacing: f64,
+    nodes: usize,
+}
+
+impl Axis {
+    fn of(l: &Lattice, a: usize) -> Self {
+        Axis {
+            origin: l.origin[a],
+            spacing: l.spacing[a],
+            nodes: l.nodes[a],
+        }
+    }
+
+    /// Along this axis, for coordinate `x`: the base node `b`, whether the axis steps (two
+    /// or more nodes) and the weights `[1 − f, f]` of the lower and upper node, the
+    /// operations of [`Lattice::stencil`] (module doc of [`crate::coupling::trilinear`]).
+    fn basis(&self, x: f64) -> (usize, bool, [f64; 2]) {
+        if self.nodes < 2 {
+            return (0, false, [1.0, 0.0]);
+        }
+        let s = (x - self.origin) / self.spacing;
+        let b = if s >= 0.0 {
+            (s as usize).min(self.nodes - 2)
+        } else {
+            0
+        };
+        let f = (s - b as f64).clamp(0.0, 1.0);
+        (b, true, [1.0 - f, f])
+    }
+}
+
+/// The eight corners of a stencil from the per-axis bases of x, y, z, with `xy` the products
+/// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1) and the lattice's strides:
+/// the indices and weights `(w_x w_y) w_z` of [`Lattice::stencil`].
+fn corners(b: [(usize, bool, [f64; 2]); 3], xy: [f64; 4], strides: [usize; 3]) -> Stencil {
+    let base = b[0].0 * strides[0] + b[1].0 * strides[1] + b[2].0 * strides[2];
+    let step = |a: usize| if b[a].1 { strides[a] } else { 0 };
+    let (sx, sy, sz) = (step(0), step(1), step(2));
+    let wz = b[2].2;
+    Stencil {
+        index: [
+            base,
+            base + sx,
+            base + sy,
+            base + sx + sy,
+            base + sz,
+            base + sx + sz,
+            base + sy + sz,
+            base + sx + sy + sz,
+        ],
+        weight: [
+            xy[0] * wz[0],
+            xy[1] * wz[0],
+            xy[2] * wz[0],
+            xy[3] * wz[0],
+            xy[0] * wz[1],
+            xy[1] * wz[1],
+            xy[2] * wz[1],
+            xy[3] * wz[1],
+        ],
+    }
+}
+
+/// `w_x w_y` at the four corners of the x–y square, in corner order.
+fn products_xy(wx: [f64; 2], wy: [f64; 2]) -> [f64; 4] {
+    [wx[0] * wy[0], wx[1] * wy[0], wx[0] * wy[1], wx[1] * wy[1]]
+}
+
+/// The four stencils of [`FluidLattices::stencils`] from six 1-D bases instead of twelve:
+/// along axis a the staggered grid has two 1-D lattices, the faces (the `u_a` lattice) and
+/// the centres (P, ε and the other two velocity components), so the base nodes, fractions
+/// and the products `w_x w_y` are computed once per point and shared. The results equal the
+/// four [`Lattice::stencil`]s bit for bit (`tests/coupling_fields.rs`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SharedStencils {
+    face: [Axis; 3],
+    centre: [Axis; 3],
+    /// Strides of `u_x`, `u_y`, `u_z` and of the centre lattice.
+    strides: [[usize; 3]; 4],
+}
+
+impl SharedStencils {
+    /// The shared bases of `l`, or `None` if its lattices do not share them (a velocity
+    /// lattice whose node coordinates off its own axis are not the centre lattice's, as they
+    /// are for [`FluidLattices::new`]).
+    pub fn new(l: &FluidLattices) -> Option<Self> {
+        let centre = [0, 1, 2].map(|a| Axis::of(&l.centre, a));
+        let face = [0, 1, 2].map(|a| Axis::of(&l.velocity[a], a));
+        let same = |x: &Axis, y: &Axis| {
+            x.origin.to_bits() == y.origin.to_bits()
+                && x.spacing.to_bits() == y.spacing.to_bits()
+                && x.nodes == y.nodes
+        };
+        for d in 0..3 {
+            for a in (0..3).filter(|&a| a != d) {
+                if !same(&Axis::of(&l.velocity[d], a), &centre[a]) {
+                    return None;
+                }
+            }
+        }
+        Some(SharedStencils {
+            face,
+            centre,
+            strides: [
+                l.velocity[0].strides,
+                l.velocity[1].strides,
+                l.velocity[2].strides,
+                l.centre.strides,
+            ],
+        })
+    }
+
+    /// The stencils of point `p` (m), equal to [`FluidLattices::stencils`].
+    pub fn stencils(&self, p: Vec3) -> FluidStencils {
+        let f = [
+            self.face[0].basis(p.x),
+            self.face[1].basis(p.y),
+            self.face[2].basis(p.z),
+        ];
+        let c = [
+            self.centre[0].basis(p.x),
+            self.centre[1].basis(p.y),
+            self.centre[2].basis(p.z),
+        ];
+        let cc = products_xy(c[0].2, c[1].2);
+        FluidStencils {
+            velocity: [
+                corners(
+                    [f[0], c[1], c[2]],
+                    products_xy(f[0].2, c[1].2),
+                    self.strides[0],
+                ),
+                corners(
+                    [c[0], f[1], c[2]],
+                    products_xy(c[0].2, f[1].2),
+                    self.strides[1],
+                ),
+                corners([c[0], c[1], f[2]], cc, self.strides[2]),
+            ],
+            centre: corners(c, cc, self.strides[3]),
+        }
+    }
+}
+
+/// The cell-centred fields a particle reads, side by side per node: `[ε, (∇×u)_x, (∇×u)_y,
+/// (∇×u)_z]`, so that one stencil reads all four from one place
+/// ([`Stencil::interpolate4`]) instead of four arrays. The vorticity is set once per fluid
+/// step, ε at every particle sub-step (it follows the particles).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CentredFields {
+    values: Vec<[f64; 4]>,
+}
+
+impl CentredFields {
+    /// Zeros on the cell-centre lattice of `grid` (ghosts included).
+    pub fn new(grid: &Grid) -> Self {
+        let n: usize = grid.cell_dims().iter().product();
+        CentredFields {
+            values: vec![[0.0; 4]; n],
+        }
+    }
+
+    /// Copies ε (a cell-centred field of this grid) into slot 0.
+    pub fn set_voidage(&mut self, eps: &Field) {
+        for (v, e) in self.values.iter_mut().zip(&eps.data) {
+            v[0] = *e;
+        }
+    }
+
+    /// Copies the three components of `∇×u` ([`vorticity`]) into slots 1..=3.
+    pub fn set_vorticity(&mut self, curl: &[Field; 3]) {
+        for (k, v) in self.values.iter_mut().enumerate() {
+            v[1] = curl[0].data[k];
+            v[2] = curl[1].data[k];
+            v[3] = curl[2].data[k];
+        }
+    }
+
+    /// The packed values, in the fields' order.
+    pub fn values(&self) -> &[[f64; 4]] {
+        &self.values
+    }
+}
+
 /// The voidage of the fluid cells from the particles, with `ratio` fluid cells per voidage
 /// cell along each axis (`CELLRATIO`): the solid volume is accumulated exactly on the coarse
 /// voidage grid ([`crate::voidage`]), turned into a coarse voidage, and interpolated linearly

@@ -143,6 +143,23 @@ impl Stencil {
             .sum()
     }
 
+    /// [`Stencil::interpolate`] of four fields stored side by side (`values[i][k]` is field
+    /// k at node i): the same products summed in the same order, field by field.
+    pub fn interpolate4(&self, values: &[[f64; 4]]) -> [f64; 4] {
+        let mut nodes = [[0.0f64; 4]; 8];
+        for (n, &i) in nodes.iter_mut().zip(self.index.iter()) {
+            *n = values[i];
+        }
+        let field = |k: usize| -> f64 {
+            nodes
+                .iter()
+                .zip(self.weight.iter())
+                .map(|(v, &w)| w * v[k])
+                .sum()
+        };
+        [field(0), field(1), field(2), field(3)]
+    }
+
     /// Adds `w_c · amount` to `values[index_c]` for each corner (the adjoint of
     /// [`Stencil::interpolate`]).
     pub fn distribute(&self, amount: f64, values: &mut [f64]) {

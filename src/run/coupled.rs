@@ -20,7 +20,9 @@
 
 use std::time::{Duration, Instant};
 
-use crate::coupling::{FluidForceModel, FluidLattices, VoidageMap, fluid_force};
+use crate::coupling::{
+    CentredFields, FluidForceModel, FluidLattices, SharedStencils, VoidageMap, fluid_force,
+};
 use crate::fluid::{Field, FluidError, FluidSolver, FluidState, StepReport};
 use crate::particles::{Engine, EngineSnapshot, ParticleError};
 use crate::{ModelError, Vec3};
@@ -147,8 +149,10 @@ pub struct Coupled {
     /// The fluid.
     pub fluid: FluidSolver,
     config: CoupledConfig,
-    lattices: FluidLattices,
+    lattices: SharedStencils,
     voidage: VoidageMap,
+    /// ε and `∇×u` at the cell centres, packed for the interpolation to the particles.
+    centred: CentredFields,
     accumulated: [Field; 3],
     accumulated_drag: [Field; 3],
     vorticity: [Field; 3],
@@ -191,8 +195,12 @@ impl Coupled {
         let accumulated = [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
         let accumulated_drag = accumulated.clone();
         let vorticity = [0, 1, 2].map(|_| Field::new(g.cell_dims(), 0.0));
+        let lattices = SharedStencils::new(&FluidLattices::new(&g)).ok_or_else(|| {
+            RunError::Setup("the staggered lattices do not share their 1-D bases".into())
+        })?;
         let mut run = Coupled {
-            lattices: FluidLattices::new(&g),
+            lattices,
+            centred: CentredFields::new(&g),
             engine,
             fluid,
             config,
@@ -292,6 +300,7 @@ impl Coupled {
             &self.fluid.state.u,
             &mut self.vorticity,
         );
+        self.centred.set_vorticity(&self.vorticity);
         let fluid = self.fluid.config.fluid;
         let d_p = 2.0 * self.radius;
         let mut lift_skipped = 0;
@@ -307,20 +316,17 @@ impl Coupled {
             self.times.coupling += lap(&mut clock);
             solid = self.update_voidage()?;
             self.times.voidage += lap(&mut clock);
+            self.centred.set_voidage(&self.fluid.state.eps);
             let n = self.engine.state().len();
             for i in 0..n {
                 let st = self.engine.state();
                 let (x, v, omega) = (st.positions()[i], st.velocities()[i], st.spins()[i]);
                 let stencils = self.lattices.stencils(x);
                 let u = stencils.velocity(&self.fluid.state.u);
-                let eps = stencils
-                    .centred(&self.fluid.state.eps)
-                    .clamp(f64::MIN_POSITIVE, 1.0);
-                let curl = Vec3::new(
-                    stencils.centred(&self.vorticity[0]),
-                    stencils.centred(&self.vorticity[1]),
-                    stencils.centred(&self.vorticity[2]),
-                );
+                // ε and ∇×u from one read of the packed centre nodes.
+                let [eps, cx, cy, cz] = stencils.centre.interpolate4(self.centred.values());
+                let eps = eps.clamp(f64::MIN_POSITIVE, 1.0);
+                let curl = Vec3::new(cx, cy, cz);
                 let f = fluid_force(&self.config.forces, &fluid, d_p, eps, u, curl, v, omega)?;
                 lift_skipped += usize::from(f.lift_skipped);
                 torque_extrapolated += usize::from(f.torque_extrapolated);
@@ -332,8 +338,12 @@ impl Coupled {
                 if self.config.implicit_drag && slip > 0.0 {
                     // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
                     let k = f.drag.norm() / slip;
-                    stencils.give_force(k * v - f.lift, &mut self.accumulated);
-                    stencils.give_force(Vec3::repeat(k), &mut self.accumulated_drag);
+                    stencils.give_force_and_coefficient(
+                        k * v - f.lift,
+                        k,
+                        &mut self.accumulated,
+                        &mut self.accumulated_drag,
+                    );
                     if euler {
                         k_particle = k;
                     }

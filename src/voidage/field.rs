@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use super::sphere_box::sphere_orthant_volume;
+use super::sphere_box::OrthantMemo;
 use crate::Vec3;
 use crate::error::{ModelError, Result, finite_vec, positive};
 
@@ -72,6 +72,9 @@ pub struct SolidVolume {
     /// Orthant volumes at the corner lattice of the sphere being added (work memory, so
     /// that a sphere costs no allocation and no clearing).
     corners: Vec<f64>,
+    /// The positive orthants of the sphere being added ([`OrthantMemo`]: its corners share
+    /// them through the reflections of negative bounds).
+    memo: OrthantMemo,
 }
 
 impl SolidVolume {
@@ -95,6 +98,7 @@ impl SolidVolume {
             grid,
             volume: vec![0.0; grid.len()],
             corners: vec![0.0; (MAX_CUTS + 2).pow(3)],
+            memo: OrthantMemo::default(),
         })
     }
 
@@ -155,6 +159,8 @@ impl SolidVolume {
             self.volume[idx] += whole;
             return Ok(());
         }
+        self.memo.clear();
+        let memo = &mut self.memo;
         if n_cuts.iter().all(|&c| c <= 1) {
             // At most one plane per axis (always so when a cell is wider than a sphere):
             // corners and cells are subsets of the cut axes, `t` a bit mask over x, y, z.
@@ -168,7 +174,7 @@ impl SolidVolume {
                 *wt = if t == 0 {
                     whole
                 } else {
-                    sphere_orthant_volume(c(0), c(1), c(2), radius)
+                    memo.volume(c(0), c(1), c(2), radius)
                 };
             }
             // Cell `u` (upper side along the axes in u): the inclusion–exclusion of the
@@ -224,7 +230,7 @@ impl SolidVolume {
                     } else if ix == n[0] - 1 || iy == n[1] - 1 || iz == n[2] - 1 {
                         0.0
                     } else {
-                        sphere_orthant_volume(coord[0][ix], coord[1][iy], coord[2][iz], radius)
+                        memo.volume(coord[0][ix], coord[1][iy], coord[2][iz], radius)
                     };
                 }
             }

@@ -12,4 +12,4 @@ pub mod field;
 pub mod sphere_box;
 
 pub use field::{SolidVolume, UniformGrid};
-pub use sphere_box::{sphere_box_volume, sphere_orthant_volume};
+pub use sphere_box::{OrthantMemo, sphere_box_volume, sphere_orthant_volume};

@@ -43,6 +43,21 @@ use crate::error::{ModelError, Result, finite_vec, positive};
 ///
 /// `W(−r, −r, −r)` is the whole ball `4πr³/3` (to round-off), `W(0, 0, 0)` an eighth of it.
 pub fn sphere_orthant_volume(a: f64, b: f64, c: f64, r: f64) -> f64 {
+    orthant_volume_with(a, b, c, r, &mut |a, b, c| positive_orthant(a, b, c, r))
+}
+
+/// [`sphere_orthant_volume`] with the positive orthants (`a, b, c ≥ 0`, the integral of the
+/// module doc) taken from `positive`: the caps, the whole ball and the reflections of
+/// negative bounds are evaluated here, the expensive closed form by the caller, so that
+/// [`OrthantMemo`] can reuse it. With `positive = positive_orthant` this is
+/// [`sphere_orthant_volume`], operation for operation.
+fn orthant_volume_with(
+    a: f64,
+    b: f64,
+    c: f64,
+    r: f64,
+    positive: &mut impl FnMut(f64, f64, f64) -> f64,
+) -> f64 {
     // A bound at or beyond +r leaves nothing; one at or below −r cuts nothing and is taken
     // as −r ("free").
     if a >= r || b >= r || c >= r {
@@ -63,24 +78,81 @@ pub fn sphere_orthant_volume(a: f64, b: f64, c: f64, r: f64) -> f64 {
     // W(a, b, c) = W(−r, b, c) − W(−a, b, c). Each reflection makes one bound free or
     // positive; at most four positive orthants are evaluated (three negative bounds).
     if a < 0.0 && !free(a) {
-        return sphere_orthant_volume(-r, b, c, r) - sphere_orthant_volume(-a, b, c, r);
+        return orthant_volume_with(-r, b, c, r, positive)
+            - orthant_volume_with(-a, b, c, r, positive);
     }
     if b < 0.0 && !free(b) {
-        return sphere_orthant_volume(a, -r, c, r) - sphere_orthant_volume(a, -b, c, r);
+        return orthant_volume_with(a, -r, c, r, positive)
+            - orthant_volume_with(a, -b, c, r, positive);
     }
     if c < 0.0 && !free(c) {
-        return sphere_orthant_volume(a, b, -r, r) - sphere_orthant_volume(a, b, -c, r);
+        return orthant_volume_with(a, b, -r, r, positive)
+            - orthant_volume_with(a, b, -c, r, positive);
     }
     // Every bound is now ≥ 0 or free, at most one free: a free bound with the other two
     // ≥ 0 is twice the half ball's orthant (the ball is symmetric in that axis).
     if free(a) {
-        2.0 * positive_orthant(0.0, b, c, r)
+        2.0 * positive(0.0, b, c)
     } else if free(b) {
-        2.0 * positive_orthant(a, 0.0, c, r)
+        2.0 * positive(a, 0.0, c)
     } else if free(c) {
-        2.0 * positive_orthant(a, b, 0.0, r)
+        2.0 * positive(a, b, 0.0)
     } else {
-        positive_orthant(a, b, c, r)
+        positive(a, b, c)
+    }
+}
+
+/// The positive orthants of one sphere already evaluated, for [`SolidVolume`]'s corner
+/// orthants (`super::SolidVolume`): the reflections of negative bounds (module doc) bring the
+/// same positive orthant back at several corners, e.g. a sphere cut by three planes below its
+/// centre needs `W(|a|, |b|, 0)`, `W(|a|, 0, |c|)`, `W(0, |b|, |c|)` at three corners and again
+/// in the reflection of `W(a, b, c)`, 7 evaluations of 4 distinct orthants. Keys are the bits
+/// of `(a, b, c)`; a stored value is the same function of the same arguments, so
+/// [`OrthantMemo::volume`] returns [`sphere_orthant_volume`] bit for bit. Valid for one
+/// radius: [`OrthantMemo::clear`] between spheres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrthantMemo {
+    keys: [[u64; 3]; MEMO_CAPACITY],
+    values: [f64; MEMO_CAPACITY],
+    len: usize,
+}
+
+/// Positive orthants kept per sphere; beyond that they are evaluated without being kept (a
+/// sphere cut by at most one plane per axis needs at most 4).
+const MEMO_CAPACITY: usize = 16;
+
+impl Default for OrthantMemo {
+    fn default() -> Self {
+        OrthantMemo {
+            keys: [[0; 3]; MEMO_CAPACITY],
+            values: [0.0; MEMO_CAPACITY],
+            len: 0,
+        }
+    }
+}
+
+impl OrthantMemo {
+    /// Forgets every stored orthant (before the next sphere or radius).
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// [`sphere_orthant_volume`]`(a, b, c, r)`, reusing the positive orthants stored since
+    /// the last [`OrthantMemo::clear`] (which must have been evaluated with the same `r`).
+    pub fn volume(&mut self, a: f64, b: f64, c: f64, r: f64) -> f64 {
+        orthant_volume_with(a, b, c, r, &mut |a, b, c| {
+            let key = [a.to_bits(), b.to_bits(), c.to_bits()];
+            if let Some(k) = self.keys[..self.len].iter().position(|k| *k == key) {
+                return self.values[k];
+            }
+            let w = positive_orthant(a, b, c, r);
+            if self.len < MEMO_CAPACITY {
+                self.keys[self.len] = key;
+                self.values[self.len] = w;
+                self.len += 1;
+            }
+            w
+        })
     }
 }
 
