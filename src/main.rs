@@ -198,6 +198,8 @@ struct RunProgress {
     bar: Option<indicatif::ProgressBar>,
     interval: f64,
     last: std::time::Instant,
+    /// Warnings the run gave, repeated under an error.
+    warnings: Vec<String>,
 }
 
 impl magbed::run::Progress for RunProgress {
@@ -222,6 +224,13 @@ impl magbed::run::Progress for RunProgress {
     fn finish(&mut self) {
         if let Some(bar) = &self.bar {
             bar.finish();
+        }
+    }
+    fn warn(&mut self, message: &str) {
+        self.warnings.push(message.to_string());
+        match &self.bar {
+            Some(bar) => bar.println(format!("warning: {message}")),
+            None => eprintln!("warning: {message}"),
         }
     }
 }
@@ -324,6 +333,7 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         bar,
         interval: case.output.progress_interval,
         last: std::time::Instant::now(),
+        warnings: Vec::new(),
     };
     let options = RunOptions {
         checkpoint_every: args.checkpoint_every,
@@ -331,6 +341,7 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         stop: Some(stop),
     };
     let restart = checkpoint.as_ref().zip(args.restart.as_deref());
+    let started = std::time::SystemTime::now();
     match magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress) {
         Ok(summary) => {
             say(&serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
@@ -341,9 +352,29 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
                 RunError::Interrupted { signal, .. } => 128 + (*signal as u8 & 0x7f),
                 _ => 1,
             };
+            // What went wrong before the failure (e.g. an unstable explicit drag, R-11, R-15)
+            // is repeated under the error, where it is read.
+            let earlier: String = progress
+                .warnings
+                .iter()
+                .map(|w| format!("\nwarning during the run: {w}"))
+                .collect();
+            // summary.json's error is the error with what the run knows of its cause (e.g.
+            // how stiff the explicit exchange became, R-11) — if this run wrote it (a run that
+            // failed before its loop leaves an older one in place).
+            let summary = out.join("summary.json");
+            let fresh = std::fs::metadata(&summary)
+                .and_then(|m| m.modified())
+                .is_ok_and(|t| t >= started);
+            let told = fresh
+                .then(|| std::fs::read_to_string(&summary).ok())
+                .flatten()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .and_then(|v| v.get("error")?.as_str().map(str::to_string))
+                .unwrap_or_else(|| e.to_string());
             Err(Failure {
                 message: format!(
-                    "{e}\nthe last good state and summary.json are in {}",
+                    "{told}{earlier}\nthe last good state and summary.json are in {}",
                     out.display()
                 ),
                 code,

@@ -282,7 +282,21 @@ fn a_failed_run_writes_the_last_good_state_and_says_what_happened() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");
-    assert_eq!(summary["error"].as_str().unwrap(), msg);
+    // The summary's error is the error, then (this case has the thesis's explicit coupling)
+    // how stiff its drag exchange became, with the cell and the way out.
+    let told = summary["error"].as_str().unwrap();
+    let note = told
+        .strip_prefix(&format!("{msg}; "))
+        .unwrap_or_else(|| panic!("{told}"));
+    assert!(
+        note.starts_with(
+            "the explicit drag exchange of App. B.2 (R-11) reached Δt_f β/(ρf ε V) = "
+        ) && note.contains("in fluid cell (")
+            && note.ends_with(
+                "method.implicit_drag = true (magbed run --implicit-drag) treats it implicitly"
+            ),
+        "{note}"
+    );
     let ck_path = PathBuf::from(summary["final_checkpoint"].as_str().unwrap());
     let ck = Checkpoint::read(&ck_path).unwrap();
     // The checkpoint is the state before the failed fluid step: its time is a whole number

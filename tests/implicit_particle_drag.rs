@@ -69,3 +69,49 @@ fn r15_implicit_drag_decays_monotonically_where_explicit_grows() {
         "the explicit drag grew: {got}"
     );
 }
+
+/// The slip `|v − u|` after `n` steps of the explicit drag `K (u − v)` at `ΔtK/m = r`, with
+/// the engine's integrator `integrator`, from `v0 = 0`; it stops early once the slip has
+/// grown past 1 m/s (10³ of the start), before the bead could leave its box.
+fn explicit_slip(integrator: magbed::integrators::Integrator, r: f64, n: usize) -> f64 {
+    let (mut e, m) = engine();
+    let mut cfg = *e.config();
+    cfg.integrator = integrator;
+    let state = e.state().clone();
+    e = Engine::new(state, cfg).unwrap();
+    let u = Vec3::new(0.0, 1e-3, 0.0);
+    let k = r * m / 2e-4;
+    for _ in 0..n {
+        let v = e.state().velocities()[0];
+        if (v - u).norm() > 1.0 {
+            break;
+        }
+        e.external_mut().0[0] = k * (u - v);
+        e.step().unwrap();
+    }
+    (e.state().velocities()[0] - u).norm()
+}
+
+/// `DragStiffness::limit` (the run's warning threshold, R-15) is where each integrator's
+/// explicit drag turns from damping to growing: forward Euler (Eq. 4.2-22) at ΔtK/m = 2,
+/// Adams–Bashforth 2 (Eq. 4.2-23, K-9) at 1 (its stability interval on the negative real
+/// axis is (−1, 0)). Measured on the engine: within 200 steps at 0.9 × and 1.1 × the limit
+/// the slip (initially u = 10⁻³ m/s) shrinks below 10⁻⁶ of it, or grows above 10³ of it. The
+/// amplification per step there is 0.8 / 1.2 (Euler, `|1 − r|`) and 0.87 / 1.13 (AB2, the
+/// larger root of `z² − (1 − 3r/2) z − r/2`), so 200 steps separate the cases by more than
+/// ten orders of magnitude.
+#[test]
+fn the_explicit_drag_limit_is_each_integrators_stability_limit() {
+    use magbed::integrators::Integrator;
+    use magbed::run::DragStiffness;
+    for integrator in [Integrator::Euler, Integrator::AdamsBashforth2] {
+        let limit = DragStiffness::limit(integrator);
+        let below = explicit_slip(integrator, 0.9 * limit, 200);
+        let above = explicit_slip(integrator, 1.1 * limit, 200);
+        assert!(
+            below < 1e-9,
+            "{integrator:?} at 0.9 × {limit}: slip {below}"
+        );
+        assert!(above > 1.0, "{integrator:?} at 1.1 × {limit}: slip {above}");
+    }
+}

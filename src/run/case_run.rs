@@ -270,6 +270,8 @@ pub trait Progress {
     fn update(&mut self, time: f64, end: f64, row: &SeriesRow);
     /// Called once at the end.
     fn finish(&mut self) {}
+    /// A warning that arose during the run (it also goes into `summary.json`).
+    fn warn(&mut self, _message: &str) {}
 }
 
 /// No progress output.
@@ -491,6 +493,18 @@ impl Default for RunOptions {
     }
 }
 
+/// The words that mark the unstable-drag warning.
+const UNSTABLE_DRAG: &str = "explicit particle drag is unstable";
+
+/// The warning for the first fluid step whose stiffest explicit particle drag `s` exceeds
+/// the integrator's `limit` ([`super::DragStiffness`]), at simulated time `time` (s).
+fn unstable_drag_warning(s: &super::DragStiffness, limit: f64, time: f64) -> String {
+    format!(
+        "t = {time:.4} s: {UNSTABLE_DRAG}: bead {} at ({:.4}, {:.4}, {:.4}) m has Δt K/m = {:.3}, above the integrator's limit {limit}, so its slip grows instead of decaying (docs/DEVIATIONS.md R-15); method.implicit_drag = true (magbed run --implicit-drag) integrates it implicitly",
+        s.particle, s.position.x, s.position.y, s.position.z, s.value
+    )
+}
+
 /// Runs a case to its end time, writing the outputs into `out` (created if missing);
 /// [`run_with`] with the default options and no restart.
 pub fn run(
@@ -602,6 +616,19 @@ fn write_checkpoint(
     Ok(path)
 }
 
+/// What a failed run with the explicit coupling says of its stiffest exchange `s` (at
+/// simulated time `time`, s): a fact for the reader, not a diagnosis. `Δt_f β/(ρf ε V)` is
+/// what the exchange alone would do to the fluid's slip per fluid step; the fluid's implicit
+/// terms and the pressure correction damp it (the embedded default case runs stably at 2.3),
+/// the thesis's sample diverges after 10 (docs/DEVIATIONS.md R-11).
+fn exchange_note(s: &super::ExchangeStiffness, time: f64) -> String {
+    let [i, j, k] = s.cell;
+    format!(
+        "the explicit drag exchange of App. B.2 (R-11) reached Δt_f β/(ρf ε V) = {:.3} in fluid cell ({i}, {j}, {k}) (ε {:.3}) at t = {time:.4} s; method.implicit_drag = true (magbed run --implicit-drag) treats it implicitly",
+        s.value, s.voidage
+    )
+}
+
 /// Runs a case to its end time, writing the outputs into `out` (created if missing), from
 /// its initial state or from a checkpoint (`restart`: the checkpoint and its path).
 ///
@@ -615,6 +642,10 @@ fn write_checkpoint(
 /// written as a checkpoint and as `particles_last_good.vtk` / `fluid_last_good.vtk`; on an
 /// interrupt ([`RunOptions::stop`]) the present state is checkpointed. Either way the time
 /// series is flushed, `summary.json` says what happened, and the error is returned.
+///
+/// The first fluid step whose explicitly integrated particle drag is unstable (`Δt K/m`
+/// above the integrator's limit, [`super::DragStiffness`], R-15) gives a warning through
+/// [`Progress::warn`] and in `summary.json`, and an error after it says so.
 pub fn run_with(
     case: &Case,
     base: &Path,
@@ -673,6 +704,11 @@ pub fn run_with(
     // The error that stopped the loop, and whether the state must go back to the last good
     // one (the failed step left it partly advanced).
     let mut failure: Option<(RunError, bool)> = None;
+    // Warnings that arose during the run; the first unstable explicit drag is one.
+    let mut run_warnings: Vec<String> = Vec::new();
+    let drag_limit = super::DragStiffness::limit(case.method.integrator);
+    // The stiffest explicit exchange so far and when, told with an error.
+    let mut stiffest_exchange: Option<(super::ExchangeStiffness, f64)> = None;
     while coupled.fluid.state.time < end - 0.5 * dt {
         if coupled.fluid.state.time >= c.next_frame - 1e-12 {
             if let Err(e) = write_frames(&coupled, out, &c.frames.to_string())
@@ -695,6 +731,20 @@ pub fn run_with(
             }
         };
         c.fluid_steps += 1;
+        if let Some(s) = report.explicit_drag
+            && s.value > drag_limit
+            && run_warnings.iter().all(|w| !w.contains(UNSTABLE_DRAG))
+        {
+            let w = unstable_drag_warning(&s, drag_limit, coupled.fluid.state.time);
+            progress.warn(&w);
+            run_warnings.push(w);
+        }
+        if let Some(s) = report.explicit_exchange
+            && stiffest_exchange
+                .is_none_or(|(t, _): (super::ExchangeStiffness, f64)| s.value > t.value)
+        {
+            stiffest_exchange = Some((s, coupled.fluid.state.time));
+        }
         if case.checks.every > 0
             && c.fluid_steps % case.checks.every == 0
             && let Err(v) = invariants::check(&coupled, &report, c.fluid_steps)
@@ -776,6 +826,16 @@ pub fn run_with(
                 "failed"
             };
             let mut message = e.to_string();
+            if run_warnings.iter().any(|w| w.contains(UNSTABLE_DRAG)) {
+                message.push_str(&format!(
+                    " (after the warning: {UNSTABLE_DRAG}; method.implicit_drag = true, magbed run --implicit-drag, treats the drag implicitly)"
+                ));
+            }
+            if let Some((s, t)) = stiffest_exchange
+                && !matches!(e, RunError::Interrupted { .. })
+            {
+                message.push_str(&format!("; {}", exchange_note(&s, t)));
+            }
             let _ = series.flush();
             if back && let Err(w) = write_frames(&coupled, out, "last_good") {
                 message.push_str(&format!("; the last good frames could not be written: {w}"));
@@ -811,7 +871,7 @@ pub fn run_with(
             0.0
         },
         frames: c.frames,
-        warnings: case.warnings(),
+        warnings: case.warnings().into_iter().chain(run_warnings).collect(),
         status: status.into(),
         error,
         final_checkpoint: last_checkpoint.map(|p| p.display().to_string()),

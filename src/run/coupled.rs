@@ -106,6 +106,58 @@ pub struct CoupledReport {
     pub force_scale: f64,
     /// Particle reactions summed (particles × sub-steps).
     pub force_terms: usize,
+    /// The stiffest explicitly integrated particle drag of the step (None when the
+    /// particles' drag is implicit, `method.implicit_drag` with forward Euler, R-15).
+    pub explicit_drag: Option<DragStiffness>,
+    /// With the explicit coupling of App. B.2 (no `method.implicit_drag`): the largest
+    /// `Δt_f β / (ρf ε V)` over the fluid cells, β the sub-step mean of the particles' drag
+    /// coefficients K given to the cell (kg/s), Δt_f the fluid step (s), V the cell's volume
+    /// (m³). The explicit exchange source changes the fluid's slip by `1 − Δt_f β/(ρf ε V)`
+    /// per fluid step when nothing else acts; the fluid's implicit terms and the pressure
+    /// correction damp it, so it is a measure of stiffness, not a stability limit (the
+    /// embedded default case runs stably at 2.3, the thesis's sample diverges after 10,
+    /// docs/DEVIATIONS.md R-11). None with the implicit coupling.
+    pub explicit_exchange: Option<ExchangeStiffness>,
+}
+
+/// The stiffest fluid cell of the explicit drag exchange ([`CoupledReport::explicit_exchange`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExchangeStiffness {
+    /// `Δt_f β / (ρf ε V)` (dimensionless).
+    pub value: f64,
+    /// The cell (1-based interior indices i, j, k of the fluid grid).
+    pub cell: [usize; 3],
+    /// The cell's voidage.
+    pub voidage: f64,
+}
+
+/// How stiff a particle's explicitly integrated drag is: `Δt K / m`, with `K = |F_D|/|u − v|`
+/// (kg/s) the drag's coefficient, `Δt` the particle step (s) and `m` the particle's mass (kg).
+///
+/// Integrated explicitly, the drag alone changes a bead's slip by the factor `1 − ΔtK/m` per
+/// step under forward Euler (Eq. 4.2-22), so the slip grows, alternating in sign, once
+/// `ΔtK/m > 2`; Adams–Bashforth 2 (Eq. 4.2-23) is stable for `ΔtK/m < 1` only (its stability
+/// interval on the negative real axis). This is how the thesis's sample input diverges
+/// (docs/DEVIATIONS.md R-15).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DragStiffness {
+    /// `Δt K / m` (dimensionless).
+    pub value: f64,
+    /// The particle's permanent id.
+    pub particle: u32,
+    /// Its position, m.
+    pub position: Vec3,
+}
+
+impl DragStiffness {
+    /// The largest `Δt K / m` for which `integrator` damps the drag's slip (2 for forward
+    /// Euler, 1 for Adams–Bashforth 2).
+    pub fn limit(integrator: crate::integrators::Integrator) -> f64 {
+        match integrator {
+            crate::integrators::Integrator::Euler => 2.0,
+            crate::integrators::Integrator::AdamsBashforth2 => 1.0,
+        }
+    }
 }
 
 /// The evolving state of a coupled bed (a checkpoint's content besides the run's own
@@ -155,6 +207,9 @@ pub struct Coupled {
     centred: CentredFields,
     accumulated: [Field; 3],
     accumulated_drag: [Field; 3],
+    /// With the explicit coupling: the particles' drag coefficients K (kg/s) given to the cell
+    /// centres over the sub-steps, for [`CoupledReport::explicit_exchange`].
+    exchange: Field,
     vorticity: [Field; 3],
     radius: f64,
     times: CoupledTimes,
@@ -195,6 +250,7 @@ impl Coupled {
         let accumulated = [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
         let accumulated_drag = accumulated.clone();
         let vorticity = [0, 1, 2].map(|_| Field::new(g.cell_dims(), 0.0));
+        let exchange = Field::new(g.cell_dims(), 0.0);
         let lattices = SharedStencils::new(&FluidLattices::new(&g)).ok_or_else(|| {
             RunError::Setup("the staggered lattices do not share their 1-D bases".into())
         })?;
@@ -207,6 +263,7 @@ impl Coupled {
             voidage,
             accumulated,
             accumulated_drag,
+            exchange,
             vorticity,
             radius,
             times: CoupledTimes::default(),
@@ -295,6 +352,10 @@ impl Coupled {
         {
             field.data.iter_mut().for_each(|x| *x = 0.0);
         }
+        let explicit_fluid = !self.config.implicit_drag;
+        if explicit_fluid {
+            self.exchange.data.iter_mut().for_each(|x| *x = 0.0);
+        }
         crate::coupling::fluid_fields::vorticity(
             &self.fluid.grid,
             &self.fluid.state.u,
@@ -312,12 +373,14 @@ impl Coupled {
         // Euler; Adams–Bashforth 2 keeps its explicit drag.
         let euler = self.engine.config().integrator == crate::integrators::Integrator::Euler;
         let implicit_particles = self.config.implicit_drag && euler;
+        let mut explicit_drag: Option<DragStiffness> = None;
         for _ in 0..self.config.dt_ratio {
             self.times.coupling += lap(&mut clock);
             solid = self.update_voidage()?;
             self.times.voidage += lap(&mut clock);
             self.centred.set_voidage(&self.fluid.state.eps);
             let n = self.engine.state().len();
+            let dt_over_m = self.engine.config().dt / self.engine.state().species().mass();
             for i in 0..n {
                 let st = self.engine.state();
                 let (x, v, omega) = (st.positions()[i], st.velocities()[i], st.spins()[i]);
@@ -349,9 +412,23 @@ impl Coupled {
                     }
                 } else {
                     stencils.give_force(reaction, &mut self.accumulated);
+                    if slip > 0.0 {
+                        stencils
+                            .centre
+                            .distribute(f.drag.norm() / slip, &mut self.exchange.data);
+                    }
                 }
                 if implicit_particles {
                     self.engine.implicit_drag_mut()[i] = k_particle;
+                } else if slip > 0.0 {
+                    let value = dt_over_m * (f.drag.norm() / slip);
+                    if explicit_drag.is_none_or(|s: DragStiffness| value > s.value) {
+                        explicit_drag = Some(DragStiffness {
+                            value,
+                            particle: self.engine.state().ids()[i],
+                            position: x,
+                        });
+                    }
                 }
                 let (f_ext, t_ext) = self.engine.external_mut();
                 // With the implicit drag the engine takes −K v at the new velocity: only K u
@@ -390,6 +467,7 @@ impl Coupled {
                 *dst = src * k;
             }
         }
+        let explicit_exchange = explicit_fluid.then(|| self.exchange_stiffness());
         self.times.coupling += lap(&mut clock);
         let report = self.fluid.step()?;
         self.times.fluid += lap(&mut clock);
@@ -402,7 +480,40 @@ impl Coupled {
             force_in_fluid: given * k,
             force_scale: scale * k,
             force_terms: self.config.dt_ratio * self.engine.state().len(),
+            explicit_drag,
+            explicit_exchange: explicit_exchange.flatten(),
         })
+    }
+
+    /// The stiffest interior cell of the explicit exchange accumulated this fluid step
+    /// ([`CoupledReport::explicit_exchange`]), from the voidage of the last sub-step.
+    fn exchange_stiffness(&self) -> Option<ExchangeStiffness> {
+        let g = self.fluid.grid;
+        let dt_f = self.fluid.config.dt;
+        let rho_f = self.fluid.config.fluid.rho_f;
+        let volume = g.spacing[0] * g.spacing[1] * g.spacing[2];
+        let per_substep = 1.0 / self.config.dt_ratio as f64;
+        let mut out: Option<ExchangeStiffness> = None;
+        for i in 1..=g.cells[0] {
+            for j in 1..=g.cells[1] {
+                for k in 1..=g.cells[2] {
+                    let beta = self.exchange.at([i, j, k]) * per_substep;
+                    if beta == 0.0 {
+                        continue;
+                    }
+                    let eps = self.fluid.state.eps.at([i, j, k]);
+                    let value = dt_f * beta / (rho_f * eps * volume);
+                    if out.is_none_or(|s| value > s.value) {
+                        out = Some(ExchangeStiffness {
+                            value,
+                            cell: [i, j, k],
+                            voidage: eps,
+                        });
+                    }
+                }
+            }
+        }
+        out
     }
 }
 

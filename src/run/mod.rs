@@ -17,5 +17,8 @@ pub mod invariants;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
 pub use checkpoint::{Checkpoint, CheckpointError};
-pub use coupled::{Coupled, CoupledConfig, CoupledReport, CoupledSnapshot, CoupledTimes, RunError};
+pub use coupled::{
+    Coupled, CoupledConfig, CoupledReport, CoupledSnapshot, CoupledTimes, DragStiffness,
+    ExchangeStiffness, RunError,
+};
 pub use invariants::InvariantViolation;
