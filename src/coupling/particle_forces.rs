@@ -11,6 +11,8 @@
 //!
 //! The fluid receives the reaction `−(drag + lift)` ([`FluidForce::on_fluid`]).
 
+use std::f64::consts::PI;
+
 use crate::drag::{DragCorrection, drag_force};
 use crate::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
 use crate::properties::{Fluid, Particle};
@@ -77,8 +79,207 @@ impl FluidForce {
 /// * `eps` — voidage at the particle, 0 < ε ≤ 1
 /// * `u` — interstitial fluid velocity at the particle, m/s; `curl_u` — its vorticity, 1/s
 /// * `v`, `omega` — the particle's velocity (m/s) and spin (rad/s)
+///
+/// The result (every bit) and the error are those of composing the sub-models
+/// ([`drag_force`], [`saffman_mei`], [`magnus`], [`rotation_reynolds`],
+/// [`ViscousTorque::torque`]) as in the table above. The inputs are checked once, and the
+/// formulas then evaluated along one straight path with the sub-models' floating-point
+/// operations in their order; wherever a sub-model could refuse an input or take another
+/// branch than the straight path (a non-finite value, `Re_p` outside Dallavalle's range,
+/// ε, Д or a property out of range), the sub-models themselves are called, which give the
+/// error. `tests/fluid_force_fast_path.rs` checks the equality bit for bit.
 #[allow(clippy::too_many_arguments)]
 pub fn fluid_force(
+    model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
+    eps: f64,
+    u: Vec3,
+    curl_u: Vec3,
+    v: Vec3,
+    omega: Vec3,
+) -> Result<FluidForce> {
+    match straight_path(model, fluid, d_p, eps, u, curl_u, v, omega) {
+        Some(f) => Ok(f),
+        None => composed(model, fluid, d_p, eps, u, curl_u, v, omega),
+    }
+}
+
+/// Whether all three components of `a` are finite.
+#[inline]
+fn finite3(a: Vec3) -> bool {
+    a.x.is_finite() && a.y.is_finite() && a.z.is_finite()
+}
+
+/// Whether `x` is finite and strictly positive.
+#[inline]
+fn positive_finite(x: f64) -> bool {
+    x > 0.0 && x < f64::INFINITY
+}
+
+/// [`fluid_force`] evaluated without the sub-models' validation and `Result`s: the same
+/// floating-point operations in the same order (the same `sqrt`, `log10`, `exp`, `powf`
+/// calls with the same arguments, nalgebra's `norm` and `cross`), each shared quantity
+/// (`|u−v|`, `|∇×u|`, `ω_r`, `|ω_r|`, `Re_ω`, `A`) computed once. `None` wherever
+/// [`composed`] could err or branch otherwise; then the caller asks it.
+///
+/// The conditions, and the checks of the sub-models they stand for:
+/// * ρf, μf, d_p finite and > 0; 0 < ε ≤ 1; 0 < Д ≤ 1; u, v finite (all sub-models);
+/// * with lift or torque, ω and ∇×u finite (Saffman, Eq. 2.2-13; Saffman–Mei; Λ), and
+///   `|ω_r|`, `Re_ω` finite (Eq. 2.2-17, Magnus, the torque);
+/// * `|u−v|` finite; for `|u−v| > 0`: `0 < Re_p < 2·10⁵` (Dallavalle, Eq. 2.2-10; `log10`
+///   of Eq. 2.2-12), `C_D0` and `C_D` finite (Eq. 2.2-10, 2.2-11), `F_D` finite;
+/// * with lift: `|∇×u|` finite, `F_SL,0` and Λ finite (Eq. 2.2-13, 2.2-15), Mei's factor
+///   finite (Eq. 2.2-14), `F_ML` finite (Eq. 2.2-18); with torque: `T` finite (2.2-20/21).
+///
+/// The branches are the sub-models' own: no Mei factor when `|∇×u| = 0` or `u = v`, Λ
+/// outside `0.005 < Λ < 0.4` skips the Saffman–Mei lift (flagged), no Magnus lift when
+/// `u = v` or `ω_r = 0`, no torque when `ω_r = 0`, the low-Re torque for `Re_ω < 20`,
+/// Dennis's up to 1000 and beyond it (flagged).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn straight_path(
+    model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
+    eps: f64,
+    u: Vec3,
+    curl_u: Vec3,
+    v: Vec3,
+    omega: Vec3,
+) -> Option<FluidForce> {
+    let rho_f = fluid.rho_f;
+    let mu_f = fluid.mu_f;
+    let drag_factor = model.drag_factor;
+    let inputs_ok = positive_finite(rho_f)
+        && positive_finite(mu_f)
+        && positive_finite(d_p)
+        && eps > 0.0
+        && eps <= 1.0
+        && drag_factor > 0.0
+        && drag_factor <= 1.0
+        && finite3(u)
+        && finite3(v);
+    if !inputs_ok {
+        return None;
+    }
+    let mut out = FluidForce::default();
+
+    // Drag, Eq. 2.2-11 with Dallavalle's C_D0 (Eq. 2.2-10), β of Eq. 2.2-12 and Д:
+    // F_D = Д C_D0 ε^−β ½ ρf |u−v| (u−v) A, A = π d_p²/4 (m²), Re_p = ρf d_p |u−v| / μf.
+    let slip = u - v;
+    let speed = slip.norm();
+    if !speed.is_finite() {
+        return None;
+    }
+    let area = PI * d_p * d_p / 4.0;
+    if speed != 0.0 {
+        let re_p = rho_f * d_p * speed / mu_f;
+        if !(re_p > 0.0 && re_p < 2.0e5) {
+            return None;
+        }
+        let cd0 = (0.632 + 4.8 / re_p.sqrt()).powi(2);
+        let x = 1.5 - re_p.log10();
+        let beta = 3.7 - 0.65 * (-0.5 * x * x).exp();
+        let c_d = cd0 * eps.powf(-beta);
+        if !(cd0.is_finite() && c_d.is_finite()) {
+            return None;
+        }
+        let cd = drag_factor * c_d;
+        let drag = slip * (cd * 0.5 * rho_f * speed * area);
+        if !finite3(drag) {
+            return None;
+        }
+        out.drag = drag;
+        out.re_p = re_p;
+    }
+    if !(model.lift || model.torque) {
+        return Some(out);
+    }
+
+    // Relative spin ω_r = ω − ½∇×u (rad/s, Eq. 2.2-16) and Re_ω = ρf d_p² |ω_r| / (4 μf)
+    // (Eq. 2.2-17).
+    if !(finite3(omega) && finite3(curl_u)) {
+        return None;
+    }
+    let omega_r = relative_spin(omega, curl_u);
+    let spin = omega_r.norm();
+    let re_omega = rho_f * d_p * d_p * spin / (4.0 * mu_f);
+    if !(spin.is_finite() && re_omega.is_finite()) {
+        return None;
+    }
+
+    if model.lift {
+        // Saffman, Eq. 2.2-13: F_SL,0 = 1.61 d_p² (μf ρf / |∇×u|)^½ (u−v) × ∇×u (N), times
+        // Mei's factor (Eq. 2.2-14 as written, K-4) of Λ = d_p |∇×u| / (2 |u−v|) (Eq. 2.2-15).
+        let mut lift = Vec3::zeros();
+        let vorticity = curl_u.norm();
+        if !vorticity.is_finite() {
+            return None;
+        }
+        if vorticity != 0.0 && speed != 0.0 {
+            let scale = 1.61 * d_p * d_p * (mu_f * rho_f / vorticity).sqrt();
+            let f0 = slip.cross(&curl_u) * scale;
+            let lambda = d_p * vorticity / (2.0 * speed);
+            if !(finite3(f0) && lambda.is_finite()) {
+                return None;
+            }
+            if lambda > 0.005 && lambda < 0.4 {
+                let a = 0.3314 * lambda.sqrt();
+                let factor = if re_omega <= 40.0 {
+                    (1.0 - a) * (-0.1 * re_omega).exp() + a
+                } else {
+                    0.0524 * (lambda * re_omega).sqrt()
+                };
+                if !factor.is_finite() {
+                    return None;
+                }
+                lift += f0 * factor;
+            } else {
+                out.lift_skipped = true;
+            }
+        }
+        // (With |∇×u| = 0 or u = v the sub-model adds a zero vector: no change, as `lift`
+        // holds +0 there.)
+
+        // Magnus, Eq. 2.2-18 with C_L = min(0.5, d_p |ω_r| / |u−v|) (Eq. 2.2-19):
+        // F_ML = ½ ρf |u−v| C_L A ((u−v) × ω_r) / |ω_r| (N); zero for u = v or ω_r = 0 (then
+        // adding it changes nothing: `lift` holds no −0 after `0 + F_SL`).
+        if speed != 0.0 && spin != 0.0 {
+            let c_l = (d_p * spin / speed).min(0.5);
+            let f_ml = slip.cross(&omega_r) * (0.5 * rho_f * speed * c_l * area / spin);
+            if !finite3(f_ml) {
+                return None;
+            }
+            lift += f_ml;
+        }
+        out.lift = lift;
+    }
+
+    if model.torque && spin > 0.0 {
+        // Eq. 2.2-20, T = −π μf d_p³ ω_r, for Re_ω < 20; Eq. 2.2-21 (Dennis, K-5),
+        // T = −2.01 μf d_p³ ω_r (1 + 0.201 Re_ω^½), for 20 ≤ Re_ω ≤ 1000 and beyond (N·m).
+        let base = mu_f * d_p.powi(3);
+        let torque = if re_omega < 20.0 {
+            omega_r * (-PI * base)
+        } else {
+            out.torque_extrapolated = re_omega > 1000.0;
+            omega_r * (-2.01 * base * (1.0 + 0.201 * re_omega.sqrt()))
+        };
+        if !finite3(torque) {
+            return None;
+        }
+        out.torque = torque;
+    }
+    Some(out)
+}
+
+/// [`fluid_force`] composed of the sub-models, each validating its inputs: the path for the
+/// inputs [`straight_path`] leaves to it, which gives the sub-models' errors.
+#[cold]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn composed(
     model: &FluidForceModel,
     fluid: &Fluid,
     d_p: f64,
