@@ -105,16 +105,26 @@ pub fn fluid_force(
     }
 }
 
-/// Whether all three components of `a` are finite.
+/// Whether all three components of `a` are finite: `x − x` is exactly +0 for a finite `x`
+/// and NaN for ±∞ or NaN, so the sum is 0 exactly when every component is finite (one
+/// comparison instead of three bit tests).
 #[inline]
+#[allow(clippy::eq_op)] // x − x is the test: not 0 for x = ±∞ or NaN
 fn finite3(a: Vec3) -> bool {
-    a.x.is_finite() && a.y.is_finite() && a.z.is_finite()
+    (a.x - a.x) + (a.y - a.y) + (a.z - a.z) == 0.0
 }
 
-/// Whether `x` is finite and strictly positive.
+/// Whether `x` is finite and strictly positive (false for NaN).
 #[inline]
 fn positive_finite(x: f64) -> bool {
-    x > 0.0 && x < f64::INFINITY
+    x > 0.0 && x <= f64::MAX
+}
+
+/// Whether `x` is finite, as [`finite3`] (false for ±∞ and NaN).
+#[inline]
+#[allow(clippy::eq_op)] // as in finite3
+fn finite(x: f64) -> bool {
+    x - x == 0.0
 }
 
 /// [`fluid_force`] evaluated without the sub-models' validation and `Result`s: the same
@@ -169,7 +179,7 @@ fn straight_path(
     // F_D = Д C_D0 ε^−β ½ ρf |u−v| (u−v) A, A = π d_p²/4 (m²), Re_p = ρf d_p |u−v| / μf.
     let slip = u - v;
     let speed = slip.norm();
-    if !speed.is_finite() {
+    if !finite(speed) {
         return None;
     }
     let area = PI * d_p * d_p / 4.0;
@@ -182,7 +192,7 @@ fn straight_path(
         let x = 1.5 - re_p.log10();
         let beta = 3.7 - 0.65 * (-0.5 * x * x).exp();
         let c_d = cd0 * eps.powf(-beta);
-        if !(cd0.is_finite() && c_d.is_finite()) {
+        if !(finite(cd0) && finite(c_d)) {
             return None;
         }
         let cd = drag_factor * c_d;
@@ -205,7 +215,7 @@ fn straight_path(
     let omega_r = relative_spin(omega, curl_u);
     let spin = omega_r.norm();
     let re_omega = rho_f * d_p * d_p * spin / (4.0 * mu_f);
-    if !(spin.is_finite() && re_omega.is_finite()) {
+    if !(finite(spin) && finite(re_omega)) {
         return None;
     }
 
@@ -214,14 +224,14 @@ fn straight_path(
         // Mei's factor (Eq. 2.2-14 as written, K-4) of Λ = d_p |∇×u| / (2 |u−v|) (Eq. 2.2-15).
         let mut lift = Vec3::zeros();
         let vorticity = curl_u.norm();
-        if !vorticity.is_finite() {
+        if !finite(vorticity) {
             return None;
         }
         if vorticity != 0.0 && speed != 0.0 {
             let scale = 1.61 * d_p * d_p * (mu_f * rho_f / vorticity).sqrt();
             let f0 = slip.cross(&curl_u) * scale;
             let lambda = d_p * vorticity / (2.0 * speed);
-            if !(finite3(f0) && lambda.is_finite()) {
+            if !(finite3(f0) && finite(lambda)) {
                 return None;
             }
             if lambda > 0.005 && lambda < 0.4 {
@@ -231,7 +241,7 @@ fn straight_path(
                 } else {
                     0.0524 * (lambda * re_omega).sqrt()
                 };
-                if !factor.is_finite() {
+                if !finite(factor) {
                     return None;
                 }
                 lift += f0 * factor;
