@@ -21,6 +21,7 @@
 //! - A history is dropped (set to zero) in the first step the pair no longer overlaps, as
 //!   [`crate::collision::try_pair_contact`] does, and is not exported once zero.
 
+use super::isa::Isa;
 use super::neighbours::{CellGrid, NeighbourList, pairs_cell_list};
 use super::{ParticleError, Result};
 use crate::Vec3;
@@ -148,11 +149,30 @@ impl ContactList {
         Some(sign * self.delta_t[s + k])
     }
 
+    /// A contact list over `list` with the histories `delta_t` (m, one per listed pair, as
+    /// seen from the pair's first member), e.g. to evaluate [`ContactList::apply_isa`] on
+    /// chosen contacts. A length mismatch is [`ModelError::Undefined`].
+    pub fn new(list: NeighbourList, delta_t: Vec<Vec3>) -> std::result::Result<Self, ModelError> {
+        let out = ContactList { list, delta_t };
+        out.check(out.list.particle_count())
+            .map_err(|reason| ModelError::Undefined {
+                model: "contact list",
+                reason,
+            })?;
+        Ok(out)
+    }
+
+    /// The tangential histories δ_t (m), one per listed pair in list order.
+    pub fn histories(&self) -> &[Vec3] {
+        &self.delta_t
+    }
+
     /// Adds the particle-particle contact forces and torques (Eqs. 2.2-22 .. 2.2-33) to
     /// `force`, `torque` (N, N·m) for equal spheres of radius `r` (m), advancing every pair's
     /// history by `dt` (s) and dropping it when the pair does not overlap. Returns the number
     /// of overlapping pairs and of sliding ones. Two coincident centres (normal undefined)
-    /// give [`ModelError::Undefined`] naming the two ids.
+    /// give [`ModelError::Undefined`] naming the two ids. Uses the widest compiled version,
+    /// [`Isa::best`] (see [`ContactList::apply_isa`]).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn apply(
         &mut self,
@@ -166,59 +186,521 @@ impl ContactList {
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) -> Result<(usize, usize)> {
-        let d2max = 4.0 * r * r;
-        let mut touching = 0;
-        let mut sliding = 0;
-        let n = x.len();
-        for i in 0..n {
-            let (a, b) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
-            let (xi, vi, wi) = (x[i], v[i], omega[i]);
-            let mut fi = Vec3::zeros();
-            let mut ti = Vec3::zeros();
-            for k in a..b {
-                let j = self.list.j[k] as usize;
-                let d = x[j] - xi;
-                let dist2 = d.norm_squared();
-                if dist2 >= d2max {
-                    // Dropped on separation (read first: most listed pairs never touch).
-                    if self.delta_t[k] != Vec3::zeros() {
-                        self.delta_t[k] = Vec3::zeros();
-                    }
-                    continue;
-                }
-                let dist = dist2.sqrt();
-                if dist2 == 0.0 {
-                    return Err(ParticleError::Model(ModelError::Undefined {
-                        model: "Eq. 2.2-28 contact normal",
-                        reason: format!(
-                            "particles {} and {} have coincident centres",
-                            ids[i], ids[j]
-                        ),
-                    }));
-                }
-                let nrm = d * (1.0 / dist);
-                let (f_cn, f_ct, slid) = soft_sphere_force(
-                    law,
-                    nrm,
-                    2.0 * r - dist,
-                    vi - v[j],
-                    r * (wi + omega[j]),
-                    &mut self.delta_t[k],
-                    dt,
-                );
-                touching += 1;
-                sliding += slid as usize;
-                let f = f_cn + f_ct;
-                let t = r * nrm.cross(&f_ct);
-                fi += f;
-                ti += t;
-                force[j] -= f;
-                torque[j] += t;
-            }
-            force[i] += fi;
-            torque[i] += ti;
+        let k = StickKernel::new(law, r, dt);
+        let a = Arrays { ids, x, v, omega };
+        match Isa::best() {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `best` returns AVX2 only if the processor supports it.
+            Isa::Avx2 => unsafe { self.blocked_avx2(law, &k, &a, force, torque) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above, for AVX-512F.
+            Isa::Avx512 => unsafe { self.blocked_avx512(law, &k, &a, force, torque) },
+            _ => self.blocked(law, &k, &a, force, torque),
         }
-        Ok((touching, sliding))
+    }
+
+    /// [`ContactList::apply`]'s contacts (the same arguments) evaluated pair by pair with
+    /// [`soft_sphere_force`] (`isa = None`, the reference) or in blocks compiled for `isa`
+    /// (an unsupported one falls back to [`Isa::Baseline`]); every version gives the same
+    /// bits (forces, torques, histories, counts). The arrays must all have the list's
+    /// particle count ([`ModelError::Undefined`] otherwise, nothing changed).
+    ///
+    /// # Evaluation in blocks
+    /// The rows of the list are taken in order; each row's overlapping pairs (after the
+    /// distance test, `|x_j − x_i|² < (2r)²`; the others have their history dropped) are
+    /// gathered into a block of up to [`CONTACT_BLOCK`] contacts spanning consecutive rows:
+    /// separation, relative velocity, spin sum and stored history, by component. The
+    /// sticking law (Eqs. 2.2-25, 2.2-28 .. 2.2-30, 2.2-33, 2.2-29 and 2.2-22, 2.2-23) is
+    /// evaluated over the whole block in one branch-free loop — the two conditions of the
+    /// history's rotation are selects — which the compiler vectorises (two contacts per
+    /// instruction with SSE2, four with AVX2, eight with AVX-512F; [`super::isa`]); the
+    /// contacts whose trial force exceeds the Coulomb limit (sliding, Eq. 2.2-31) are then
+    /// recomputed one by one with [`soft_sphere_force`]. Finally the forces and torques are
+    /// scattered and the histories written in list order — each row's own sum kept in a
+    /// local and added at the row's end, as the pair-by-pair loop does — so every sum is
+    /// formed in the same order and every operation is the one [`soft_sphere_force`] does:
+    /// the result is that loop's, bit for bit. A row with more listed partners than a
+    /// block, or with coincident centres (the error), is done pair by pair.
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply_isa(
+        &mut self,
+        isa: Option<Isa>,
+        law: &ContactLaw,
+        r: f64,
+        dt: f64,
+        ids: &[u32],
+        x: &[Vec3],
+        v: &[Vec3],
+        omega: &[Vec3],
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) -> Result<(usize, usize)> {
+        let n = self.list.particle_count();
+        if [
+            ids.len(),
+            x.len(),
+            v.len(),
+            omega.len(),
+            force.len(),
+            torque.len(),
+        ]
+        .iter()
+        .any(|&m| m != n)
+            || self.delta_t.len() != self.list.j.len()
+        {
+            return Err(ParticleError::Model(ModelError::Undefined {
+                model: "contact list",
+                reason: format!("array lengths differ from the list's {n} particles"),
+            }));
+        }
+        let k = StickKernel::new(law, r, dt);
+        let a = Arrays { ids, x, v, omega };
+        let Some(isa) = isa else {
+            let mut counts = (0, 0);
+            for i in 0..n {
+                self.row_pairwise(law, &k, &a, i, force, torque, &mut counts)?;
+            }
+            return Ok(counts);
+        };
+        match isa.or_baseline() {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
+            Isa::Avx2 => unsafe { self.blocked_avx2(law, &k, &a, force, torque) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above, for AVX-512F.
+            Isa::Avx512 => unsafe { self.blocked_avx512(law, &k, &a, force, torque) },
+            _ => self.blocked(law, &k, &a, force, torque),
+        }
+    }
+
+    /// [`ContactList::blocked`] with AVX2 enabled (four contacts per vector instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn blocked_avx2(
+        &mut self,
+        law: &ContactLaw,
+        k: &StickKernel,
+        a: &Arrays,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) -> Result<(usize, usize)> {
+        self.blocked(law, k, a, force, torque)
+    }
+
+    /// [`ContactList::blocked`] with AVX-512F enabled (eight contacts per vector
+    /// instruction).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn blocked_avx512(
+        &mut self,
+        law: &ContactLaw,
+        k: &StickKernel,
+        a: &Arrays,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) -> Result<(usize, usize)> {
+        self.blocked(law, k, a, force, torque)
+    }
+
+    /// The rows of the list in blocks (see [`ContactList::apply_isa`]; lengths checked by the
+    /// caller), inlined into each compiled version.
+    #[inline(always)]
+    fn blocked(
+        &mut self,
+        law: &ContactLaw,
+        k: &StickKernel,
+        a: &Arrays,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) -> Result<(usize, usize)> {
+        let mut b = ContactBlock::new();
+        let mut counts = (0, 0);
+        // Rows `first..i` are in the block (possibly without contacts), not yet scattered.
+        let mut first = 0;
+        let n = a.x.len();
+        for i in 0..n {
+            let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
+            if b.m + (e - s) > CONTACT_BLOCK {
+                self.flush(law, k, &mut b, first, i, force, torque, &mut counts);
+                first = i;
+            }
+            if e - s > CONTACT_BLOCK || !self.gather_row(k, a, i, &mut b) {
+                // Pair by pair: a row too long for a block, or coincident centres (the error,
+                // raised at the same pair as the pair-by-pair loop).
+                self.flush(law, k, &mut b, first, i, force, torque, &mut counts);
+                self.row_pairwise(law, k, a, i, force, torque, &mut counts)?;
+                first = i + 1;
+            }
+        }
+        self.flush(law, k, &mut b, first, n, force, torque, &mut counts);
+        Ok(counts)
+    }
+
+    /// Gathers the overlapping pairs of row `i` into `b` and drops the histories of the
+    /// others; returns `false` (with `b` as before) if two centres coincide.
+    #[inline(always)]
+    fn gather_row(&mut self, k: &StickKernel, a: &Arrays, i: usize, b: &mut ContactBlock) -> bool {
+        let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
+        let (xi, vi, wi) = (a.x[i], a.v[i], a.omega[i]);
+        let m0 = b.m;
+        let mut m = m0;
+        for p in s..e {
+            let j = self.list.j[p] as usize;
+            let d = a.x[j] - xi;
+            let dist2 = d.norm_squared();
+            if dist2 >= k.d2max {
+                // Dropped on separation (read first: most listed pairs never touch).
+                if self.delta_t[p] != Vec3::zeros() {
+                    self.delta_t[p] = Vec3::zeros();
+                }
+                continue;
+            }
+            if dist2 == 0.0 {
+                b.m = m0;
+                return false;
+            }
+            let (vr, ws, h) = (vi - a.v[j], wi + a.omega[j], self.delta_t[p]);
+            b.row[m] = i as u32;
+            b.j[m] = j as u32;
+            b.pair[m] = p as u32;
+            b.dist2[m] = dist2;
+            for c in 0..3 {
+                b.d[c][m] = d[c];
+                b.v[c][m] = vr[c];
+                b.w[c][m] = ws[c];
+                b.h[c][m] = h[c];
+            }
+            m += 1;
+        }
+        b.m = m;
+        true
+    }
+
+    /// Evaluates the block (sticking law for all, [`soft_sphere_force`] again for the
+    /// sliding ones), scatters it in list order over the rows `first..end` and empties it.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn flush(
+        &mut self,
+        law: &ContactLaw,
+        k: &StickKernel,
+        b: &mut ContactBlock,
+        first: usize,
+        end: usize,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+        counts: &mut (usize, usize),
+    ) {
+        let m = b.m;
+        let sliding = k.stick(b);
+        if sliding > 0 {
+            for q in 0..m {
+                if b.slide[q] != 0.0 {
+                    b.slide_again(law, k, q);
+                }
+            }
+        }
+        counts.0 += m;
+        counts.1 += sliding;
+        let mut row = first;
+        let (mut fi, mut ti) = (Vec3::zeros(), Vec3::zeros());
+        for q in 0..m {
+            let i = b.row[q] as usize;
+            while row < i {
+                force[row] += fi;
+                torque[row] += ti;
+                (fi, ti) = (Vec3::zeros(), Vec3::zeros());
+                row += 1;
+            }
+            let j = b.j[q] as usize;
+            let f = Vec3::new(b.f[0][q], b.f[1][q], b.f[2][q]);
+            let t = Vec3::new(b.t[0][q], b.t[1][q], b.t[2][q]);
+            fi += f;
+            ti += t;
+            force[j] -= f;
+            torque[j] += t;
+            self.delta_t[b.pair[q] as usize] =
+                Vec3::new(b.h_new[0][q], b.h_new[1][q], b.h_new[2][q]);
+        }
+        while row < end {
+            force[row] += fi;
+            torque[row] += ti;
+            (fi, ti) = (Vec3::zeros(), Vec3::zeros());
+            row += 1;
+        }
+        b.m = 0;
+    }
+
+    /// Row `i` pair by pair with [`soft_sphere_force`] (the reference loop).
+    #[allow(clippy::too_many_arguments)]
+    fn row_pairwise(
+        &mut self,
+        law: &ContactLaw,
+        k: &StickKernel,
+        a: &Arrays,
+        i: usize,
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+        counts: &mut (usize, usize),
+    ) -> Result<()> {
+        let r = k.r;
+        let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
+        let (xi, vi, wi) = (a.x[i], a.v[i], a.omega[i]);
+        let mut fi = Vec3::zeros();
+        let mut ti = Vec3::zeros();
+        for p in s..e {
+            let j = self.list.j[p] as usize;
+            let d = a.x[j] - xi;
+            let dist2 = d.norm_squared();
+            if dist2 >= k.d2max {
+                if self.delta_t[p] != Vec3::zeros() {
+                    self.delta_t[p] = Vec3::zeros();
+                }
+                continue;
+            }
+            let dist = dist2.sqrt();
+            if dist2 == 0.0 {
+                return Err(ParticleError::Model(ModelError::Undefined {
+                    model: "Eq. 2.2-28 contact normal",
+                    reason: format!(
+                        "particles {} and {} have coincident centres",
+                        a.ids[i], a.ids[j]
+                    ),
+                }));
+            }
+            let nrm = d * (1.0 / dist);
+            let (f_cn, f_ct, slid) = soft_sphere_force(
+                law,
+                nrm,
+                2.0 * r - dist,
+                vi - a.v[j],
+                r * (wi + a.omega[j]),
+                &mut self.delta_t[p],
+                k.dt,
+            );
+            counts.0 += 1;
+            counts.1 += slid as usize;
+            let f = f_cn + f_ct;
+            let t = r * nrm.cross(&f_ct);
+            fi += f;
+            ti += t;
+            force[j] -= f;
+            torque[j] += t;
+        }
+        force[i] += fi;
+        torque[i] += ti;
+        Ok(())
+    }
+}
+
+/// The per-particle arrays of a contact evaluation: ids, positions (m), velocities (m/s),
+/// spins (rad/s).
+struct Arrays<'a> {
+    ids: &'a [u32],
+    x: &'a [Vec3],
+    v: &'a [Vec3],
+    omega: &'a [Vec3],
+}
+
+/// Contacts per block of [`ContactList::apply_isa`] (a settled bed has ≈ 3.5 overlapping
+/// pairs per row of the half list, so a block spans ≈ 18 rows).
+pub const CONTACT_BLOCK: usize = 64;
+
+/// Contacts per group of the block loop: it runs over whole groups (the padding lanes
+/// hold a harmless contact whose results are not used), so the compiled loop has no scalar
+/// remainder whatever the vector width (8 = AVX-512F's `f64`s).
+const LANES: usize = 8;
+
+/// Work arrays of one block of contacts, by component: inputs `d = x_j − x_i` (m), `|d|²`
+/// (m²), `V = v_i − v_j` (m/s), `ω_i + ω_j` (rad/s), the stored history δ_t (m), and outputs
+/// the new history (m), `F_c = F_cn + F_ct` (N), `T = r n̂ × F_ct` (N·m), the sliding flag (1 or
+/// 0); per
+/// contact its row i, partner j and pair index in the list.
+struct ContactBlock {
+    m: usize,
+    d: [[f64; CONTACT_BLOCK]; 3],
+    dist2: [f64; CONTACT_BLOCK],
+    v: [[f64; CONTACT_BLOCK]; 3],
+    w: [[f64; CONTACT_BLOCK]; 3],
+    h: [[f64; CONTACT_BLOCK]; 3],
+    h_new: [[f64; CONTACT_BLOCK]; 3],
+    f: [[f64; CONTACT_BLOCK]; 3],
+    t: [[f64; CONTACT_BLOCK]; 3],
+    slide: [f64; CONTACT_BLOCK],
+    row: [u32; CONTACT_BLOCK],
+    j: [u32; CONTACT_BLOCK],
+    pair: [u32; CONTACT_BLOCK],
+}
+
+impl ContactBlock {
+    fn new() -> Self {
+        let z = [[0.0; CONTACT_BLOCK]; 3];
+        ContactBlock {
+            m: 0,
+            d: z,
+            // Padding lanes: |d|² = 1 keeps them finite (d, V, ω, δ_t zero).
+            dist2: [1.0; CONTACT_BLOCK],
+            v: z,
+            w: z,
+            h: z,
+            h_new: z,
+            f: z,
+            t: z,
+            slide: [0.0; CONTACT_BLOCK],
+            row: [0; CONTACT_BLOCK],
+            j: [0; CONTACT_BLOCK],
+            pair: [0; CONTACT_BLOCK],
+        }
+    }
+
+    /// Contact `q` again with [`soft_sphere_force`] from its gathered inputs and stored
+    /// history (the sliding case, Eqs. 2.2-31, 2.2-32 with K-7), as the pair-by-pair loop.
+    #[inline(never)]
+    fn slide_again(&mut self, law: &ContactLaw, k: &StickKernel, q: usize) {
+        let col = |a: &[[f64; CONTACT_BLOCK]; 3]| Vec3::new(a[0][q], a[1][q], a[2][q]);
+        let (d, vr, ws) = (col(&self.d), col(&self.v), col(&self.w));
+        let mut h = col(&self.h);
+        let dist = self.dist2[q].sqrt();
+        let nrm = d * (1.0 / dist);
+        let (f_cn, f_ct, _) =
+            soft_sphere_force(law, nrm, 2.0 * k.r - dist, vr, k.r * ws, &mut h, k.dt);
+        let f = f_cn + f_ct;
+        let t = k.r * nrm.cross(&f_ct);
+        for c in 0..3 {
+            self.f[c][q] = f[c];
+            self.t[c][q] = t[c];
+            self.h_new[c][q] = h[c];
+        }
+    }
+}
+
+/// The constants of the block loop: `(2r)²` (m²), `r`, `2r` (m), `−k_n`, `−k_t` (N/m),
+/// `η_n`, `η_t` (kg/s), `γ` (1), `Δt` (s).
+struct StickKernel {
+    d2max: f64,
+    r: f64,
+    two_r: f64,
+    neg_k_n: f64,
+    neg_k_t: f64,
+    eta_n: f64,
+    eta_t: f64,
+    gamma: f64,
+    dt: f64,
+}
+
+impl StickKernel {
+    fn new(law: &ContactLaw, r: f64, dt: f64) -> Self {
+        StickKernel {
+            d2max: 4.0 * r * r,
+            r,
+            two_r: 2.0 * r,
+            neg_k_n: -law.k_n,
+            neg_k_t: -law.k_t,
+            eta_n: law.eta_n,
+            eta_t: law.eta_t,
+            gamma: law.gamma,
+            dt,
+        }
+    }
+
+    /// The sticking law over the first `b.m` contacts of the block, branch-free; returns how
+    /// many slide (marked in `b.slide`, their results to be replaced). Term by term the
+    /// arithmetic of [`soft_sphere_force`] with the pair loop's inputs (dot products and
+    /// norms summed x, y, z, cross products as nalgebra forms them):
+    ///
+    /// ```text
+    /// n̂ = d (1/|d|),  δ_n = 2r − |d|                               (2.2-28, 2.2-26)
+    /// F_n = −k_n δ_n − η_n V·n̂,  F_cn = F_n n̂                      (2.2-25)
+    /// V_ct = [V − (V·n̂) n̂ + s × n̂] − (·)·n̂ n̂,  s = r (ω_i + ω_j)   (2.2-30)
+    /// δ_t ← |δ_t| unit(δ_t − (δ_t·n̂) n̂) + V_ct Δt                 (2.2-33)
+    /// F_ct = −k_t δ_t − η_t V_ct,  sliding if |F_ct|² > (γ |F_n|)²    (2.2-29)
+    /// F_c = F_cn + F_ct,  T = r n̂ × F_ct                           (2.2-22, 2.2-23)
+    /// ```
+    #[inline(always)]
+    fn stick(&self, b: &mut ContactBlock) -> usize {
+        let StickKernel {
+            r,
+            two_r,
+            neg_k_n,
+            neg_k_t,
+            eta_n,
+            eta_t,
+            gamma,
+            dt,
+            ..
+        } = *self;
+        // (`min` tells the compiler the loops stay within the arrays: no bounds checks.)
+        let end = b.m.min(CONTACT_BLOCK).div_ceil(LANES) * LANES;
+        // Padding lanes (after the last contact): a finite harmless contact.
+        for q in b.m..end {
+            b.dist2[q] = 1.0;
+            for c in 0..3 {
+                b.d[c][q] = 0.0;
+                b.v[c][q] = 0.0;
+                b.w[c][q] = 0.0;
+                b.h[c][q] = 0.0;
+            }
+        }
+        let [dx, dy, dz] = &b.d;
+        let [vx, vy, vz] = &b.v;
+        let [wx, wy, wz] = &b.w;
+        let [hx, hy, hz] = &b.h;
+        let [ux, uy, uz] = &mut b.h_new;
+        let [fx, fy, fz] = &mut b.f;
+        let [tx, ty, tz] = &mut b.t;
+        let dist2 = &b.dist2;
+        let slide = &mut b.slide;
+        let mut sliding = 0;
+        for g in 0..end / LANES {
+            for q in g * LANES..(g + 1) * LANES {
+                let dist = dist2[q].sqrt();
+                let inv = 1.0 / dist;
+                let (nx, ny, nz) = (dx[q] * inv, dy[q] * inv, dz[q] * inv);
+                let delta_n = two_r - dist;
+                let (vrx, vry, vrz) = (vx[q], vy[q], vz[q]);
+                let (sx, sy, sz) = (r * wx[q], r * wy[q], r * wz[q]);
+                let v_n = vrx * nx + vry * ny + vrz * nz;
+                let f_n = neg_k_n * delta_n - eta_n * v_n;
+                // slip = V − (V·n̂) n̂ + s × n̂
+                let slx = (vrx - v_n * nx) + (sy * nz - sz * ny);
+                let sly = (vry - v_n * ny) + (sz * nx - sx * nz);
+                let slz = (vrz - v_n * nz) + (sx * ny - sy * nx);
+                let sn = slx * nx + sly * ny + slz * nz;
+                let (cx, cy, cz) = (slx - sn * nx, sly - sn * ny, slz - sn * nz);
+                // History rotated into the tangent plane (Eq. 2.2-33): a select, not a branch.
+                let (ox, oy, oz) = (hx[q], hy[q], hz[q]);
+                let old2 = ox * ox + oy * oy + oz * oz;
+                let on = ox * nx + oy * ny + oz * nz;
+                let (px, py, pz) = (ox - on * nx, oy - on * ny, oz - on * nz);
+                let p2 = px * px + py * py + pz * pz;
+                let turn = old2 > 0.0 && p2 > f64::MIN_POSITIVE;
+                let scale = (old2 / if turn { p2 } else { 1.0 }).sqrt();
+                let rx = if turn { px * scale } else { 0.0 };
+                let ry = if turn { py * scale } else { 0.0 };
+                let rz = if turn { pz * scale } else { 0.0 };
+                let (ex, ey, ez) = (rx + cx * dt, ry + cy * dt, rz + cz * dt);
+                let (gx, gy, gz) = (
+                    neg_k_t * ex - eta_t * cx,
+                    neg_k_t * ey - eta_t * cy,
+                    neg_k_t * ez - eta_t * cz,
+                );
+                let limit = gamma * f_n.abs();
+                let trial2 = gx * gx + gy * gy + gz * gz;
+                let slid = trial2 > limit * limit;
+                // 1 or 0 as an f64, not a bool: a byte store would keep the loop scalar.
+                slide[q] = if slid { 1.0 } else { 0.0 };
+                sliding += slid as usize;
+                (ux[q], uy[q], uz[q]) = (ex, ey, ez);
+                fx[q] = f_n * nx + gx;
+                fy[q] = f_n * ny + gy;
+                fz[q] = f_n * nz + gz;
+                tx[q] = r * (ny * gz - nz * gy);
+                ty[q] = r * (nz * gx - nx * gz);
+                tz[q] = r * (nx * gy - ny * gx);
+            }
+        }
+        // Padding lanes never slide (δ_t = V = 0: trial 0).
+        sliding
     }
 }
 
