@@ -104,6 +104,18 @@ fn a_run_of_2t_equals_a_run_of_t_restarted_for_t(#[case] heavy: bool) {
     assert!(st.velocities().iter().any(|v| v.norm() > 1e-3));
     assert!(st.moments().iter().all(|m| m.norm() > 0.0));
 
+    // Restarted into a folder of its own, the run writes the second half's rows there, after
+    // a header: the same bytes as the uninterrupted run's rows after T.
+    let branch = out_dir(&format!("branch-{tag}"));
+    restart(&case, &branch, &options(t), &at_t).unwrap();
+    let series = |d: &Path| std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    let (all, tail) = (series(&one), series(&branch));
+    let header = all.lines().next().unwrap();
+    let after_t: Vec<&str> = all.lines().skip(1 + steps / 2).collect();
+    assert_eq!(tail.lines().next(), Some(header));
+    assert_eq!(tail.lines().skip(1).collect::<Vec<_>>(), after_t);
+    let _ = std::fs::remove_dir_all(branch);
+
     let rest = restart(&case, &two, &options(t), &at_t).unwrap();
     assert_eq!(rest.fluid_steps, steps);
     assert_eq!(rest.restarted_from.as_deref(), Some(at_t.to_str().unwrap()));

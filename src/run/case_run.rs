@@ -545,10 +545,13 @@ impl Series {
         RunError::Setup(format!("{}: {e}", self.path.display()))
     }
 
-    /// A new `timeseries.csv`, or the one of a restarted run cut back to `bytes`.
+    /// A new `timeseries.csv`, or the one of a restarted run cut back to `bytes`. A restart
+    /// into a folder without a time series (another folder than the run's own) starts a new
+    /// one there, from the restart on.
     fn open(out: &Path, restart_bytes: Option<u64>) -> Result<Series, RunError> {
         let path = out.join("timeseries.csv");
         let err = |e: std::io::Error| RunError::Setup(format!("{}: {e}", path.display()));
+        let restart_bytes = restart_bytes.filter(|_| path.exists());
         let (file, bytes) = match restart_bytes {
             None => (File::create(&path).map_err(err)?, 0),
             Some(bytes) => {
@@ -635,7 +638,9 @@ fn exchange_note(s: &super::ExchangeStiffness, time: f64) -> String {
 /// A restart refuses a checkpoint of another case ([`Checkpoint::check_case`]), cuts
 /// `timeseries.csv` back to where it stood at the checkpoint and continues the frame
 /// numbering: a run of 2T and a run of T restarted to 2T give the same files byte for
-/// byte (`tests/checkpoint_restart.rs`).
+/// byte (`tests/checkpoint_restart.rs`). Restarted into another folder (one without a
+/// `timeseries.csv`), the run writes its series there from the restart on, with a header,
+/// and its frames with the numbers they would have had in the run's own folder.
 ///
 /// On a failure (a particle leaving, a NaN, a fluid solve not converging beyond its cap, a
 /// violated invariant) the last good state (before the failed fluid step) is put back and
