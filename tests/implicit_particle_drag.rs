@@ -115,3 +115,75 @@ fn the_explicit_drag_limit_is_each_integrators_stability_limit() {
         assert!(above > 1.0, "{integrator:?} at 1.1 × {limit}: slip {above}");
     }
 }
+
+/// Runs `case` into a fresh folder and returns its `summary.json` (the run may fail).
+fn summary_of(case: &magbed::case::Case, tag: &str) -> serde_json::Value {
+    let out = std::env::temp_dir().join(format!("magbed-r15-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = magbed::run::run(
+        case,
+        std::path::Path::new("."),
+        &out,
+        &mut magbed::run::Quiet,
+    );
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    serde_json::from_str(&text).unwrap()
+}
+
+/// The run's warning: with the particles' drag explicit, the first fluid step whose
+/// stiffest bead has `Δt K/m` above the integrator's limit is warned about in
+/// `summary.json`, naming the bead. The bed: 40 beads of 0.1 mm (m = 6.2·10⁻¹⁰ kg) spread
+/// in the default column, Δt 2·10⁻³ s: the Stokes coefficient `3πμd` alone gives
+/// `Δt K/m ≈ 3.0`, and Dallavalle's `C_D0` at the slip a bead gains in one step of gravity
+/// more, so forward Euler (limit 2) must warn. With `method.implicit_drag` the particles'
+/// drag is implicit and nothing is measured, so no such warning appears.
+#[test]
+fn a_run_warns_when_a_beads_explicit_drag_is_unstable() {
+    let mut case = magbed::case::Case::default_case();
+    case.particles.count = 40;
+    case.particles.radius = 5e-5;
+    case.method.initial_positions = magbed::case::InitialPositions::Random;
+    case.magnetic_field.enabled = false;
+    case.control.dt = 2e-3;
+    case.control.dt_ratio = 5;
+    case.control.end_time = 0.02;
+    case.timeline.clear();
+    let stokes = 3.0 * std::f64::consts::PI * case.fluid.viscosity * 2.0 * case.particles.radius;
+    let mass = case.particles.density * 4.0 / 3.0 * std::f64::consts::PI * 5e-5f64.powi(3);
+    assert!(case.control.dt * stokes / mass > 2.0);
+
+    let marker = "explicit particle drag is unstable: bead ";
+    let explicit = summary_of(&case, "explicit");
+    let warned: Vec<&str> = explicit["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|w| w.as_str())
+        .filter(|w| w.contains(marker))
+        .collect();
+    assert_eq!(warned.len(), 1, "{explicit}");
+    // "… has Δt K/m = X, above the integrator's limit 2, …" with X > 2.
+    let value: f64 = warned[0]
+        .split("Δt K/m = ")
+        .nth(1)
+        .and_then(|r| r.split(',').next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("{}", warned[0]));
+    assert!(
+        value > 2.0 && warned[0].contains("limit 2,"),
+        "{}",
+        warned[0]
+    );
+
+    case.method.implicit_drag = true;
+    let implicit = summary_of(&case, "implicit");
+    assert!(
+        implicit["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|w| !w.as_str().unwrap().contains(marker)),
+        "{implicit}"
+    );
+}
