@@ -200,6 +200,8 @@ struct RunProgress {
     last: std::time::Instant,
     /// Warnings the run gave, repeated under an error.
     warnings: Vec<String>,
+    /// The run's own account of why it stopped ([`magbed::run::Progress::failed`]).
+    failure: Option<String>,
 }
 
 impl magbed::run::Progress for RunProgress {
@@ -225,6 +227,9 @@ impl magbed::run::Progress for RunProgress {
         if let Some(bar) = &self.bar {
             bar.finish();
         }
+    }
+    fn failed(&mut self, message: &str) {
+        self.failure = Some(message.to_string());
     }
     fn warn(&mut self, message: &str) {
         self.warnings.push(message.to_string());
@@ -334,6 +339,7 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         interval: case.output.progress_interval,
         last: std::time::Instant::now(),
         warnings: Vec::new(),
+        failure: None,
     };
     let options = RunOptions {
         checkpoint_every: args.checkpoint_every,
@@ -341,7 +347,6 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         stop: Some(stop),
     };
     let restart = checkpoint.as_ref().zip(args.restart.as_deref());
-    let started = std::time::SystemTime::now();
     match magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress) {
         Ok(summary) => {
             say(&serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
@@ -359,19 +364,10 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
                 .iter()
                 .map(|w| format!("\nwarning during the run: {w}"))
                 .collect();
-            // summary.json's error is the error with what the run knows of its cause (e.g.
-            // how stiff the explicit exchange became, R-11) — if this run wrote it (a run that
-            // failed before its loop leaves an older one in place).
-            let summary = out.join("summary.json");
-            let fresh = std::fs::metadata(&summary)
-                .and_then(|m| m.modified())
-                .is_ok_and(|t| t >= started);
-            let told = fresh
-                .then(|| std::fs::read_to_string(&summary).ok())
-                .flatten()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .and_then(|v| v.get("error")?.as_str().map(str::to_string))
-                .unwrap_or_else(|| e.to_string());
+            // The run's account (summary.json's error: the error with what the run knows of
+            // its cause, e.g. how stiff the explicit exchange became, R-11); a run that failed
+            // before its loop gives none.
+            let told = progress.failure.take().unwrap_or_else(|| e.to_string());
             Err(Failure {
                 message: format!(
                     "{told}{earlier}\nthe last good state and summary.json are in {}",

@@ -177,6 +177,13 @@ fn simulate(
     avg: f64,
 ) -> Result<Row, Box<dyn std::error::Error>> {
     let n = setup.n;
+    // The steady-bed model's voidage of this run (Eq. 5.2-4 with or without the correction).
+    let corr = if correction {
+        Correction::Chaining(DragCorrection::THESIS)
+    } else {
+        Correction::None
+    };
+    let steady = solve(&BedProperties::thesis(), c.u0, c.b0, corr)?.voidage;
     let mut case = Case::default_case();
     case.name = format!("{} 3-D", c.case);
     case.particles.count = n;
@@ -191,19 +198,13 @@ fn simulate(
         Start::Packed => {}
         Start::Random => case.method.initial_positions = magbed::case::InitialPositions::Random,
         Start::Steady => {
-            let corr = if correction {
-                Correction::Chaining(DragCorrection::THESIS)
-            } else {
-                Correction::None
-            };
-            let eps = solve(&BedProperties::thesis(), c.u0, c.b0, corr)?.voidage;
             let col = &case.column;
             let x = steady_lattice(
                 n,
                 2.0 * case.particles.radius,
                 col.width,
                 col.depth,
-                eps,
+                steady,
                 case.method.seed,
             )?;
             let file = std::env::temp_dir().join(format!(
@@ -286,14 +287,6 @@ fn simulate(
             kp += 1.0;
         }
     }
-    let props = BedProperties::thesis();
-    let corr = if correction {
-        Correction::Chaining(DragCorrection::THESIS)
-    } else {
-        Correction::None
-    };
-    let steady = solve(&props, c.u0, c.b0, corr)?.voidage;
-    let _ = Vec3::zeros();
     Ok(Row {
         case: c.case.clone(),
         correction,

@@ -272,6 +272,9 @@ pub trait Progress {
     fn finish(&mut self) {}
     /// A warning that arose during the run (it also goes into `summary.json`).
     fn warn(&mut self, _message: &str) {}
+    /// Called once when the run stops early, with `summary.json`'s error: the error and
+    /// what the run knows of its cause (e.g. how stiff the explicit exchange became, R-11).
+    fn failed(&mut self, _message: &str) {}
 }
 
 /// No progress output.
@@ -711,6 +714,7 @@ pub fn run_with(
     let mut failure: Option<(RunError, bool)> = None;
     // Warnings that arose during the run; the first unstable explicit drag is one.
     let mut run_warnings: Vec<String> = Vec::new();
+    let mut drag_warned = false;
     let drag_limit = super::DragStiffness::limit(case.method.integrator);
     // The stiffest explicit exchange so far and when, told with an error.
     let mut stiffest_exchange: Option<(super::ExchangeStiffness, f64)> = None;
@@ -738,11 +742,12 @@ pub fn run_with(
         c.fluid_steps += 1;
         if let Some(s) = report.explicit_drag
             && s.value > drag_limit
-            && run_warnings.iter().all(|w| !w.contains(UNSTABLE_DRAG))
+            && !drag_warned
         {
             let w = unstable_drag_warning(&s, drag_limit, coupled.fluid.state.time);
             progress.warn(&w);
             run_warnings.push(w);
+            drag_warned = true;
         }
         if let Some(s) = report.explicit_exchange
             && stiffest_exchange
@@ -831,7 +836,7 @@ pub fn run_with(
                 "failed"
             };
             let mut message = e.to_string();
-            if run_warnings.iter().any(|w| w.contains(UNSTABLE_DRAG)) {
+            if drag_warned {
                 message.push_str(&format!(
                     " (after the warning: {UNSTABLE_DRAG}; method.implicit_drag = true, magbed run --implicit-drag, treats the drag implicitly)"
                 ));
@@ -851,6 +856,7 @@ pub fn run_with(
                     message.push_str(&format!("; the final checkpoint could not be written: {w}"))
                 }
             }
+            progress.failed(&message);
             error = Some(message);
             Err(e)
         }

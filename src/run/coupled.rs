@@ -397,10 +397,15 @@ impl Coupled {
                 total += reaction;
                 scale += reaction.abs().sum();
                 let slip = (u - v).norm();
+                // The drag's coefficient K = |F_D|/|u − v| (kg/s), 0 without slip.
+                let k = if slip > 0.0 {
+                    f.drag.norm() / slip
+                } else {
+                    0.0
+                };
                 let mut k_particle = 0.0;
                 if self.config.implicit_drag && slip > 0.0 {
                     // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
-                    let k = f.drag.norm() / slip;
                     stencils.give_force_and_coefficient(
                         k * v - f.lift,
                         k,
@@ -413,15 +418,13 @@ impl Coupled {
                 } else {
                     stencils.give_force(reaction, &mut self.accumulated);
                     if slip > 0.0 {
-                        stencils
-                            .centre
-                            .distribute(f.drag.norm() / slip, &mut self.exchange.data);
+                        stencils.centre.distribute(k, &mut self.exchange.data);
                     }
                 }
                 if implicit_particles {
                     self.engine.implicit_drag_mut()[i] = k_particle;
                 } else if slip > 0.0 {
-                    let value = dt_over_m * (f.drag.norm() / slip);
+                    let value = dt_over_m * k;
                     if explicit_drag.is_none_or(|s: DragStiffness| value > s.value) {
                         explicit_drag = Some(DragStiffness {
                             value,
@@ -467,7 +470,11 @@ impl Coupled {
                 *dst = src * k;
             }
         }
-        let explicit_exchange = explicit_fluid.then(|| self.exchange_stiffness());
+        let explicit_exchange = if explicit_fluid {
+            self.exchange_stiffness()
+        } else {
+            None
+        };
         self.times.coupling += lap(&mut clock);
         let report = self.fluid.step()?;
         self.times.fluid += lap(&mut clock);
@@ -481,7 +488,7 @@ impl Coupled {
             force_scale: scale * k,
             force_terms: self.config.dt_ratio * self.engine.state().len(),
             explicit_drag,
-            explicit_exchange: explicit_exchange.flatten(),
+            explicit_exchange,
         })
     }
 
