@@ -7,7 +7,8 @@
 //!   of each field, and [`CentredFields`] packs ε and `∇×u` in that order;
 //! - [`FluidStencils::give_force_and_coefficient`] equals two [`FluidStencils::give_force`];
 //! - [`OrthantMemo::volume`], reused over the corner orthants of one sphere as
-//!   `SolidVolume::add_sphere` does, equals [`sphere_orthant_volume`].
+//!   `SolidVolume::add_sphere` does for a sphere crossing several planes along an axis,
+//!   equals [`sphere_orthant_volume`].
 
 use magbed::Vec3;
 use magbed::coupling::{CentredFields, FluidLattices, SharedStencils, Stencil};

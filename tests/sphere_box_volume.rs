@@ -248,3 +248,161 @@ fn bad_inputs_are_errors() {
         .is_err()
     );
 }
+
+// ---- An independent closed form: the slice area S(x) integrated over x ----
+//
+// For a, b, c ≥ 0 the slice x = const of the ball (a disk of radius ρ = √(R² − x²)) cut by
+// y > b, z > c has the area S(x) = ρ²(π/4 − ½ asin(b/ρ) − ½ asin(c/ρ)) − ½ b q_b − ½ c q_c + b c
+// (q_h = √(ρ² − h²)), and W = ∫_a^{x_max} S dx term by term:
+// ∫ ρ² dx = R² x − x³/3; ∫ q_h dx = ½ (x q_h + k_h² asin(x/k_h)), k_h² = R² − h²;
+// ∫ ρ² asin(h/ρ) dx = (R² x − x³/3) asin(h/ρ) − J_h by parts, with
+// J_h = (2R³/3) atan(h x/(R q_h)) − h (3R² + h²)/6 · asin(x/k_h) − h x q_h/6.
+// It shares no formula with the library's divergence-theorem form.
+
+fn orthant_by_slices(a: f64, b: f64, c: f64, r: f64) -> f64 {
+    let r2 = r * r;
+    let (a2, b2, c2) = (a * a, b * b, c * c);
+    let top2 = r2 - b2 - c2;
+    if top2 <= 0.0 || a2 >= top2 {
+        return 0.0;
+    }
+    // The squared legs are formed from the inputs, not from a rounded x_max, because they
+    // vanish at x_max where a square root would amplify their rounding: at the top
+    // q_b² = c² and q_c² = b² exactly.
+    let top = Slice {
+        x: top2.sqrt(),
+        qb2: c2,
+        qc2: b2,
+    };
+    let bottom = Slice {
+        x: a,
+        qb2: r2 - b2 - a2,
+        qc2: r2 - c2 - a2,
+    };
+    (slice_antiderivative(&top, b, c, r) - slice_antiderivative(&bottom, b, c, r)).max(0.0)
+}
+
+/// A slice x = const of the ball with the squared legs `q_b² = R² − x² − b²` and
+/// `q_c² = R² − x² − c²` of the module doc.
+struct Slice {
+    x: f64,
+    qb2: f64,
+    qc2: f64,
+}
+
+/// `∫ S(x) dx` of the module doc at the slice `s` (0 ≤ x ≤ x_max). The arcsines are
+/// written as `atan2` of the two legs (`asin(h/ρ) = atan2(h, q_h)`,
+/// `asin(x/k_h) = atan2(x, q_h)`), which stays accurate where the legs vanish.
+fn slice_antiderivative(s: &Slice, b: f64, c: f64, r: f64) -> f64 {
+    let r2 = r * r;
+    let x = s.x;
+    let poly = r2 * x - x * x * x / 3.0;
+    // ∫ ρ² asin(h/ρ) dx and ∫ q_h dx for a cutting plane at distance h ≥ 0, q_h² given.
+    let plane = |h: f64, q2: f64| -> (f64, f64) {
+        if h == 0.0 {
+            return (0.0, 0.0);
+        }
+        let q = q2.max(0.0).sqrt();
+        let k2 = r2 - h * h;
+        let asin_xk = x.atan2(q);
+        let asin_h = h.atan2(q);
+        let j = (2.0 * r2 * r / 3.0) * (h * x).atan2(r * q)
+            - h * (3.0 * r2 + h * h) / 6.0 * asin_xk
+            - h * x * q / 6.0;
+        (poly * asin_h - j, 0.5 * (x * q + k2 * asin_xk))
+    };
+    let (ib, qb) = plane(b, s.qb2);
+    let (ic, qc) = plane(c, s.qc2);
+    0.25 * PI * poly - 0.5 * ib - 0.5 * ic - 0.5 * b * qb - 0.5 * c * qc + b * c * x
+}
+
+/// The library's orthant volume (divergence theorem and Gauss–Bonnet) against the slice
+/// integral above, on a fixed lattice of corners covering the positive octant of the ball:
+/// interior corners, corners on the axes and planes (zero bounds), and corners just inside
+/// the sphere where the volume vanishes (fractions up to 0.999 of the way out).
+///
+/// Tolerance: 4·10⁻¹⁶ of the ball's volume. Both forms are sums of O(R³) terms with O(1)
+/// angles, each good to a few ulps, that cancel to W; the largest difference measured over
+/// this lattice is 1.2·10⁻¹⁶ of the ball's volume.
+#[test]
+fn orthant_volume_agrees_with_the_slice_integral() {
+    let r = 1.3;
+    let steps = 40;
+    let mut worst = 0.0f64;
+    for i in 0..=steps {
+        for j in 0..=steps {
+            for k in 0..=steps {
+                let f = |n: usize| r * n as f64 / steps as f64;
+                let (a, b, c) = (f(i), f(j), f(k));
+                let direct = sphere_orthant_volume(a, b, c, r);
+                let slices = orthant_by_slices(a, b, c, r);
+                worst = worst.max((direct - slices).abs() / ball(r));
+            }
+        }
+    }
+    // Near the surface: corners at 0.9 … 0.999 of the radius in random-looking directions.
+    for n in 0..2000 {
+        let t = n as f64;
+        let dir = Vec3::new(
+            (0.37 * t).sin().abs(),
+            (0.61 * t + 1.0).sin().abs(),
+            (0.83 * t + 2.0).sin().abs(),
+        )
+        .normalize();
+        let frac = 0.9 + 0.099 * ((n % 100) as f64 / 99.0);
+        let p = dir * frac * r;
+        let direct = sphere_orthant_volume(p.x, p.y, p.z, r);
+        let slices = orthant_by_slices(p.x, p.y, p.z, r);
+        worst = worst.max((direct - slices).abs() / ball(r));
+    }
+    eprintln!("worst relative difference {worst:e}");
+    assert!(worst <= 4e-16, "worst relative difference {worst:e}");
+}
+
+/// A sphere in cells wider than it is (at most one plane per axis, the thesis's case):
+/// `SolidVolume::add_sphere` splits it by the far/near sums of the cap, quarter-space and
+/// corner volumes (one evaluation of each pair of planes), and each of the eight cells must
+/// equal the sphere-box volume of that cell, which evaluates every corner orthant on its
+/// own through the reflections. Centres on a 25³ lattice over [−1.2, 1.2]³ r around the
+/// planes' meeting point: planes through the centre, tangent planes (|c| = r), planes that
+/// miss the sphere, and one, two or three planes cutting it.
+///
+/// Tolerance: 5·10⁻¹⁶ of the sphere's volume. The two evaluations add the same orthant
+/// volumes (each O(V), good to a few ulps) in different orders and with different
+/// reflections; the largest difference measured is 3.2·10⁻¹⁶ of V.
+#[test]
+fn once_cut_cells_equal_the_box_volumes() {
+    let r = 1.0;
+    let grid = UniformGrid {
+        origin: v3(-2.5, -2.5, -2.5),
+        spacing: v3(2.5, 2.5, 2.5),
+        cells: [2, 2, 2],
+    };
+    let mut solid = SolidVolume::new(grid).unwrap();
+    let n = 24;
+    let mut worst = 0.0f64;
+    for i in 0..=n {
+        for j in 0..=n {
+            for k in 0..=n {
+                let f = |m: usize| -1.2 + 2.4 * m as f64 / n as f64;
+                let c = v3(f(i), f(j), f(k));
+                solid.clear();
+                solid.add_sphere(c, r).unwrap();
+                for u in 0..8usize {
+                    let cell = [u & 1, u >> 1 & 1, u >> 2 & 1];
+                    let lo = grid.origin
+                        + v3(
+                            cell[0] as f64 * 2.5,
+                            cell[1] as f64 * 2.5,
+                            cell[2] as f64 * 2.5,
+                        );
+                    let direct = sphere_box_volume(c, r, lo, lo + grid.spacing).unwrap();
+                    let v = solid.volumes()[grid.index(cell[0], cell[1], cell[2])];
+                    worst = worst.max((v - direct).abs() / ball(r));
+                }
+            }
+        }
+    }
+    eprintln!("worst relative difference {worst:e}");
+    assert!(worst <= 5e-16, "worst relative difference {worst:e}");
+}

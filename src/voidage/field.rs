@@ -1,16 +1,19 @@
 //! Solid volume per cell of a uniform grid, from spheres (the voidage of Ch. 4.1).
 //!
 //! A sphere that lies inside one cell gives that cell its whole volume `4π r³/3`. A sphere cut
-//! by grid planes is split by the orthant volumes `W` of [`super::sphere_orthant_volume`]
-//! evaluated once at every corner of the cut lattice: the volume of cell (i, j, k) is the
-//! inclusion–exclusion of the W at its eight corners, so the pieces of one sphere telescope
-//! and sum to its volume to round-off. Where a sphere sticks out of the grid (a soft
+//! by at most one plane per axis (cells wider than the sphere, the thesis's case) is split by
+//! the volumes beyond one, two and three of its planes, each pair of planes evaluated once
+//! (`SolidVolume::add_sphere`'s `add_once_cut`). A sphere crossing several planes along an
+//! axis is split by the orthant volumes `W` of [`super::sphere_orthant_volume`] evaluated once
+//! at every corner of the cut lattice: the volume of cell (i, j, k) is the
+//! inclusion–exclusion of the W at its eight corners. Either way the pieces of one sphere
+//! telescope and sum to its volume to round-off. Where a sphere sticks out of the grid (a soft
 //! contact overlapping a wall), the part outside is given to the boundary cell it sticks out
 //! of, so the solid volume is conserved: the outermost planes are treated as at infinity.
 
 use std::f64::consts::PI;
 
-use super::sphere_box::OrthantMemo;
+use super::sphere_box::{OrthantMemo, PlanePair, cap, corner_orthant};
 use crate::Vec3;
 use crate::error::{ModelError, Result, finite_vec, positive};
 
@@ -153,65 +156,24 @@ impl SolidVolume {
             }
             n_cuts[axis] = hi - lo;
         }
-        let whole = 4.0 / 3.0 * PI * radius.powi(3);
+        let whole = 4.0 / 3.0 * PI * radius * radius * radius;
         if n_cuts == [0, 0, 0] {
             let idx = g.index(first[0], first[1], first[2]);
             self.volume[idx] += whole;
             return Ok(());
         }
-        self.memo.clear();
-        let memo = &mut self.memo;
         if n_cuts.iter().all(|&c| c <= 1) {
-            // At most one plane per axis (always so when a cell is wider than a sphere):
-            // corners and cells are subsets of the cut axes, `t` a bit mask over x, y, z.
-            let mask = (0..3).fold(0usize, |m, a| m | (n_cuts[a] << a));
-            let mut w = [0.0f64; 8];
-            for (t, wt) in w.iter_mut().enumerate() {
-                if t & !mask != 0 {
-                    continue;
-                }
-                let c = |a: usize| if t >> a & 1 == 1 { cuts[a][0] } else { -radius };
-                *wt = if t == 0 {
-                    whole
-                } else {
-                    memo.volume(c(0), c(1), c(2), radius)
-                };
-            }
-            // Cell `u` (upper side along the axes in u): the inclusion–exclusion of the
-            // general path below, in its order, without its terms at "+∞" (exact zeros).
-            const TERMS: [(usize, f64); 8] = [
-                (0, 1.0),
-                (1, -1.0),
-                (2, -1.0),
-                (4, -1.0),
-                (3, 1.0),
-                (5, 1.0),
-                (6, 1.0),
-                (7, -1.0),
-            ];
-            for u in 0..8usize {
-                if u & !mask != 0 {
-                    continue;
-                }
-                let mut v = 0.0;
-                for (add, sign) in TERMS {
-                    if add & (u | !mask) == 0 {
-                        v = if sign > 0.0 {
-                            v + w[u | add]
-                        } else {
-                            v - w[u | add]
-                        };
-                    }
-                }
-                let idx = g.index(
-                    first[0] + (u & 1),
-                    first[1] + (u >> 1 & 1),
-                    first[2] + (u >> 2 & 1),
-                );
-                self.volume[idx] += v;
-            }
+            self.add_once_cut(
+                radius,
+                whole,
+                first,
+                n_cuts,
+                [cuts[0][0], cuts[1][0], cuts[2][0]],
+            );
             return Ok(());
         }
+        self.memo.clear();
+        let memo = &mut self.memo;
         // Orthant volumes on the corner lattice; corner index 0 is "−∞" (no cut: −r) and
         // n_cuts + 1 is "+∞" (nothing beyond: 0). Every entry used is written first.
         let n = [n_cuts[0] + 2, n_cuts[1] + 2, n_cuts[2] + 2];
@@ -252,5 +214,90 @@ impl SolidVolume {
             }
         }
         Ok(())
+    }
+
+    /// [`SolidVolume::add_sphere`] for a sphere cut by at most one plane per axis (always so
+    /// when a cell is wider than a sphere): cut axes in `n_cuts` (0 or 1), the planes' signed
+    /// distances from the centre in `cut` (plane − centre, m; unused along an uncut axis), the
+    /// sphere's volume in `whole`.
+    ///
+    /// Cells are the subsets `u` of the cut axes (bit k: the upper side along k). Along a cut
+    /// axis a cell is on the *far* side of its plane (away from the centre, at distance
+    /// `h_k = |cut_k|`) or the *near* side. With `Q(T)` the ball's volume beyond the planes of
+    /// the axes in T (no bound along the others), "near" is "all minus far":
+    ///
+    /// `V(cell) = Σ_{S ⊆ near} (−1)^{|S|} Q(far ∪ S)`,
+    ///
+    /// `Q(∅)` the whole ball, `Q({k})` the cap beyond `h_k`, `Q({j, k}) = 2 W(h_j, h_k, 0)` and
+    /// `Q({0, 1, 2}) = W(h)` (the ball's symmetry: `Q(T) = 2^{3−|T|} W` with the bounds outside T
+    /// set to 0), the pairs of planes' angles evaluated once for all of them
+    /// (`super::sphere_box` module doc). The cells of one sphere sum to `Q(∅)` to round-off
+    /// (the alternating sums telescope).
+    fn add_once_cut(
+        &mut self,
+        radius: f64,
+        whole: f64,
+        first: [usize; 3],
+        n_cuts: [usize; 3],
+        cut: [f64; 3],
+    ) {
+        let g = self.grid;
+        let r = radius;
+        let mask = (0..3).fold(0usize, |m, a| m | (n_cuts[a] << a));
+        let h = [cut[0].abs(), cut[1].abs(), cut[2].abs()];
+        let mut q = [0.0f64; 8];
+        q[0] = whole;
+        for k in 0..3 {
+            if mask >> k & 1 == 1 {
+                q[1 << k] = cap(h[k], r);
+            }
+        }
+        // The pairs of cut axes, indexed by their third axis.
+        let pair = |l: usize| {
+            let [j, k] = match l {
+                0 => [1, 2],
+                1 => [0, 2],
+                _ => [0, 1],
+            };
+            let both = (1 << j) | (1 << k);
+            (mask & both == both).then(|| (both, PlanePair::new(h[j], h[k], r), h[j], h[k]))
+        };
+        let pairs = [pair(0), pair(1), pair(2)];
+        for (both, p, hj, hk) in pairs.iter().flatten() {
+            q[*both] = p.quarter_space(*hj, *hk, r);
+        }
+        if let [Some(p0), Some(p1), Some(p2)] = pairs {
+            q[7] = corner_orthant(h, r, &[p0.1, p1.1, p2.1]);
+        }
+        // The axes whose upper side is the far side (the plane at or above the centre).
+        let upper_far = (0..3).fold(0usize, |m, a| m | (usize::from(cut[a] >= 0.0) << a)) & mask;
+        for u in 0..8usize {
+            if u & !mask != 0 {
+                continue;
+            }
+            let far = !(u ^ upper_far) & mask;
+            let near = mask & !far;
+            // Σ over the subsets S of `near`, largest first (submask enumeration).
+            let mut v = 0.0;
+            let mut s = near;
+            loop {
+                let term = q[far | s];
+                v = if s.count_ones() % 2 == 0 {
+                    v + term
+                } else {
+                    v - term
+                };
+                if s == 0 {
+                    break;
+                }
+                s = (s - 1) & near;
+            }
+            let idx = g.index(
+                first[0] + (u & 1),
+                first[1] + (u >> 1 & 1),
+                first[2] + (u >> 2 & 1),
+            );
+            self.volume[idx] += v;
+        }
     }
 }

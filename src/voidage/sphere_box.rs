@@ -9,27 +9,45 @@
 //!
 //! ## The orthant volume in closed form
 //!
-//! For `a, b, c ≥ 0` with `a² + b² + c² < R²`, slice at x: the disk of radius
-//! `ρ = √(R² − x²)` cut by `y > b, z > c` has area
+//! For `a, b, c ≥ 0` with the corner inside the ball (`a² + b² + c² < R²`; otherwise the
+//! orthant misses the ball), the region Ω = ball ∩ orthant is bounded by three plane faces
+//! and a spherical triangle. The divergence theorem with the field `p/3` (divergence 1,
+//! `p·n = R` on the sphere, `−a` on the face x = a, …) gives
 //!
-//! `S(x) = ρ²(π/4 − ½ asin(b/ρ) − ½ asin(c/ρ)) − ½ b q_b − ½ c q_c + b c`,
-//! `q_b = √(ρ² − b²)`, `q_c = √(ρ² − c²)`,
+//! `W = ⅓ (R A_s − a A_x − b A_y − c A_z)`.
 //!
-//! and `W = ∫_a^{x_max} S dx`, `x_max = √(R² − b² − c²)`. Each term integrates in closed form:
+//! *Faces.* The face x = a is the disk of radius `ρ_a = √(R² − a²)` cut by `y > b, z > c`.
+//! Its corners on the sphere are the triangle's vertices, at heights `z_ab = √(R² − a² − b²)`
+//! and `y_ac = √(R² − a² − c²)`; its arc spans the angle
+//! `Δ_x = π/2 − asin(b/ρ_a) − asin(c/ρ_a)`, so
 //!
-//! - `∫ ρ² dx = R² x − x³/3`
-//! - `∫ q_b dx = ½ (x q_b + k_b² asin(x/k_b))`, `k_b² = R² − b²`
-//! - `∫ ρ² asin(b/ρ) dx = (R² x − x³/3) asin(b/ρ) − J_b` (by parts), with
-//!   `J_b = (2R³/3) atan(b x / (R q_b)) − b (3R² + b²)/6 · asin(x/k_b) − b x q_b / 6`,
-//!   which follows from `x²(R² − x²/3)/(R² − x²) = ⅓(2R⁴/(R² − x²) − 2R² + x²)` and the
-//!   standard `∫ dx/((R² − x²)√(k² − x²)) = atan(x √(R² − k²)/(R √(k² − x²))) / (R √(R² − k²))`.
+//! `A_x = ½ ρ_a² Δ_x − ½ b z_ab − ½ c y_ac + b c`, likewise `A_y`, `A_z`.
+//!
+//! *Sphere.* By Gauss–Bonnet on the sphere (curvature `1/R²`): the arc on x = a is a small
+//! circle of geodesic curvature `a/(R ρ_a)` and length `ρ_a Δ_x`, and the interior angle at
+//! the vertex `(a, b, z_ab)` between the circles x = a and y = b is
+//! `θ_ab = atan2(R z_ab, a b)` (the angle between their tangents `(0, z_ab, −b)` and
+//! `(z_ab, 0, −a)`), so
+//!
+//! `A_s = R² (θ_ab + θ_ac + θ_bc − π) − R (a Δ_x + b Δ_y + c Δ_z)`.
+//!
+//! The arcsines are taken as `asin(b/ρ_a) = atan2(b, z_ab)`, accurate where a leg vanishes. A
+//! zero bound drops out: its face has no weight (`a A_x = a Δ_x = 0`), its arcsines are 0 and
+//! the angles at it are π/2 (the plane is then a great circle meeting the others at right
+//! angles). For the octant `W(0, 0, 0) = ⅓ R³ (3π/2 − π) = πR³/6`.
+//!
+//! *Cost.* The transcendental parts belong to pairs of planes: for the pair x = a, y = b,
+//! the vertex height `z_ab`, `asin(b/ρ_a)`, `asin(a/ρ_b)` and `θ_ab` (`PlanePair`). A sphere
+//! cut by one plane per axis needs the orthants `W(a, b, c)`, `W(a, b, 0)`, `W(a, 0, c)`,
+//! `W(0, b, c)` (the reflections below), which share these: the voidage grid evaluates each
+//! pair once, 9 `atan2` and 3 square roots for all of them.
 //!
 //! Negative bounds reflect: `{x > a} = ℝ − {−x > −a}` and the two halves of a symmetric slab
 //! are equal, so `W(a, b, c) = 2 W(0, b, c) − W(−a, b, c)` for `a < 0`, likewise in b and c.
-//! `tests/sphere_box_volume.rs` checks the result against caps, octants and an independent
-//! numerical integration.
+//! `tests/sphere_box_volume.rs` checks the result against caps, octants, an independent
+//! closed form (the slice area integrated over x) and an independent numerical integration.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::Vec3;
 use crate::error::{ModelError, Result, finite_vec, positive};
@@ -51,7 +69,7 @@ pub fn sphere_orthant_volume(a: f64, b: f64, c: f64, r: f64) -> f64 {
 /// negative bounds are evaluated here, the expensive closed form by the caller, so that
 /// [`OrthantMemo`] can reuse it. With `positive = positive_orthant` this is
 /// [`sphere_orthant_volume`], operation for operation.
-fn orthant_volume_with(
+pub(crate) fn orthant_volume_with(
     a: f64,
     b: f64,
     c: f64,
@@ -102,9 +120,9 @@ fn orthant_volume_with(
     }
 }
 
-/// The positive orthants of one sphere already evaluated, for [`SolidVolume`]'s corner
-/// orthants (`super::SolidVolume`): the reflections of negative bounds (module doc) bring the
-/// same positive orthant back at several corners, e.g. a sphere cut by three planes below its
+/// The positive orthants of one sphere already evaluated, for the corner lattice of a sphere
+/// crossing several planes along an axis (`super::SolidVolume`): the reflections of negative
+/// bounds (module doc) bring the same positive orthant back at several corners, e.g. a sphere cut by three planes below its
 /// centre needs `W(|a|, |b|, 0)`, `W(|a|, 0, |c|)`, `W(0, |b|, |c|)` at three corners and again
 /// in the reflection of `W(a, b, c)`, 7 evaluations of 4 distinct orthants. Keys are the bits
 /// of `(a, b, c)`; a stored value is the same function of the same arguments, so
@@ -156,62 +174,101 @@ impl OrthantMemo {
     }
 }
 
-/// [`sphere_orthant_volume`] for `a, b, c ≥ 0`.
+/// [`sphere_orthant_volume`] for `a, b, c ≥ 0` (the closed form of the module doc), by the
+/// number of non-zero bounds.
 fn positive_orthant(a: f64, b: f64, c: f64, r: f64) -> f64 {
+    match (a != 0.0, b != 0.0, c != 0.0) {
+        (true, true, true) => {
+            let pairs = [
+                PlanePair::new(b, c, r),
+                PlanePair::new(a, c, r),
+                PlanePair::new(a, b, r),
+            ];
+            corner_orthant([a, b, c], r, &pairs)
+        }
+        (true, true, false) => 0.5 * PlanePair::new(a, b, r).quarter_space(a, b, r),
+        (true, false, true) => 0.5 * PlanePair::new(a, c, r).quarter_space(a, c, r),
+        (false, true, true) => 0.5 * PlanePair::new(b, c, r).quarter_space(b, c, r),
+        (true, false, false) => 0.25 * cap(a, r),
+        (false, true, false) => 0.25 * cap(b, r),
+        (false, false, true) => 0.25 * cap(c, r),
+        (false, false, false) => PI * r * r * r / 6.0,
+    }
+}
+
+/// The volume of the ball of radius `r` beyond one plane at distance `h` from its centre
+/// (`0 ≤ h`), `π (r − h)² (2r + h)/3`, m³ (0 for `h ≥ r`).
+pub(crate) fn cap(h: f64, r: f64) -> f64 {
+    if h >= r {
+        0.0
+    } else {
+        PI * (r - h) * (r - h) * (2.0 * r + h) / 3.0
+    }
+}
+
+/// The transcendental parts of the pair of planes `x_j = h_j`, `x_k = h_k` (`h_j, h_k ≥ 0`)
+/// cutting a ball of radius r (module doc): their vertex on the sphere at height
+/// `top = √(r² − h_j² − h_k²)` along the third axis, the arcsines `asin(h_k/ρ_j)` (on the
+/// face `x_j = h_j`, towards the other plane) and `asin(h_j/ρ_k)`, and the angle θ between
+/// the two circles at the vertex. A zero bound gives the arcsine 0 towards it and θ = π/2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PlanePair {
+    top: f64,
+    asin_on_j: f64,
+    asin_on_k: f64,
+    theta: f64,
+}
+
+impl PlanePair {
+    /// The pair `h_j`, `h_k` (m, ≥ 0) of a ball of radius `r` (m).
+    pub(crate) fn new(hj: f64, hk: f64, r: f64) -> Self {
+        // ≥ 0 when the pair's corner is inside the ball; the clamp keeps a rounding at the
+        // surface from giving a NaN.
+        let top = (r * r - hj * hj - hk * hk).max(0.0).sqrt();
+        PlanePair {
+            top,
+            asin_on_j: hk.atan2(top),
+            asin_on_k: hj.atan2(top),
+            theta: (r * top).atan2(hj * hk),
+        }
+    }
+
+    /// The ball's volume beyond both planes (`x_j > h_j, x_k > h_k`, the third axis
+    /// unbounded), `2 W(h_j, h_k, 0)`, m³: the closed form of the module doc with one bound 0
+    /// (its face has no weight and the angles at it are π/2).
+    pub(crate) fn quarter_space(&self, hj: f64, hk: f64, r: f64) -> f64 {
+        let r2 = r * r;
+        if hj * hj + hk * hk >= r2 {
+            return 0.0;
+        }
+        let arc_j = FRAC_PI_2 - self.asin_on_j;
+        let arc_k = FRAC_PI_2 - self.asin_on_k;
+        let face_j = 0.5 * (r2 - hj * hj) * arc_j - 0.5 * hk * self.top;
+        let face_k = 0.5 * (r2 - hk * hk) * arc_k - 0.5 * hj * self.top;
+        let sphere = r2 * self.theta - r * (hj * arc_j + hk * arc_k);
+        2.0 * ((r * sphere - hj * face_j - hk * face_k) / 3.0).max(0.0)
+    }
+}
+
+/// `W(a, b, c)` for `h = (a, b, c) ≥ 0`, m³, the closed form of the module doc from the three
+/// pairs of planes, indexed by the third axis: `pairs = [(b, c), (a, c), (a, b)]`.
+pub(crate) fn corner_orthant(h: [f64; 3], r: f64, pairs: &[PlanePair; 3]) -> f64 {
+    let [a, b, c] = h;
     let r2 = r * r;
-    let (a2, b2, c2) = (a * a, b * b, c * c);
-    let top2 = r2 - b2 - c2;
-    if top2 <= 0.0 || a2 >= top2 {
+    if a * a + b * b + c * c >= r2 {
         return 0.0;
     }
-    // The squared legs are formed from the inputs, not from a rounded x_max, because they
-    // vanish at x_max where a square root would amplify their rounding: at the top
-    // q_b² = c² and q_c² = b² exactly.
-    let top = Slice {
-        x: top2.sqrt(),
-        qb2: c2,
-        qc2: b2,
-    };
-    let bottom = Slice {
-        x: a,
-        qb2: r2 - b2 - a2,
-        qc2: r2 - c2 - a2,
-    };
-    (antiderivative(&top, b, c, r) - antiderivative(&bottom, b, c, r)).max(0.0)
-}
-
-/// A slice x = const of the ball with the squared legs `q_b² = R² − x² − b²` and
-/// `q_c² = R² − x² − c²` of the module doc.
-struct Slice {
-    x: f64,
-    qb2: f64,
-    qc2: f64,
-}
-
-/// `∫ S(x) dx` of the module doc at the slice `s` (0 ≤ x ≤ x_max). The arcsines are
-/// written as `atan2` of the two legs (`asin(h/ρ) = atan2(h, q_h)`,
-/// `asin(x/k_h) = atan2(x, q_h)`), which stays accurate where the legs vanish.
-fn antiderivative(s: &Slice, b: f64, c: f64, r: f64) -> f64 {
-    let r2 = r * r;
-    let x = s.x;
-    let poly = r2 * x - x * x * x / 3.0;
-    // ∫ ρ² asin(h/ρ) dx and ∫ q_h dx for a cutting plane at distance h ≥ 0, q_h² given.
-    let plane = |h: f64, q2: f64| -> (f64, f64) {
-        if h == 0.0 {
-            return (0.0, 0.0);
-        }
-        let q = q2.max(0.0).sqrt();
-        let k2 = r2 - h * h;
-        let asin_xk = x.atan2(q);
-        let asin_h = h.atan2(q);
-        let j = (2.0 * r2 * r / 3.0) * (h * x).atan2(r * q)
-            - h * (3.0 * r2 + h * h) / 6.0 * asin_xk
-            - h * x * q / 6.0;
-        (poly * asin_h - j, 0.5 * (x * q + k2 * asin_xk))
-    };
-    let (ib, qb) = plane(b, s.qb2);
-    let (ic, qc) = plane(c, s.qc2);
-    0.25 * PI * poly - 0.5 * ib - 0.5 * ic - 0.5 * b * qb - 0.5 * c * qc + b * c * x
+    let [p_bc, p_ac, p_ab] = pairs;
+    // The arc of each face: π/2 less its arcsines towards the other two planes.
+    let arc_a = FRAC_PI_2 - p_ab.asin_on_j - p_ac.asin_on_j;
+    let arc_b = FRAC_PI_2 - p_ab.asin_on_k - p_bc.asin_on_j;
+    let arc_c = FRAC_PI_2 - p_ac.asin_on_k - p_bc.asin_on_k;
+    let face_a = 0.5 * (r2 - a * a) * arc_a - 0.5 * b * p_ab.top - 0.5 * c * p_ac.top + b * c;
+    let face_b = 0.5 * (r2 - b * b) * arc_b - 0.5 * a * p_ab.top - 0.5 * c * p_bc.top + a * c;
+    let face_c = 0.5 * (r2 - c * c) * arc_c - 0.5 * a * p_ac.top - 0.5 * b * p_bc.top + a * b;
+    let sphere =
+        r2 * (p_ab.theta + p_ac.theta + p_bc.theta - PI) - r * (a * arc_a + b * arc_b + c * arc_c);
+    ((r * sphere - a * face_a - b * face_b - c * face_c) / 3.0).max(0.0)
 }
 
 /// The volume of a sphere inside an axis-aligned box, m³.
