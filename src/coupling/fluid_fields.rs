@@ -370,34 +370,58 @@ impl VoidageMap {
             self.solid.add_sphere(*c, radius)?;
         }
         let total: f64 = self.solid.volumes().iter().sum();
+        let l = self.grid.cells;
+        if self.ratio == 1 {
+            // The two grids coincide: ε straight from the solid volume, row by row of the
+            // fluid field (k fastest there, i fastest in the voidage grid).
+            let cell = self.solid.grid().cell_volume();
+            let volumes = self.solid.volumes();
+            let (ni, nj) = (l[0], l[1]);
+            for i in 1..=l[0] {
+                for j in 1..=l[1] {
+                    let start = eps.idx([i, j, 1]);
+                    let row = &mut eps.data[start..start + l[2]];
+                    for (k, e) in row.iter_mut().enumerate() {
+                        let value = 1.0 - volumes[(i - 1) + ni * ((j - 1) + nj * k)] / cell;
+                        if value <= 0.0 || !value.is_finite() {
+                            return Err(crowded(value, [i, j, k + 1]));
+                        }
+                        *e = value;
+                    }
+                }
+            }
+            return Ok(total);
+        }
         for (idx, e) in self.coarse_eps.iter_mut().enumerate() {
             *e = self.solid.voidage(idx);
         }
-        let l = self.grid.cells;
         for i in 1..=l[0] {
             for j in 1..=l[1] {
                 for k in 1..=l[2] {
-                    let value = if self.ratio == 1 {
-                        self.coarse_eps[self.coarse.index(i - 1, j - 1, k - 1)]
-                    } else {
-                        let p = self.grid.cell_position([i, j, k]);
-                        self.coarse
-                            .stencil(Vec3::new(p[0], p[1], p[2]))
-                            .interpolate(&self.coarse_eps)
-                    };
+                    let p = self.grid.cell_position([i, j, k]);
+                    let value = self
+                        .coarse
+                        .stencil(Vec3::new(p[0], p[1], p[2]))
+                        .interpolate(&self.coarse_eps);
                     if value <= 0.0 || !value.is_finite() {
-                        return Err(ModelError::Undefined {
-                            model: "voidage of a fluid cell",
-                            reason: format!(
-                                "ε = {value} at fluid cell ({i}, {j}, {k}) (1-based), allowed 0 < ε ≤ 1: the particles overlap beyond the cell's volume"
-                            ),
-                        });
+                        return Err(crowded(value, [i, j, k]));
                     }
                     eps.set([i, j, k], value);
                 }
             }
         }
         Ok(total)
+    }
+}
+
+/// The error for a fluid cell whose voidage is not in (0, 1]: node `n` (1-based interior).
+fn crowded(value: f64, n: [usize; 3]) -> ModelError {
+    let [i, j, k] = n;
+    ModelError::Undefined {
+        model: "voidage of a fluid cell",
+        reason: format!(
+            "ε = {value} at fluid cell ({i}, {j}, {k}) (1-based), allowed 0 < ε ≤ 1: the particles overlap beyond the cell's volume"
+        ),
     }
 }
 

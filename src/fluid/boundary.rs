@@ -187,16 +187,19 @@ pub fn apply_velocity_bc(grid: &Grid, u: &mut [Field; 3], inlet: &Inlet, t: f64)
 pub fn apply_voidage_bc(grid: &Grid, eps: &mut Field) {
     let l = grid.cells;
     let dims = eps.dims;
+    // Axis by axis, so that the edge and corner ghosts copy ghosts already set; within one
+    // axis the two ghost planes read only interior planes of that axis.
     for a in 0..3 {
-        for_each_in_box([0, 0, 0], [dims[0] - 1, dims[1] - 1, dims[2] - 1], |n| {
-            if n[a] == 0 {
-                let v = eps.at(with(n, a, 1));
+        let mut hi = [dims[0] - 1, dims[1] - 1, dims[2] - 1];
+        for (ghost, interior) in [(0, 1), (l[a] + 1, l[a])] {
+            let mut lo = [0, 0, 0];
+            lo[a] = ghost;
+            hi[a] = ghost;
+            for_each_in_box(lo, hi, |n| {
+                let v = eps.at(with(n, a, interior));
                 eps.set(n, v);
-            } else if n[a] == l[a] + 1 {
-                let v = eps.at(with(n, a, l[a]));
-                eps.set(n, v);
-            }
-        });
+            });
+        }
     }
     for_each_in_box([0, 0, 0], [dims[0] - 1, 0, dims[2] - 1], |n| {
         eps.set(n, 1.0)
