@@ -2,7 +2,7 @@
 //! (Fig. 4.1) on the thesis's geometry, and the share of each phase.
 //!
 //! ```text
-//! cargo run --release --bin bench_coupled -- [--n 10000,50000] [--field off|on|both] [--warm 2] [--steps 3] [--repeats 3]
+//! cargo run --release --bin bench_coupled -- [--n 10000,50000] [--field off|on|both] [--warm 20] [--steps 3] [--repeats 3]
 //! ```
 //!
 //! The case is the thesis's sample input (`fixtures/cases/thesis_sample.toml`, App. B.4/B.5:
@@ -12,12 +12,16 @@
 //! docs/DEVIATIONS.md R-11) and the field off (`magnetic_field.enabled = false`) or on
 //! (15.3 mT along +y, non-interacting dipoles). Beads start close-packed.
 //!
-//! For each N and field: `--warm` fluid steps untimed (the first builds the neighbour lists),
-//! then `--repeats` timed blocks of `--steps` fluid steps (`DTRATIO` particle steps each).
-//! Printed: the median particle-steps per wall-clock second over the blocks, the median share
-//! of each phase of `Coupled::fluid_step` (particles, voidage, interpolation and coupling,
-//! fluid), and the engine's own step on the same state and settings (no fluid forces) timed
-//! over the same number of particle steps, with the ratio coupled / engine per particle step
+//! For each N and field: `--warm` fluid steps untimed (the first builds the neighbour lists;
+//! from the close pack the pressure correction runs into its 1000-sweep cap for about the
+//! first 12 fluid steps, a start-up transient, while a developed run takes 20–60 sweeps per
+//! step, as the sample's time series shows), then `--repeats` timed blocks of `--steps` fluid
+//! steps (`DTRATIO` particle steps each). Printed: the median particle-steps per wall-clock
+//! second over the blocks, the median share of each phase of `Coupled::fluid_step`
+//! (particles, voidage, interpolation and coupling, fluid, with the median pressure-correction
+//! sweeps per fluid step), and the engine's own step on the same state and settings (no fluid
+//! forces) timed over the same number of particle steps, with the ratio coupled / engine per
+//! particle step
 //! (the issue's target is ≤ 1.5). Then the SHA-256 of the final coupled state (the postcard
 //! bytes of `Coupled::snapshot()`, floats as their IEEE bits) after the warm-up and timed
 //! steps, so that a change meant to be bit-identical is checked on the same run.
@@ -54,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .split(',')
         .map(|s| s.trim().parse())
         .collect::<Result<_, _>>()?;
-    let warm: usize = arg(&args, "--warm").map_or(Ok(2), |s| s.parse())?;
+    let warm: usize = arg(&args, "--warm").map_or(Ok(20), |s| s.parse())?;
     let steps: usize = arg(&args, "--steps").map_or(Ok(3), |s| s.parse())?;
     let repeats: usize = arg(&args, "--repeats").map_or(Ok(3), |s| s.parse())?;
     let fields: Vec<bool> = match arg(&args, "--field").as_deref() {
@@ -79,11 +83,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut rates = Vec::new();
             let mut shares = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
             let mut per_step = Vec::new();
+            let mut sweeps = Vec::new();
             for _ in 0..repeats {
                 let before = run.times();
                 let t = Instant::now();
                 for _ in 0..steps {
-                    run.fluid_step()?;
+                    let report = run.fluid_step()?;
+                    sweeps.push(report.fluid.passes.last().map_or(0, |p| p.sor[3].iter) as f64);
                 }
                 let secs = t.elapsed().as_secs_f64();
                 let particle_steps = (n * sub * steps) as f64;
@@ -125,8 +131,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let s: Vec<f64> = shares.iter_mut().map(|v| median(v)).collect();
             let coupled_step = median(&mut per_step);
             let engine_step = median(&mut engine_per_step);
+            let pc_sweeps = median(&mut sweeps);
             println!(
-                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1}; engine alone {:.3} M/s; coupled/engine per particle step {:.2}; state sha256 {digest}",
+                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1} (pressure-correction sweeps per fluid step, median {pc_sweeps}); engine alone {:.3} M/s; coupled/engine per particle step {:.2}; state sha256 {digest}",
                 if field_on { "on " } else { "off" },
                 med / 1e6,
                 lo / 1e6,

@@ -83,8 +83,8 @@ pub(crate) fn orthant_volume_with(
     }
     let (a, b, c) = (a.max(-r), b.max(-r), c.max(-r));
     let free = |h: f64| h <= -r;
-    // The cap beyond one plane, π (r − h)² (2r + h)/3 (−r ≤ h < r).
-    let cap = |h: f64| PI * (r - h) * (r - h) * (2.0 * r + h) / 3.0;
+    // The cap beyond one plane (−r ≤ h < r here).
+    let cap = |h: f64| cap(h, r);
     match (free(a), free(b), free(c)) {
         (true, true, true) => return 4.0 / 3.0 * PI * r * r * r,
         (_, true, true) => return cap(a),
@@ -196,8 +196,8 @@ fn positive_orthant(a: f64, b: f64, c: f64, r: f64) -> f64 {
     }
 }
 
-/// The volume of the ball of radius `r` beyond one plane at distance `h` from its centre
-/// (`0 ≤ h`), `π (r − h)² (2r + h)/3`, m³ (0 for `h ≥ r`).
+/// The volume of the ball of radius `r` beyond one plane at signed distance `h` from its
+/// centre (`h ≥ −r`), `π (r − h)² (2r + h)/3`, m³ (0 for `h ≥ r`).
 pub(crate) fn cap(h: f64, r: f64) -> f64 {
     if h >= r {
         0.0
