@@ -127,6 +127,63 @@ fn random_particles_give_a_uniform_normalised_map() {
     assert!((v - 4.0 / 3.0 * PI * r_max.powi(3)).abs() < 1e-15);
 }
 
+/// The cell-list map against every ordered pair counted directly, on a bed with chain-like
+/// runs along the field and random particles (fixed seed), including particles near and
+/// beyond the box's walls (neighbours but not centres). Exact (integer counts): a sector is
+/// `ir = ⌊r/Δr⌋` and `iθ = ⌊θ/Δθ⌋`, computed here once with `acos` as App. E reads it and once
+/// from the edges' cosines as the map does (`θ ≥ kΔθ ⇔ cos θ ≤ cos kΔθ`); on this bed, where
+/// no pair falls within a rounding of an edge, both agree with the map exactly.
+#[test]
+fn the_map_equals_a_direct_count_of_every_pair() {
+    let mut rng = XorShift(0x2545_f491_4f6c_dd1d);
+    let (lo, hi) = (Vec3::zeros(), Vec3::new(1.0, 0.8, 0.6));
+    let mut positions: Vec<Vec3> = (0..1_500)
+        .map(|_| {
+            Vec3::new(
+                rng.next() * 1.1 - 0.05,
+                rng.next() * 0.9 - 0.05,
+                rng.next() * 0.6,
+            )
+        })
+        .collect();
+    for _ in 0..60 {
+        let base = Vec3::new(rng.next(), rng.next() * 0.6, rng.next() * 0.6);
+        for k in 0..5 {
+            positions.push(base + Vec3::new(0.0, 0.04 * k as f64, 0.0));
+        }
+    }
+    let (r_max, n_r, n_t) = (0.12, 6, 9);
+    let axis = Vec3::new(0.0, 1.0, 0.0);
+    let mut map = RadialMap::new(r_max, n_r, n_t).unwrap();
+    map.add_frame(&positions, axis, lo, hi).unwrap();
+    let (dr, dt) = (r_max / n_r as f64, PI / n_t as f64);
+    let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
+    let mut by_acos = vec![0u64; n_r * n_t];
+    let mut by_edges = vec![0u64; n_r * n_t];
+    let mut centres = 0;
+    for pi in positions.iter().filter(|p| inside(p)) {
+        centres += 1;
+        for pj in &positions {
+            let d = pj - pi;
+            let r2 = d.norm_squared();
+            if r2 == 0.0 || r2 >= r_max * r_max {
+                continue;
+            }
+            let r = r2.sqrt();
+            let cos_t = (d.dot(&axis) / r).clamp(-1.0, 1.0);
+            let ir = ((r / dr) as usize).min(n_r - 1);
+            let it = ((cos_t.acos() / dt) as usize).min(n_t - 1);
+            by_acos[ir * n_t + it] += 1;
+            let it = (1..n_t).filter(|&k| cos_t <= (k as f64 * dt).cos()).count();
+            by_edges[ir * n_t + it] += 1;
+        }
+    }
+    assert_eq!(map.centres, centres);
+    assert_eq!(map.counts, by_edges);
+    assert_eq!(map.counts, by_acos);
+    assert!(map.counts.iter().sum::<u64>() > 10_000);
+}
+
 #[test]
 fn bed_height_is_the_95_percent_quantile_per_column() {
     // Four columns (2 × 2), each with particles at heights 0.01, 0.02, …, 0.20 m (20 each):

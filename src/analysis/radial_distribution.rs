@@ -67,8 +67,12 @@ impl RadialMap {
     /// * `axis` — polar axis (any non-zero vector; normalised here)
     /// * `lo`, `hi` — the box the particles fill, m (the number density is `N / volume`)
     ///
+    /// A neighbour at distance r and polar angle θ counts in sector `⌊r/Δr⌋`, `⌊θ/Δθ⌋`, the
+    /// polar one found from cos θ against the sector edges' cosines (no arccosine).
+    ///
     /// O(N k), k the neighbours within r_max: the particles are binned in cells of side
-    /// ≥ r_max and each centre scans its own and the 26 adjacent cells.
+    /// ≥ r_max, each particle scans its own and the 26 adjacent cells, and each pair is
+    /// evaluated once for both of its ends.
     pub fn add_frame(&mut self, positions: &[Vec3], axis: Vec3, lo: Vec3, hi: Vec3) -> Result<()> {
         const MODEL: &str = "App. E radial distribution map";
         finite_vec(MODEL, "axis", axis)?;
@@ -116,12 +120,18 @@ impl RadialMap {
         }
         let dr = r_max / self.n_r as f64;
         let dtheta = PI / self.n_theta as f64;
+        // Polar sector of cos θ: θ ≥ k Δθ ⇔ cos θ ≤ cos(k Δθ), so the sector is the number of
+        // inner edges k = 1 … n_θ − 1 whose cosine is ≥ cos θ (no arccosine per pair).
+        let edges: Vec<f64> = (1..self.n_theta)
+            .map(|k| (k as f64 * dtheta).cos())
+            .collect();
+        let polar = |cos_t: f64| edges.iter().filter(|&&c| cos_t <= c).count();
         let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
-        for pi in positions {
-            if !inside(pi) {
-                continue;
-            }
-            self.centres += 1;
+        let is_centre: Vec<bool> = positions.iter().map(inside).collect();
+        self.centres += is_centre.iter().filter(|&&c| c).count() as u64;
+        // Each pair once (j > i): seen from i it is d = x_j − x_i, from j exactly −d, so the
+        // same r and the opposite cos θ; each end that is a centre counts the other.
+        for (i, pi) in positions.iter().enumerate() {
             let c = cell_of(pi);
             let range = |k: usize| c[k].saturating_sub(1)..=(c[k] + 1).min(dims[k] - 1);
             for cz in range(2) {
@@ -129,6 +139,9 @@ impl RadialMap {
                     for cx in range(0) {
                         let cell = flat([cx, cy, cz]);
                         for &j in &items[start[cell]..start[cell + 1]] {
+                            if j <= i || !(is_centre[i] || is_centre[j]) {
+                                continue;
+                            }
                             let d = positions[j] - pi;
                             let r2 = d.norm_squared();
                             if r2 == 0.0 || r2 >= r2_max {
@@ -137,8 +150,12 @@ impl RadialMap {
                             let r = r2.sqrt();
                             let cos_t = (d.dot(&e) / r).clamp(-1.0, 1.0);
                             let ir = ((r / dr) as usize).min(self.n_r - 1);
-                            let it = ((cos_t.acos() / dtheta) as usize).min(self.n_theta - 1);
-                            self.counts[ir * self.n_theta + it] += 1;
+                            if is_centre[i] {
+                                self.counts[ir * self.n_theta + polar(cos_t)] += 1;
+                            }
+                            if is_centre[j] {
+                                self.counts[ir * self.n_theta + polar(-cos_t)] += 1;
+                            }
                         }
                     }
                 }
