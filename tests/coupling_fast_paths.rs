@@ -2,15 +2,19 @@
 //! replace, bit for bit:
 //! - [`SharedStencils::stencils`] (six 1-D bases shared by the four staggered lattices) equals
 //!   [`Lattice::stencil`] of each lattice of [`FluidLattices::new`], inside and outside the
-//!   lattices, on random grids;
+//!   lattices, on random grids, and far outside them (where `⌊s⌋`, taken through `i64`,
+//!   saturates as the reference's `usize` does);
 //! - [`Stencil::interpolate4`] on the packed centre fields equals [`Stencil::interpolate`]
 //!   of each field, and [`CentredFields`] packs ε and `∇×u` in that order;
-//! - [`FluidStencils::give_force_and_coefficient`] equals two [`FluidStencils::give_force`];
+//! - [`FluidStencils::give_force_and_coefficient_packed`] into [`Reactions`] (force and K side
+//!   by side per node) equals two [`FluidStencils::give_force`] into separate fields, and
+//!   [`FluidStencils::give_force_packed`] one, over several particles in turn (each slot
+//!   receives the same products in the same order, so the sums agree exactly);
 //! - [`OrthantMemo::volume`], reused over the corner orthants of one sphere as
 //!   `SolidVolume::add_sphere` does, equals [`sphere_orthant_volume`].
 
 use magbed::Vec3;
-use magbed::coupling::{CentredFields, FluidLattices, SharedStencils, Stencil};
+use magbed::coupling::{CentredFields, FluidLattices, Reactions, SharedStencils, Stencil};
 use magbed::fluid::{Field, Grid};
 use magbed::voidage::{OrthantMemo, sphere_orthant_volume};
 use proptest::prelude::*;
@@ -44,6 +48,44 @@ fn field(dims: [usize; 3], seed: f64) -> Field {
         n += 1.0;
         (seed * n).sin() * 1e-2 + seed
     })
+}
+
+fn field_bits(x: &Field) -> Vec<u64> {
+    x.data.iter().map(|v| v.to_bits()).collect()
+}
+
+fn slot_bits(values: impl Iterator<Item = f64>) -> Vec<u64> {
+    values.map(f64::to_bits).collect()
+}
+
+/// Points far outside the column (and at infinity): the shared bases clamp to the boundary
+/// nodes exactly as [`Lattice::stencil`] does.
+#[test]
+fn shared_stencils_saturate_as_each_lattice_stencil() {
+    let g = Grid::new([4, 7, 3], [2e-3, 3e-3, 5e-3]).expect("a valid grid");
+    let lat = FluidLattices::new(&g);
+    let shared = SharedStencils::new(&lat).expect("the grid's lattices share their bases");
+    let far = [
+        -f64::INFINITY,
+        -1e300,
+        -1e19,
+        9.3e18,
+        1e19,
+        1e300,
+        f64::INFINITY,
+    ];
+    for &x in &far {
+        for (a, b) in [(0.5e-2, 1e-2), (x, 1e-2), (0.5e-2, x)] {
+            let p = Vec3::new(x, a, b);
+            for q in [p, Vec3::new(a, x, b), Vec3::new(a, b, x)] {
+                let fast = shared.stencils(q);
+                for d in 0..3 {
+                    assert_eq!(bits(&fast.velocity[d]), bits(&lat.velocity[d].stencil(q)));
+                }
+                assert_eq!(bits(&fast.centre), bits(&lat.centre.stencil(q)));
+            }
+        }
+    }
 }
 
 proptest! {
@@ -85,25 +127,41 @@ proptest! {
     }
 
     #[test]
-    fn fused_give_force_equals_two_calls(
+    fn packed_give_force_equals_separate_fields(
         g in grid_strategy(),
-        f in prop::array::uniform3(-0.2f64..1.2),
-        force in prop::array::uniform3(-1e-3f64..1e-3),
-        k in 0.0f64..1e-2,
+        points in prop::collection::vec(
+            (
+                prop::array::uniform3(-0.2f64..1.2),
+                prop::array::uniform3(-1e-3f64..1e-3),
+                0.0f64..1e-2,
+                any::<bool>(),
+            ),
+            1..6,
+        ),
     ) {
         let lat = FluidLattices::new(&g);
-        let st = lat.stencils(point(&g, f));
-        let start = |seed: f64| [0, 1, 2].map(|d| field(g.face_dims(d), seed + d as f64));
-        let (mut a, mut b) = (start(0.3), start(0.7));
-        let (mut c, mut e) = (a.clone(), b.clone());
-        let force = Vec3::new(force[0], force[1], force[2]);
-        st.give_force(force, &mut a);
-        st.give_force(Vec3::repeat(k), &mut b);
-        st.give_force_and_coefficient(force, k, &mut c, &mut e);
+        let zero = || [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
+        let (mut force, mut drag) = (zero(), zero());
+        let mut packed = Reactions::new(&g);
+        for (p, f, k, implicit) in points {
+            let st = lat.stencils(point(&g, p));
+            let f = Vec3::new(f[0], f[1], f[2]);
+            if implicit {
+                st.give_force(f, &mut force);
+                st.give_force(Vec3::repeat(k), &mut drag);
+                st.give_force_and_coefficient_packed(f, k, &mut packed);
+            } else {
+                st.give_force(f, &mut force);
+                st.give_force_packed(f, &mut packed);
+            }
+        }
         for d in 0..3 {
-            let to_bits = |x: &Field| x.data.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-            prop_assert_eq!(to_bits(&a[d]), to_bits(&c[d]));
-            prop_assert_eq!(to_bits(&b[d]), to_bits(&e[d]));
+            prop_assert_eq!(slot_bits(packed.force(d)), field_bits(&force[d]));
+            prop_assert_eq!(slot_bits(packed.coefficient(d)), field_bits(&drag[d]));
+        }
+        packed.clear();
+        for d in 0..3 {
+            prop_assert!(packed.force(d).chain(packed.coefficient(d)).all(|v| v.to_bits() == 0));
         }
     }
 

@@ -103,33 +103,78 @@ impl FluidStencils {
 }
 
 impl FluidStencils {
-    /// [`Self::give_force`] of `f` into `force` and of `(k, k, k)` into `drag`, in one pass
-    /// over each velocity stencil (the implicit drag's source and coefficient, Eq. 4.2-19 with
-    /// every node receives the same products in the same order as from the two calls.
-    pub fn give_force_and_coefficient(
-        &self,
-        f: Vec3,
-        k: f64,
-        force: &mut [Field; 3],
-        drag: &mut [Field; 3],
-    ) {
-        for (d, (fd, kd)) in force.iter_mut().zip(drag.iter_mut()).enumerate() {
+    /// [`Self::give_force`] of `f` and of `(k, k, k)` into the packed [`Reactions`], in one
+    /// pass over each velocity stencil (the implicit drag's source and coefficient, Eq. 4.2-19
+    /// with R-11): `w f_d` into slot 0 and `w k` into slot 1 of every node of the `u_d`
+    /// stencil, the products of the two calls added in the same order slot by slot, with one
+    /// index (and one bounds check) per node instead of one per field.
+    pub fn give_force_and_coefficient_packed(&self, f: Vec3, k: f64, into: &mut Reactions) {
+        for (d, values) in into.values.iter_mut().enumerate() {
             let st = &self.velocity[d];
             for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
-                fd.data[i] += w * f[d];
-                kd.data[i] += w * k;
+                let node = &mut values[i];
+                node[0] += w * f[d];
+                node[1] += w * k;
+            }
+        }
+    }
+
+    /// [`Self::give_force`] into slot 0 of the packed [`Reactions`] (slot 1 untouched).
+    pub fn give_force_packed(&self, f: Vec3, into: &mut Reactions) {
+        for (d, values) in into.values.iter_mut().enumerate() {
+            let st = &self.velocity[d];
+            for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
+                values[i][0] += w * f[d];
             }
         }
     }
 }
 
+/// The particles' reaction accumulated over the sub-steps of a fluid step on the three
+/// velocity lattices, side by side per node: `[force, K]`, the reaction's component along
+/// the lattice's axis (N) and, with the implicit drag, the drag coefficients given to the node
+/// (kg/s). A particle's scatter then touches one place per node instead of one in each of two
+/// fields ([`FluidStencils::give_force_and_coefficient_packed`]); [`Reactions::force`] and
+/// [`Reactions::coefficient`] read the two slots back in the fields' node order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reactions {
+    values: [Vec<[f64; 2]>; 3],
+}
+
+impl Reactions {
+    /// Zeros on the `u_x`, `u_y`, `u_z` lattices of `grid` (ghosts included).
+    pub fn new(grid: &Grid) -> Self {
+        Reactions {
+            values: [0, 1, 2].map(|d| vec![[0.0; 2]; grid.face_dims(d).iter().product()]),
+        }
+    }
+
+    /// Sets every node back to zero.
+    pub fn clear(&mut self) {
+        for values in &mut self.values {
+            values.iter_mut().for_each(|v| *v = [0.0; 2]);
+        }
+    }
+
+    /// The accumulated force on the `u_d` lattice, node by node (slot 0).
+    pub fn force(&self, d: usize) -> impl Iterator<Item = f64> + '_ {
+        self.values[d].iter().map(|v| v[0])
+    }
+
+    /// The accumulated drag coefficient on the `u_d` lattice, node by node (slot 1).
+    pub fn coefficient(&self, d: usize) -> impl Iterator<Item = f64> + '_ {
+        self.values[d].iter().map(|v| v[1])
+    }
+}
+
 /// One axis of a lattice as [`Lattice::stencil`] sees it: node 0's coordinate, the spacing
-/// and the node count.
+/// and the last base node `nodes − 2` (negative for an axis of fewer than two nodes, along
+/// which the field is constant).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Axis {
     origin: f64,
     spacing: f64,
-    nodes: usize,
+    last_base: i64,
 }
 
 impl Axis {
@@ -137,25 +182,30 @@ impl Axis {
         Axis {
             origin: l.origin[a],
             spacing: l.spacing[a],
-            nodes: l.nodes[a],
+            last_base: l.nodes[a] as i64 - 2,
         }
     }
 
     /// Along this axis, for coordinate `x`: the base node `b`, whether the axis steps (two
     /// or more nodes) and the weights `[1 − f, f]` of the lower and upper node, the
     /// operations of [`Lattice::stencil`] (module doc of [`crate::coupling::trilinear`]).
+    ///
+    /// `⌊s⌋` goes through `i64` rather than `usize`: on x86-64 the conversions between `f64`
+    /// and `i64` are single instructions, those of `usize` a dozen (its upper half has no
+    /// hardware conversion). For `s ≥ 0` both truncate, and both saturate far beyond the
+    /// last base node, so after the clamp `b` and `b as f64` are the same numbers.
     fn basis(&self, x: f64) -> (usize, bool, [f64; 2]) {
-        if self.nodes < 2 {
+        if self.last_base < 0 {
             return (0, false, [1.0, 0.0]);
         }
         let s = (x - self.origin) / self.spacing;
         let b = if s >= 0.0 {
-            (s as usize).min(self.nodes - 2)
+            (s as i64).min(self.last_base)
         } else {
             0
         };
         let f = (s - b as f64).clamp(0.0, 1.0);
-        (b, true, [1.0 - f, f])
+        (b as usize, true, [1.0 - f, f])
     }
 }
 
@@ -219,7 +269,7 @@ impl SharedStencils {
         let same = |x: &Axis, y: &Axis| {
             x.origin.to_bits() == y.origin.to_bits()
                 && x.spacing.to_bits() == y.spacing.to_bits()
-                && x.nodes == y.nodes
+                && x.last_base == y.last_base
         };
         for d in 0..3 {
             for a in (0..3).filter(|&a| a != d) {

@@ -14,6 +14,8 @@ pub mod fluid_fields;
 pub mod particle_forces;
 pub mod trilinear;
 
-pub use fluid_fields::{CentredFields, FluidLattices, FluidStencils, SharedStencils, VoidageMap};
+pub use fluid_fields::{
+    CentredFields, FluidLattices, FluidStencils, Reactions, SharedStencils, VoidageMap,
+};
 pub use particle_forces::{FluidForce, FluidForceModel, drag_factor_for_field, fluid_force};
 pub use trilinear::{Lattice, Stencil};

@@ -21,7 +21,8 @@
 use std::time::{Duration, Instant};
 
 use crate::coupling::{
-    CentredFields, FluidForceModel, FluidLattices, SharedStencils, VoidageMap, fluid_force,
+    CentredFields, FluidForceModel, FluidLattices, Reactions, SharedStencils, VoidageMap,
+    fluid_force,
 };
 use crate::fluid::{Field, FluidError, FluidSolver, FluidState, StepReport};
 use crate::particles::{Engine, EngineSnapshot, ParticleError};
@@ -205,8 +206,8 @@ pub struct Coupled {
     voidage: VoidageMap,
     /// ε and `∇×u` at the cell centres, packed for the interpolation to the particles.
     centred: CentredFields,
-    accumulated: [Field; 3],
-    accumulated_drag: [Field; 3],
+    /// The particles' reaction and (implicit drag) drag coefficients over the sub-steps.
+    accumulated: Reactions,
     /// With the explicit coupling: the particles' drag coefficients K (kg/s) given to the cell
     /// centres over the sub-steps, for [`CoupledReport::explicit_exchange`].
     exchange: Field,
@@ -247,8 +248,7 @@ impl Coupled {
         }
         let radius = engine.state().species().radius();
         let voidage = VoidageMap::new(&g, config.cell_ratio)?;
-        let accumulated = [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
-        let accumulated_drag = accumulated.clone();
+        let accumulated = Reactions::new(&g);
         let vorticity = [0, 1, 2].map(|_| Field::new(g.cell_dims(), 0.0));
         let exchange = Field::new(g.cell_dims(), 0.0);
         let lattices = SharedStencils::new(&FluidLattices::new(&g)).ok_or_else(|| {
@@ -262,7 +262,6 @@ impl Coupled {
             config,
             voidage,
             accumulated,
-            accumulated_drag,
             exchange,
             vorticity,
             radius,
@@ -330,6 +329,10 @@ impl Coupled {
     }
 
     /// Recomputes the voidage field from the particles; returns the solid volume, m³.
+    ///
+    /// Kept out of line (one call per sub-step) so that a profile separates the voidage
+    /// phase from the coupling around it, as the phase timers do.
+    #[inline(never)]
     fn update_voidage(&mut self) -> Result<f64, RunError> {
         let solid = self.voidage.compute(
             self.engine.state().positions(),
@@ -345,13 +348,7 @@ impl Coupled {
         let mut clock = Instant::now();
         let s = &mut self.fluid.state;
         s.eps_old.clone_from(&s.eps);
-        for field in self
-            .accumulated
-            .iter_mut()
-            .chain(self.accumulated_drag.iter_mut())
-        {
-            field.data.iter_mut().for_each(|x| *x = 0.0);
-        }
+        self.accumulated.clear();
         let explicit_fluid = !self.config.implicit_drag;
         if explicit_fluid {
             self.exchange.data.iter_mut().for_each(|x| *x = 0.0);
@@ -406,17 +403,16 @@ impl Coupled {
                 let mut k_particle = 0.0;
                 if self.config.implicit_drag && slip > 0.0 {
                     // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
-                    stencils.give_force_and_coefficient(
+                    stencils.give_force_and_coefficient_packed(
                         k * v - f.lift,
                         k,
                         &mut self.accumulated,
-                        &mut self.accumulated_drag,
                     );
                     if euler {
                         k_particle = k;
                     }
                 } else {
-                    stencils.give_force(reaction, &mut self.accumulated);
+                    stencils.give_force_packed(reaction, &mut self.accumulated);
                     if slip > 0.0 {
                         stencils.centre.distribute(k, &mut self.exchange.data);
                     }
@@ -451,21 +447,21 @@ impl Coupled {
         let mut given = Vec3::zeros();
         for d in 0..3 {
             let u = &self.fluid.state.u[d].data;
-            let b: f64 = self.accumulated[d].data.iter().sum();
-            let ku: f64 = (self.accumulated_drag[d].data.iter().zip(u))
+            let b: f64 = self.accumulated.force(d).sum();
+            let ku: f64 = (self.accumulated.coefficient(d).zip(u))
                 .map(|(kd, u)| kd * u)
                 .sum();
             given[d] = b - ku;
         }
         for d in 0..3 {
             let s = &mut self.fluid.state;
-            for (dst, src) in s.force[d].data.iter_mut().zip(&self.accumulated[d].data) {
+            for (dst, src) in s.force[d].data.iter_mut().zip(self.accumulated.force(d)) {
                 *dst = src * k;
             }
             for (dst, src) in s.drag[d]
                 .data
                 .iter_mut()
-                .zip(&self.accumulated_drag[d].data)
+                .zip(self.accumulated.coefficient(d))
             {
                 *dst = src * k;
             }
