@@ -88,7 +88,13 @@ impl FluidForce {
 /// branch than the straight path (a non-finite value, `Re_p` outside Dallavalle's range,
 /// ε, Д or a property out of range), the sub-models themselves are called, which give the
 /// error. `tests/fluid_force_fast_path.rs` checks the equality bit for bit.
+///
+/// `#[inline]`: inlined into the coupled step's loop over the beads, the call's argument and
+/// result copies (four `Vec3` and a `Result<FluidForce>` through memory) go away (callgrind:
+/// 117 fewer instructions per bead and sub-step). Inlining changes no floating-point
+/// operation: Rust neither contracts nor reassociates them.
 #[allow(clippy::too_many_arguments)]
+#[inline]
 pub fn fluid_force(
     model: &FluidForceModel,
     fluid: &Fluid,
