@@ -3,7 +3,9 @@
 //! - [`SharedStencils::stencils`] (six 1-D bases shared by the four staggered lattices) equals
 //!   [`Lattice::stencil`] of each lattice of [`FluidLattices::new`], inside and outside the
 //!   lattices, on random grids, and far outside them (where `⌊s⌋`, taken through `i64`,
-//!   saturates as the reference's `usize` does);
+//!   saturates as the reference's `usize` does), and on lattices with axes of a single node
+//!   (whose corner offset [`SharedStencils`] fixes to 0 once, where the reference decides it
+//!   per point);
 //! - [`Stencil::interpolate4`] on the packed centre fields equals [`Stencil::interpolate`]
 //!   of each field, and [`CentredFields`] packs ε and `∇×u` in that order;
 //! - [`FluidStencils::give_force_and_coefficient_packed`] into [`Reactions`] (force and K side
@@ -102,6 +104,28 @@ proptest! {
         for d in 0..3 {
             prop_assert_eq!(bits(&fast.velocity[d]), bits(&lat.velocity[d].stencil(p)));
             prop_assert_eq!(bits(&fast.velocity[d]), bits(&plain.velocity[d]));
+        }
+        prop_assert_eq!(bits(&fast.centre), bits(&lat.centre.stencil(p)));
+    }
+
+    #[test]
+    fn shared_stencils_equal_each_lattice_stencil_with_single_node_axes(
+        g in grid_strategy(),
+        f in prop::array::uniform3(-0.2f64..1.2),
+        single in prop::array::uniform3(any::<bool>()),
+    ) {
+        let mut lat = FluidLattices::new(&g);
+        for a in (0..3).filter(|&a| single[a]) {
+            lat.centre.nodes[a] = 1;
+            for v in &mut lat.velocity {
+                v.nodes[a] = 1;
+            }
+        }
+        let shared = SharedStencils::new(&lat).expect("the lattices still share their bases");
+        let p = point(&g, f);
+        let fast = shared.stencils(p);
+        for d in 0..3 {
+            prop_assert_eq!(bits(&fast.velocity[d]), bits(&lat.velocity[d].stencil(p)));
         }
         prop_assert_eq!(bits(&fast.centre), bits(&lat.centre.stencil(p)));
     }

@@ -186,17 +186,18 @@ impl Axis {
         }
     }
 
-    /// Along this axis, for coordinate `x`: the base node `b`, whether the axis steps (two
-    /// or more nodes) and the weights `[1 − f, f]` of the lower and upper node, the
-    /// operations of [`Lattice::stencil`] (module doc of [`crate::coupling::trilinear`]).
+    /// Along this axis, for coordinate `x`: the base node `b` and the weights `[1 − f, f]` of
+    /// the lower and upper node, the operations of [`Lattice::stencil`] (module doc of
+    /// [`crate::coupling::trilinear`]). Whether the axis steps at all is the lattice's, not
+    /// the point's: [`SharedStencils`] keeps it as the corner offsets `steps`.
     ///
     /// `⌊s⌋` goes through `i64` rather than `usize`: on x86-64 the conversions between `f64`
     /// and `i64` are single instructions, those of `usize` a dozen (its upper half has no
     /// hardware conversion). For `s ≥ 0` both truncate, and both saturate far beyond the
     /// last base node, so after the clamp `b` and `b as f64` are the same numbers.
-    fn basis(&self, x: f64) -> (usize, bool, [f64; 2]) {
+    fn basis(&self, x: f64) -> (usize, [f64; 2]) {
         if self.last_base < 0 {
-            return (0, false, [1.0, 0.0]);
+            return (0, [1.0, 0.0]);
         }
         let s = (x - self.origin) / self.spacing;
         let b = if s >= 0.0 {
@@ -205,18 +206,23 @@ impl Axis {
             0
         };
         let f = (s - b as f64).clamp(0.0, 1.0);
-        (b as usize, true, [1.0 - f, f])
+        (b as usize, [1.0 - f, f])
     }
 }
 
 /// The eight corners of a stencil from the per-axis bases of x, y, z, with `xy` the products
-/// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1) and the lattice's strides:
-/// the indices and weights `(w_x w_y) w_z` of [`Lattice::stencil`].
-fn corners(b: [(usize, bool, [f64; 2]); 3], xy: [f64; 4], strides: [usize; 3]) -> Stencil {
+/// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1), the lattice's strides and
+/// its corner offsets `steps` (the stride, or 0 along an axis of one node): the indices and
+/// weights `(w_x w_y) w_z` of [`Lattice::stencil`].
+fn corners(
+    b: [(usize, [f64; 2]); 3],
+    xy: [f64; 4],
+    strides: [usize; 3],
+    steps: [usize; 3],
+) -> Stencil {
     let base = b[0].0 * strides[0] + b[1].0 * strides[1] + b[2].0 * strides[2];
-    let step = |a: usize| if b[a].1 { strides[a] } else { 0 };
-    let (sx, sy, sz) = (step(0), step(1), step(2));
-    let wz = b[2].2;
+    let [sx, sy, sz] = steps;
+    let wz = b[2].1;
     Stencil {
         index: [
             base,
@@ -257,6 +263,9 @@ pub struct SharedStencils {
     centre: [Axis; 3],
     /// Strides of `u_x`, `u_y`, `u_z` and of the centre lattice.
     strides: [[usize; 3]; 4],
+    /// The same lattices' offsets from a stencil's lower to its upper corner along each axis:
+    /// the stride, or 0 along an axis of one node (as in [`Lattice::stencil`]).
+    steps: [[usize; 3]; 4],
 }
 
 impl SharedStencils {
@@ -278,15 +287,14 @@ impl SharedStencils {
                 }
             }
         }
+        let lattices = [l.velocity[0], l.velocity[1], l.velocity[2], l.centre];
+        let steps =
+            lattices.map(|l| [0, 1, 2].map(|a| if l.nodes[a] < 2 { 0 } else { l.strides[a] }));
         Some(SharedStencils {
             face,
             centre,
-            strides: [
-                l.velocity[0].strides,
-                l.velocity[1].strides,
-                l.velocity[2].strides,
-                l.centre.strides,
-            ],
+            strides: lattices.map(|l| l.strides),
+            steps,
         })
     }
 
@@ -302,22 +310,25 @@ impl SharedStencils {
             self.centre[1].basis(p.y),
             self.centre[2].basis(p.z),
         ];
-        let cc = products_xy(c[0].2, c[1].2);
+        let cc = products_xy(c[0].1, c[1].1);
+        let (st, sp) = (&self.strides, &self.steps);
         FluidStencils {
             velocity: [
                 corners(
                     [f[0], c[1], c[2]],
-                    products_xy(f[0].2, c[1].2),
-                    self.strides[0],
+                    products_xy(f[0].1, c[1].1),
+                    st[0],
+                    sp[0],
                 ),
                 corners(
                     [c[0], f[1], c[2]],
-                    products_xy(c[0].2, f[1].2),
-                    self.strides[1],
+                    products_xy(c[0].1, f[1].1),
+                    st[1],
+                    sp[1],
                 ),
-                corners([c[0], c[1], f[2]], cc, self.strides[2]),
+                corners([c[0], c[1], f[2]], cc, st[2], sp[2]),
             ],
-            centre: corners(c, cc, self.strides[3]),
+            centre: corners(c, cc, st[3], sp[3]),
         }
     }
 }
