@@ -103,33 +103,78 @@ impl FluidStencils {
 }
 
 impl FluidStencils {
-    /// [`Self::give_force`] of `f` into `force` and of `(k, k, k)` into `drag`, in one pass
-    /// over each velocity stencil (the implicit drag's source and coefficient, Eq. 4.2-19 with
-    /// every node receives the same products in the same order as from the two calls.
-    pub fn give_force_and_coefficient(
-        &self,
-        f: Vec3,
-        k: f64,
-        force: &mut [Field; 3],
-        drag: &mut [Field; 3],
-    ) {
-        for (d, (fd, kd)) in force.iter_mut().zip(drag.iter_mut()).enumerate() {
+    /// [`Self::give_force`] of `f` and of `(k, k, k)` into the packed [`Reactions`], in one
+    /// pass over each velocity stencil (the implicit drag's source and coefficient, Eq. 4.2-19
+    /// with R-11): `w f_d` into slot 0 and `w k` into slot 1 of every node of the `u_d`
+    /// stencil, the products of the two calls added in the same order slot by slot, with one
+    /// index (and one bounds check) per node instead of one per field.
+    pub fn give_force_and_coefficient_packed(&self, f: Vec3, k: f64, into: &mut Reactions) {
+        for (d, values) in into.values.iter_mut().enumerate() {
             let st = &self.velocity[d];
             for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
-                fd.data[i] += w * f[d];
-                kd.data[i] += w * k;
+                let node = &mut values[i];
+                node[0] += w * f[d];
+                node[1] += w * k;
+            }
+        }
+    }
+
+    /// [`Self::give_force`] into slot 0 of the packed [`Reactions`] (slot 1 untouched).
+    pub fn give_force_packed(&self, f: Vec3, into: &mut Reactions) {
+        for (d, values) in into.values.iter_mut().enumerate() {
+            let st = &self.velocity[d];
+            for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
+                values[i][0] += w * f[d];
             }
         }
     }
 }
 
+/// The particles' reaction accumulated over the sub-steps of a fluid step on the three
+/// velocity lattices, side by side per node: `[force, K]`, the reaction's component along
+/// the lattice's axis (N) and, with the implicit drag, the drag coefficients given to the node
+/// (kg/s). A particle's scatter then touches one place per node instead of one in each of two
+/// fields ([`FluidStencils::give_force_and_coefficient_packed`]); [`Reactions::force`] and
+/// [`Reactions::coefficient`] read the two slots back in the fields' node order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reactions {
+    values: [Vec<[f64; 2]>; 3],
+}
+
+impl Reactions {
+    /// Zeros on the `u_x`, `u_y`, `u_z` lattices of `grid` (ghosts included).
+    pub fn new(grid: &Grid) -> Self {
+        Reactions {
+            values: [0, 1, 2].map(|d| vec![[0.0; 2]; grid.face_dims(d).iter().product()]),
+        }
+    }
+
+    /// Sets every node back to zero.
+    pub fn clear(&mut self) {
+        for values in &mut self.values {
+            values.iter_mut().for_each(|v| *v = [0.0; 2]);
+        }
+    }
+
+    /// The accumulated force on the `u_d` lattice, node by node (slot 0).
+    pub fn force(&self, d: usize) -> impl Iterator<Item = f64> + '_ {
+        self.values[d].iter().map(|v| v[0])
+    }
+
+    /// The accumulated drag coefficient on the `u_d` lattice, node by node (slot 1).
+    pub fn coefficient(&self, d: usize) -> impl Iterator<Item = f64> + '_ {
+        self.values[d].iter().map(|v| v[1])
+    }
+}
+
 /// One axis of a lattice as [`Lattice::stencil`] sees it: node 0's coordinate, the spacing
-/// and the node count.
+/// and the last base node `nodes − 2` (negative for an axis of fewer than two nodes, along
+/// which the field is constant).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Axis {
     origin: f64,
     spacing: f64,
-    nodes: usize,
+    last_base: i64,
 }
 
 impl Axis {
@@ -137,36 +182,47 @@ impl Axis {
         Axis {
             origin: l.origin[a],
             spacing: l.spacing[a],
-            nodes: l.nodes[a],
+            last_base: l.nodes[a] as i64 - 2,
         }
     }
 
-    /// Along this axis, for coordinate `x`: the base node `b`, whether the axis steps (two
-    /// or more nodes) and the weights `[1 − f, f]` of the lower and upper node, the
-    /// operations of [`Lattice::stencil`] (module doc of [`crate::coupling::trilinear`]).
-    fn basis(&self, x: f64) -> (usize, bool, [f64; 2]) {
-        if self.nodes < 2 {
-            return (0, false, [1.0, 0.0]);
+    /// Along this axis, for coordinate `x`: the base node `b` and the weights `[1 − f, f]` of
+    /// the lower and upper node, the operations of [`Lattice::stencil`] (module doc of
+    /// [`crate::coupling::trilinear`]). Whether the axis steps at all is the lattice's, not
+    /// the point's: [`SharedStencils`] keeps it as the corner offsets `steps`.
+    ///
+    /// `⌊s⌋` goes through `i64` rather than `usize`: on x86-64 the conversions between `f64`
+    /// and `i64` are single instructions, those of `usize` a dozen (its upper half has no
+    /// hardware conversion). For `s ≥ 0` both truncate, and both saturate far beyond the
+    /// last base node, so after the clamp `b` and `b as f64` are the same numbers.
+    fn basis(&self, x: f64) -> (usize, [f64; 2]) {
+        if self.last_base < 0 {
+            return (0, [1.0, 0.0]);
         }
         let s = (x - self.origin) / self.spacing;
         let b = if s >= 0.0 {
-            (s as usize).min(self.nodes - 2)
+            (s as i64).min(self.last_base)
         } else {
             0
         };
         let f = (s - b as f64).clamp(0.0, 1.0);
-        (b, true, [1.0 - f, f])
+        (b as usize, [1.0 - f, f])
     }
 }
 
 /// The eight corners of a stencil from the per-axis bases of x, y, z, with `xy` the products
-/// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1) and the lattice's strides:
-/// the indices and weights `(w_x w_y) w_z` of [`Lattice::stencil`].
-fn corners(b: [(usize, bool, [f64; 2]); 3], xy: [f64; 4], strides: [usize; 3]) -> Stencil {
+/// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1), the lattice's strides and
+/// its corner offsets `steps` (the stride, or 0 along an axis of one node): the indices and
+/// weights `(w_x w_y) w_z` of [`Lattice::stencil`].
+fn corners(
+    b: [(usize, [f64; 2]); 3],
+    xy: [f64; 4],
+    strides: [usize; 3],
+    steps: [usize; 3],
+) -> Stencil {
     let base = b[0].0 * strides[0] + b[1].0 * strides[1] + b[2].0 * strides[2];
-    let step = |a: usize| if b[a].1 { strides[a] } else { 0 };
-    let (sx, sy, sz) = (step(0), step(1), step(2));
-    let wz = b[2].2;
+    let [sx, sy, sz] = steps;
+    let wz = b[2].1;
     Stencil {
         index: [
             base,
@@ -207,6 +263,9 @@ pub struct SharedStencils {
     centre: [Axis; 3],
     /// Strides of `u_x`, `u_y`, `u_z` and of the centre lattice.
     strides: [[usize; 3]; 4],
+    /// The same lattices' offsets from a stencil's lower to its upper corner along each axis:
+    /// the stride, or 0 along an axis of one node (as in [`Lattice::stencil`]).
+    steps: [[usize; 3]; 4],
 }
 
 impl SharedStencils {
@@ -219,7 +278,7 @@ impl SharedStencils {
         let same = |x: &Axis, y: &Axis| {
             x.origin.to_bits() == y.origin.to_bits()
                 && x.spacing.to_bits() == y.spacing.to_bits()
-                && x.nodes == y.nodes
+                && x.last_base == y.last_base
         };
         for d in 0..3 {
             for a in (0..3).filter(|&a| a != d) {
@@ -228,15 +287,14 @@ impl SharedStencils {
                 }
             }
         }
+        let lattices = [l.velocity[0], l.velocity[1], l.velocity[2], l.centre];
+        let steps =
+            lattices.map(|l| [0, 1, 2].map(|a| if l.nodes[a] < 2 { 0 } else { l.strides[a] }));
         Some(SharedStencils {
             face,
             centre,
-            strides: [
-                l.velocity[0].strides,
-                l.velocity[1].strides,
-                l.velocity[2].strides,
-                l.centre.strides,
-            ],
+            strides: lattices.map(|l| l.strides),
+            steps,
         })
     }
 
@@ -252,22 +310,25 @@ impl SharedStencils {
             self.centre[1].basis(p.y),
             self.centre[2].basis(p.z),
         ];
-        let cc = products_xy(c[0].2, c[1].2);
+        let cc = products_xy(c[0].1, c[1].1);
+        let (st, sp) = (&self.strides, &self.steps);
         FluidStencils {
             velocity: [
                 corners(
                     [f[0], c[1], c[2]],
-                    products_xy(f[0].2, c[1].2),
-                    self.strides[0],
+                    products_xy(f[0].1, c[1].1),
+                    st[0],
+                    sp[0],
                 ),
                 corners(
                     [c[0], f[1], c[2]],
-                    products_xy(c[0].2, f[1].2),
-                    self.strides[1],
+                    products_xy(c[0].1, f[1].1),
+                    st[1],
+                    sp[1],
                 ),
-                corners([c[0], c[1], f[2]], cc, self.strides[2]),
+                corners([c[0], c[1], f[2]], cc, st[2], sp[2]),
             ],
-            centre: corners(c, cc, self.strides[3]),
+            centre: corners(c, cc, st[3], sp[3]),
         }
     }
 }
