@@ -28,15 +28,48 @@
 
 use std::time::Instant;
 
+use clap::{Parser, ValueEnum};
 use sha2::{Digest, Sha256};
 
 use magbed::case::Case;
 use magbed::particles::Engine;
 
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|k| args.get(k + 1).cloned())
+/// Which magnetic field settings to measure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Fields {
+    Off,
+    On,
+    Both,
+}
+
+/// The coupled step's particle-steps per second on the thesis's sample geometry, its phase
+/// shares and the ratio to the particle engine alone (issue 6, item 9).
+#[derive(Debug, Parser)]
+#[command(name = "bench_coupled")]
+struct Args {
+    /// Particle counts, comma-separated.
+    #[arg(long = "n", value_delimiter = ',', default_value = "10000,50000")]
+    n: Vec<usize>,
+    /// Field off, on, or both.
+    #[arg(long, value_enum, default_value_t = Fields::Both)]
+    field: Fields,
+    /// Untimed fluid steps first (the close pack's start-up transient).
+    #[arg(long, default_value_t = 20)]
+    warm: usize,
+    /// Fluid steps per timed block (≥ 1).
+    #[arg(long, default_value_t = 3, value_parser = at_least_one)]
+    steps: usize,
+    /// Timed blocks (≥ 1).
+    #[arg(long, default_value_t = 3, value_parser = at_least_one)]
+    repeats: usize,
+}
+
+/// A count of at least 1.
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("{s:?} is not a whole number ≥ 1")),
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -52,19 +85,12 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let ns: Vec<usize> = arg(&args, "--n")
-        .unwrap_or_else(|| "10000,50000".to_string())
-        .split(',')
-        .map(|s| s.trim().parse())
-        .collect::<Result<_, _>>()?;
-    let warm: usize = arg(&args, "--warm").map_or(Ok(20), |s| s.parse())?;
-    let steps: usize = arg(&args, "--steps").map_or(Ok(3), |s| s.parse())?;
-    let repeats: usize = arg(&args, "--repeats").map_or(Ok(3), |s| s.parse())?;
-    let fields: Vec<bool> = match arg(&args, "--field").as_deref() {
-        Some("off") => vec![false],
-        Some("on") => vec![true],
-        _ => vec![false, true],
+    let args = Args::parse();
+    let (ns, warm, steps, repeats) = (args.n, args.warm, args.steps, args.repeats);
+    let fields: Vec<bool> = match args.field {
+        Fields::Off => vec![false],
+        Fields::On => vec![true],
+        Fields::Both => vec![false, true],
     };
     println!(
         "magbed bench_coupled: thesis sample geometry 20 x 90 x 10 cells, DTRATIO 50, implicit drag; warm {warm}, {repeats} x {steps} fluid steps, one thread"
