@@ -186,17 +186,18 @@ impl ContactList {
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) -> Result<(usize, usize)> {
-        let k = StickKernel::new(law, r, dt);
-        let a = Arrays { ids, x, v, omega };
-        match Isa::best() {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `best` returns AVX2 only if the processor supports it.
-            Isa::Avx2 => unsafe { self.blocked_avx2(law, &k, &a, force, torque) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: as above, for AVX-512F.
-            Isa::Avx512 => unsafe { self.blocked_avx512(law, &k, &a, force, torque) },
-            _ => self.blocked(law, &k, &a, force, torque),
-        }
+        self.apply_isa(
+            Some(Isa::best()),
+            law,
+            r,
+            dt,
+            ids,
+            x,
+            v,
+            omega,
+            force,
+            torque,
+        )
     }
 
     /// [`ContactList::apply`]'s contacts (the same arguments) evaluated pair by pair with

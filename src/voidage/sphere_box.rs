@@ -69,7 +69,7 @@ pub fn sphere_orthant_volume(a: f64, b: f64, c: f64, r: f64) -> f64 {
 /// negative bounds are evaluated here, the expensive closed form by the caller, so that
 /// [`OrthantMemo`] can reuse it. With `positive = positive_orthant` this is
 /// [`sphere_orthant_volume`], operation for operation.
-pub(crate) fn orthant_volume_with(
+fn orthant_volume_with(
     a: f64,
     b: f64,
     c: f64,
