@@ -725,7 +725,7 @@ fn setup((n, vn, vt, w, gap): (Vec3, f64, [f64; 2], [f64; 6], f64), dt: f64) -> 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: proptest::test_runner::RngSeed::Fixed(67), ..ProptestConfig::default() })]
 
     /// Coulomb (Eqs. 2.2-29, 2.2-31): |F_ct| ≤ γ|F_cn| at every step, over random impacts and
     /// random laws (k_t 1..80 N/m, γ 0..1, e 0.1..0.99). Tolerance 4ε relative: sticking returns

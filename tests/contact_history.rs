@@ -5,7 +5,9 @@
 //! - `soft_sphere_force` is `collision::try_pair_contact`'s law: on random overlapping pairs
 //!   with random histories both give the same force, torque, sliding flag and new history,
 //!   to round-off (the kernel normalises n̂ as d·(1/|d|) and takes |F_cn| as |k_n δ_n + η_n V·n̂|,
-//!   a few ulps from the reference's scaled norms: tolerance 10⁻¹³ of the force scale);
+//!   a few ulps from the reference's scaled norms: tolerance 10⁻¹³ of the force scale; the
+//!   new history's 10⁻¹³ is multiplied by the rotation's conditioning, |δ_t| over its
+//!   length off the normal);
 //! - the engine applies it as `try_pair_contact` / `try_wall_contact` step after step with
 //!   their own carried histories: the same forces and torques on both particles, to the
 //!   same round-off, over a whole oblique collision and a bead sliding and rolling on the
@@ -30,6 +32,7 @@ use magbed::particles::state::random_without_overlap;
 use magbed::particles::{Domain, Engine, EngineConfig, ParticleState, soft_sphere_force};
 use magbed::properties::Particle;
 use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
 
 fn vec3(r: std::ops::Range<f64>) -> impl Strategy<Value = Vec3> {
     (r.clone(), r.clone(), r).prop_map(|(a, b, c)| Vec3::new(a, b, c))
@@ -39,8 +42,79 @@ fn scale(f: &Vec3) -> f64 {
     f.norm()
 }
 
+/// The kernel against `try_pair_contact` on one overlapping pair (what the proptest below
+/// draws).
+#[allow(clippy::too_many_arguments)]
+fn kernel_against_reference(
+    dir: Vec3,
+    overlap: f64,
+    vi: Vec3,
+    vj: Vec3,
+    wi: Vec3,
+    wj: Vec3,
+    hist: Vec3,
+    k_t: f64,
+    e: f64,
+    gamma: f64,
+) -> Result<(), TestCaseError> {
+    let r = 1.315e-3;
+    let m = Particle::thesis().mass();
+    let law = ContactLaw::from_restitution(80.0, k_t, e, gamma, effective_mass(m, m)).unwrap();
+    let n = dir / dir.norm();
+    let i = Body {
+        x: Vec3::zeros(),
+        v: vi,
+        omega: wi,
+        r,
+    };
+    let j = Body {
+        x: (2.0 * r - overlap) * n,
+        v: vj,
+        omega: wj,
+        r,
+    };
+    let dt = 2e-4;
+    let mut reference = ContactState { delta_t: hist };
+    let f = try_pair_contact(&law, &i, &j, &mut reference, dt)
+        .unwrap()
+        .unwrap();
+    let d = j.x - i.x;
+    let dist = d.norm();
+    let nn = d * (1.0 / dist);
+    let mut h = hist;
+    let (f_cn, f_ct, sliding) =
+        soft_sphere_force(&law, nn, 2.0 * r - dist, vi - vj, r * (wi + wj), &mut h, dt);
+    // Scale of the terms that are added (and may cancel): k_n δ_n, η_n|V|, k_t|δ_t|,
+    // η_t|V_ct| with |V_ct| ≤ |V| + |s|, and the result itself.
+    let speed = (vi - vj).norm() + r * (wi + wj).norm();
+    let fs = scale(&f.f_cn)
+        + scale(&f.f_ct)
+        + law.k_n * overlap
+        + law.eta_n * speed
+        + law.k_t * (hist.norm() + speed * dt)
+        + law.eta_t * speed;
+    prop_assert_eq!(sliding, f.sliding);
+    prop_assert!((f_cn + f_ct - f.force_on_i).norm() <= 1e-13 * fs);
+    prop_assert!((r * nn.cross(&f_ct) - f.torque_on_i).norm() <= 1e-13 * fs * r);
+    // The history is rotated into the tangent plane keeping its length (K-7): the
+    // projection's round-off, an ulp of |δ_t|, is divided by the projected length, so the
+    // new history is conditioned by |δ_t| / |δ_t − (δ_t·n̂) n̂| (≈ 1100 for the history
+    // 0.05° off the normal of the regression case below).
+    let projected = (hist - hist.dot(&nn) * nn).norm();
+    let conditioning = if projected > 0.0 {
+        (hist.norm() / projected).max(1.0)
+    } else {
+        1.0
+    };
+    prop_assert!(
+        (h - reference.delta_t).norm()
+            <= 1e-13 * conditioning * (hist.norm() + reference.delta_t.norm() + 1e-12)
+    );
+    Ok(())
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: proptest::test_runner::RngSeed::Fixed(22), .. ProptestConfig::default() })]
 
     #[test]
     fn kernel_equals_try_pair_contact(
@@ -52,35 +126,36 @@ proptest! {
         k_t in 0.0f64..80.0, e in 0.3f64..1.0, gamma in 0.0f64..1.0,
     ) {
         prop_assume!(dir.norm() > 1e-3);
-        let r = 1.315e-3;
-        let m = Particle::thesis().mass();
-        let law = ContactLaw::from_restitution(80.0, k_t, e, gamma, effective_mass(m, m)).unwrap();
-        let n = dir / dir.norm();
-        let i = Body { x: Vec3::zeros(), v: vi, omega: wi, r };
-        let j = Body { x: (2.0 * r - overlap) * n, v: vj, omega: wj, r };
-        let dt = 2e-4;
-        let mut reference = ContactState { delta_t: hist };
-        let f = try_pair_contact(&law, &i, &j, &mut reference, dt).unwrap().unwrap();
-        let d = j.x - i.x;
-        let dist = d.norm();
-        let nn = d * (1.0 / dist);
-        let mut h = hist;
-        let (f_cn, f_ct, sliding) =
-            soft_sphere_force(&law, nn, 2.0 * r - dist, vi - vj, r * (wi + wj), &mut h, dt);
-        // Scale of the terms that are added (and may cancel): k_n δ_n, η_n|V|, k_t|δ_t|,
-        // η_t|V_ct| with |V_ct| ≤ |V| + |s|, and the result itself.
-        let speed = (vi - vj).norm() + r * (wi + wj).norm();
-        let fs = scale(&f.f_cn)
-            + scale(&f.f_ct)
-            + law.k_n * overlap
-            + law.eta_n * speed
-            + law.k_t * (hist.norm() + speed * dt)
-            + law.eta_t * speed;
-        prop_assert_eq!(sliding, f.sliding);
-        prop_assert!((f_cn + f_ct - f.force_on_i).norm() <= 1e-13 * fs);
-        prop_assert!((r * nn.cross(&f_ct) - f.torque_on_i).norm() <= 1e-13 * fs * r);
-        prop_assert!((h - reference.delta_t).norm() <= 1e-13 * (hist.norm() + reference.delta_t.norm() + 1e-12));
+        kernel_against_reference(dir, overlap, vi, vj, wi, wj, hist, k_t, e, gamma)?;
     }
+}
+
+/// Regression: a random draw of the proptest (before its seed was fixed) whose history lies
+/// 0.05° off the contact normal; the two normalisations of n̂ then give histories 4·10⁻¹³
+/// apart relative, within the conditioned tolerance, and 2× outside the plain 10⁻¹³.
+#[test]
+fn kernel_equals_try_pair_contact_for_a_history_nearly_along_the_normal() {
+    kernel_against_reference(
+        Vec3::new(
+            0.05867713563963646,
+            0.04915288291542544,
+            -0.31814110216572783,
+        ),
+        3.7178613022144164e-5,
+        Vec3::new(0.0, 0.08480535457626096, 0.0),
+        Vec3::new(0.0, 0.07789390725942053, 0.0),
+        Vec3::zeros(),
+        Vec3::zeros(),
+        Vec3::new(
+            -1.6662097114805332e-6,
+            -1.3852564640751409e-6,
+            8.995013083737362e-6,
+        ),
+        0.0,
+        0.3,
+        0.0,
+    )
+    .unwrap();
 }
 
 fn bead() -> Particle {

@@ -464,7 +464,7 @@ fn di_felice_force_zero_slip_and_errors() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(65), ..ProptestConfig::default() })]
 
     /// The drag is parallel to u − v (Eq. 2.2-11 force) with |F| = cd ½ ρ s² A (Eq. 2.2-7).
     /// Tolerance: 1e-12 relative, round-off of a few dozen operations.

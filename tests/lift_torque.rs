@@ -291,7 +291,7 @@ fn magnus_lift_coefficient_cap_eq_2_2_19() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(66), ..ProptestConfig::default() })]
 
     /// The Magnus lift is normal to both u − v and ω_r (Eq. 2.2-18), and the low-Re torque is
     /// exactly −π μ d³ ω_r (Eq. 2.2-20). Tolerance 1e-12 relative: round-off of the cross

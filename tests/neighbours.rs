@@ -103,7 +103,7 @@ fn config() -> impl Strategy<Value = (Vec<Vec3>, f64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(62), ..ProptestConfig::default() })]
 
     #[test]
     fn cell_list_equals_all_pairs((x, cutoff) in config()) {

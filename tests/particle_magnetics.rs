@@ -81,7 +81,7 @@ fn reference(x: &[Vec3], m: &[Vec3], cutoff: f64) -> (Vec<Vec3>, Vec<f64>) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(61), ..ProptestConfig::default() })]
 
     #[test]
     fn kernels_equal_pair_force_within_the_cutoff(

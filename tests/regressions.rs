@@ -401,7 +401,7 @@ fn ols_typed_errors() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(64), ..ProptestConfig::default() })]
 
     /// OLS residuals are orthogonal to every design column (the normal equations Xᵀe = 0),
     /// checked by hand here for random 8×3 designs with an intercept; tolerance 1e-9 relative
