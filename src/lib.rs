@@ -32,6 +32,7 @@ pub mod collision;
 pub mod constants;
 pub mod coupling;
 pub mod drag;
+pub mod elementary;
 pub mod error;
 pub mod experiment;
 pub mod fluid;

@@ -12,13 +12,19 @@
 //!   by side per node) equals two [`FluidStencils::give_force`] into separate fields, and
 //!   [`FluidStencils::give_force_packed`] one, over several particles in turn (each slot
 //!   receives the same products in the same order, so the sums agree exactly);
+//! - [`StencilBlock`] (the stencils, interpolations and reactions of a block of particles at
+//!   once, in vector instructions, for every supported instruction set) equals
+//!   [`SharedStencils::stencils`] and the [`FluidStencils`] methods point by point, inside,
+//!   outside and far outside the column, at infinity and NaN;
 //! - [`OrthantMemo::volume`], reused over the corner orthants of one sphere as
 //!   `SolidVolume::add_sphere` does for a sphere crossing several planes along an axis,
 //!   equals [`sphere_orthant_volume`].
 
 use magbed::Vec3;
+use magbed::coupling::particle_forces::LANES;
 use magbed::coupling::{CentredFields, FluidLattices, Reactions, SharedStencils, Stencil};
 use magbed::fluid::{Field, Grid};
+use magbed::particles::Isa;
 use magbed::voidage::{OrthantMemo, sphere_orthant_volume};
 use proptest::prelude::*;
 
@@ -92,6 +98,8 @@ fn shared_stencils_saturate_as_each_lattice_stencil() {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig { rng_seed: proptest::test_runner::RngSeed::Fixed(68), ..ProptestConfig::default() })]
+
     #[test]
     fn shared_stencils_equal_each_lattice_stencil(
         g in grid_strategy(),
@@ -230,5 +238,151 @@ proptest! {
         memo.clear();
         let plain = sphere_orthant_volume(coord[0][0], 0.5 * r, -0.25 * r, r);
         prop_assert_eq!(memo.volume(coord[0][0], 0.5 * r, -0.25 * r, r).to_bits(), plain.to_bits());
+    }
+}
+
+/// A block of points, each inside, outside or far outside the column (and non-finite), and
+/// its point-by-point stencils and interpolations.
+fn block_points(g: &Grid, fracs: &[[f64; 3]], far: &[(usize, f64)]) -> Vec<Vec3> {
+    let mut x: Vec<Vec3> = fracs.iter().map(|&f| point(g, f)).collect();
+    for &(l, v) in far {
+        let n = x.len();
+        x[l % n][l % 3] = v;
+    }
+    x
+}
+
+/// [`StencilBlock`] (the coupled step's: the stencils, interpolations and reactions of a
+/// block of particles at once, in vector instructions) against [`SharedStencils::stencils`]
+/// and [`FluidStencils`] point by point, for every supported instruction set: the same
+/// indices and weights in every lane and lattice, the same velocity and packed centre
+/// fields, and the same reactions, bit for bit. Points run from inside the column to a
+/// little outside it, and some lanes are far outside it or infinite (where the block's
+/// `⌊s⌋` by 2⁵² rounding must clamp as the conversion does) or NaN.
+fn check_block(g: &Grid, x: &[Vec3], seed: f64, forces: &[(Vec3, f64)]) {
+    let lat = FluidLattices::new(g);
+    let shared = SharedStencils::new(&lat).expect("the grid's lattices share their bases");
+    let u = [0, 1, 2].map(|d| field(g.face_dims(d), seed + d as f64));
+    let mut packed = CentredFields::new(g);
+    packed.set_vorticity(&[1.0, 2.0, 3.0].map(|k| field(g.cell_dims(), -seed * k)));
+    packed.set_voidage(&field(g.cell_dims(), 0.5 * seed));
+    for isa in Isa::supported() {
+        let mut block = shared.new_block();
+        shared.fill_block_isa(isa, x, &mut block);
+        assert_eq!(block.len(), x.len().min(LANES));
+        let mut vel = [[0.0; LANES]; 3];
+        block.velocity(&u, &mut vel);
+        let mut four = [[0.0; LANES]; 4];
+        block.centred4(packed.values(), &mut four);
+        let (mut by_point, mut by_block) = (Reactions::new(g), Reactions::new(g));
+        for (l, &p) in x.iter().enumerate().take(LANES) {
+            let st = shared.stencils(p);
+            for d in 0..3 {
+                assert_eq!(
+                    bits(&block.stencil(d, l)),
+                    bits(&st.velocity[d]),
+                    "{isa:?} {p:?}"
+                );
+            }
+            assert_eq!(
+                bits(&block.stencil(3, l)),
+                bits(&st.centre),
+                "{isa:?} {p:?}"
+            );
+            let v = st.velocity(&u);
+            for d in 0..3 {
+                assert_eq!(vel[d][l].to_bits(), v[d].to_bits(), "{isa:?} {p:?} u_{d}");
+            }
+            let c = st.centre.interpolate4(packed.values());
+            for k in 0..4 {
+                assert_eq!(
+                    four[k][l].to_bits(),
+                    c[k].to_bits(),
+                    "{isa:?} {p:?} field {k}"
+                );
+            }
+            if p.iter().all(|a| a.is_finite()) {
+                let (f, k) = forces[l % forces.len()];
+                if l % 2 == 0 {
+                    st.give_force_and_coefficient_packed(f, k, &mut by_point);
+                    block.give_force_and_coefficient_packed(l, f, k, &mut by_block);
+                } else {
+                    st.give_force_packed(f, &mut by_point);
+                    block.give_force_packed(l, f, &mut by_block);
+                }
+            }
+        }
+        for d in 0..3 {
+            assert_eq!(
+                slot_bits(by_block.force(d)),
+                slot_bits(by_point.force(d)),
+                "{isa:?}"
+            );
+            assert_eq!(
+                slot_bits(by_block.coefficient(d)),
+                slot_bits(by_point.coefficient(d)),
+                "{isa:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_block_of_stencils_equals_the_stencils_point_by_point_far_outside_and_non_finite() {
+    let g = Grid::new([4, 7, 3], [2e-3, 3e-3, 5e-3]).expect("a valid grid");
+    let fracs: Vec<[f64; 3]> = (0..LANES)
+        .map(|l| {
+            let t = l as f64 / LANES as f64;
+            [t * 1.4 - 0.2, 1.2 - t * 1.4, 0.5 + 0.6 * (t * 7.0).sin()]
+        })
+        .collect();
+    let far = [
+        (0, -f64::INFINITY),
+        (1, -1e300),
+        (2, -1e19),
+        (3, 9.3e18),
+        (4, 4.6e15),
+        (5, 1e19),
+        (6, 1e300),
+        (7, f64::INFINITY),
+        (8, f64::NAN),
+        (9, 2.0f64.powi(52)),
+        (10, 2.0f64.powi(53) + 2.0),
+    ];
+    let forces = [
+        (Vec3::new(1e-4, -2e-4, 3e-5), 2e-3),
+        (Vec3::new(-1e-5, 0.0, 1e-4), 0.0),
+    ];
+    check_block(&g, &block_points(&g, &fracs, &far), 1.3, &forces);
+    // A short block, and the same points of the pack's lattice nodes exactly.
+    check_block(&g, &block_points(&g, &fracs[..5], &[]), 0.7, &forces);
+    let nodes: Vec<Vec3> = (0..LANES)
+        .map(|l| {
+            Vec3::new(
+                (l % 5) as f64 * 2e-3,
+                (l % 8) as f64 * 1.5e-3,
+                (l % 4) as f64 * 2.5e-3,
+            )
+        })
+        .collect();
+    check_block(&g, &nodes, 2.1, &forces);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, rng_seed: proptest::test_runner::RngSeed::Fixed(69), ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_block_of_stencils_equals_the_stencils_point_by_point(
+        g in grid_strategy(),
+        fracs in prop::collection::vec(prop::array::uniform3(-0.2f64..1.2), 1..=LANES),
+        seed in 0.1f64..3.0,
+        forces in prop::collection::vec(
+            (prop::array::uniform3(-1e-3f64..1e-3), 0.0f64..1e-2),
+            1..4,
+        ),
+    ) {
+        let forces: Vec<(Vec3, f64)> =
+            forces.into_iter().map(|(f, k)| (Vec3::new(f[0], f[1], f[2]), k)).collect();
+        check_block(&g, &block_points(&g, &fracs, &[]), seed, &forces);
     }
 }

@@ -16,15 +16,23 @@
 //! floating-point operations in their order: any difference is an error of that claim, and a
 //! run's state (and its SHA-256 in `bench_coupled`) must not change with it.
 //!
+//! The block form `fluid_forces` (the coupled step's: the straight path for a block of
+//! particles at once, in vector instructions) is checked against `fluid_force` lane by lane,
+//! for every instruction set the processor supports, in the same way: every lane's bits, or
+//! the error of the first lane a sub-model refuses.
+//!
 //! Inputs: a proptest over realistic and extreme values (ε in (0, 1] and beyond, slips from 0
 //! to `Re_p` beyond 2·10⁵, spins and vorticities putting Λ inside and outside Mei's range and
 //! `Re_ω` below 20, between 20 and 1000 and above, zero vorticity, zero relative spin, lift
 //! and torque on and off, Д < 1, NaN, ±∞, ±0, subnormals and `f64::MAX`), and a fixed-seed
 //! sweep that also counts that every branch was reached.
 
-use magbed::coupling::particle_forces::{FluidForce, FluidForceModel, fluid_force};
+use magbed::coupling::particle_forces::{
+    FluidForce, FluidForceInputs, FluidForceModel, LANES, fluid_force, fluid_forces_isa,
+};
 use magbed::drag::drag_force;
 use magbed::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
+use magbed::particles::Isa;
 use magbed::properties::Fluid;
 use magbed::torque::ViscousTorque;
 use magbed::{ModelError, Result, Vec3};
@@ -259,7 +267,7 @@ fn direction() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(20_000))]
+    #![proptest_config(ProptestConfig { cases: 20_000, rng_seed: proptest::test_runner::RngSeed::Fixed(63), ..ProptestConfig::default() })]
 
     /// Same bits or the same error, on inputs from the strategy above.
     #[test]
@@ -536,4 +544,152 @@ fn boundaries_and_non_finite_inputs_give_the_same_result() {
             }
         }
     }
+}
+
+/// `fluid_forces` for blocks of the fixed-seed sweep's kind of inputs, against `fluid_force`
+/// lane by lane, for every supported instruction set: the same bits in every lane, or the
+/// first refused lane's error. Per block one model, fluid and diameter (as in a run); the
+/// block's length runs over 1..=LANES, lanes beyond it hold NaN from earlier blocks (they
+/// must not matter), and one block in three has a non-finite or out-of-range input in one
+/// lane (speeds up to 10^0.5 m/s keep `Re_p` inside Dallavalle's range elsewhere). Counted
+/// and asserted: clean blocks, refused blocks, skipped Saffman–Mei lifts, and blocks whose
+/// bad input the model does not use (the lane goes to the sub-models, which accept it).
+#[test]
+fn fluid_forces_of_a_block_equal_fluid_force_lane_by_lane_for_every_isa() {
+    let isas = Isa::supported();
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let (mut clean, mut refused, mut skipped, mut fallback) = (0, 0, 0, 0);
+    let mut inputs = FluidForceInputs::default();
+    let mut lanes = [Input {
+        model: FluidForceModel {
+            drag_factor: 1.0,
+            lift: true,
+            torque: true,
+        },
+        fluid: Fluid::water(),
+        d_p: 2.63e-3,
+        eps: 1.0,
+        u: Vec3::zeros(),
+        curl_u: Vec3::zeros(),
+        v: Vec3::zeros(),
+        omega: Vec3::zeros(),
+    }; LANES];
+    for b in 0..6_000u32 {
+        let model = FluidForceModel {
+            drag_factor: if b % 3 == 0 {
+                0.3 + 0.7 * rng.unit()
+            } else {
+                1.0
+            },
+            lift: b % 4 != 1,
+            torque: b % 4 != 2,
+        };
+        let fluid = Fluid::water();
+        let d_p = if b % 5 == 0 {
+            1e-4 + 1e-2 * rng.unit()
+        } else {
+            2.63e-3
+        };
+        let n = 1 + (b as usize * 7) % LANES;
+        for (l, x) in lanes.iter_mut().enumerate().take(n) {
+            let u = rng.vector(-6.0, 0.5);
+            let curl_u = if l % 13 == 0 {
+                Vec3::zeros()
+            } else {
+                rng.vector(-3.0, 4.0)
+            };
+            *x = Input {
+                model,
+                fluid,
+                d_p,
+                eps: if l % 7 == 0 {
+                    1.0
+                } else {
+                    0.05 + 0.95 * rng.unit()
+                },
+                u,
+                curl_u,
+                v: if l % 11 == 0 {
+                    u
+                } else {
+                    rng.vector(-6.0, 0.5)
+                },
+                omega: if l % 17 == 0 {
+                    0.5 * curl_u
+                } else {
+                    rng.vector(-3.0, 4.0)
+                },
+            };
+        }
+        if b % 3 == 0 {
+            let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MAX, 0.0][b as usize % 5];
+            let x = &mut lanes[(b as usize / 3) % n];
+            match (b / 3) % 5 {
+                0 => x.u.x = bad,
+                1 => x.v.y = bad,
+                2 => x.curl_u.z = bad,
+                3 => x.omega.x = bad,
+                _ => x.eps = bad,
+            }
+        }
+        for (l, x) in lanes.iter().enumerate().take(n) {
+            inputs.set(l, x.eps, x.u, x.curl_u, x.v, x.omega);
+        }
+        // What fluid_force gives lane by lane: all results, or the first error.
+        let want: Result<Vec<FluidForce>> = lanes[..n]
+            .iter()
+            .map(|x| {
+                fluid_force(
+                    &x.model, &x.fluid, x.d_p, x.eps, x.u, x.curl_u, x.v, x.omega,
+                )
+            })
+            .collect();
+        for &isa in &isas {
+            let mut out = [FluidForce::default(); LANES];
+            let got = fluid_forces_isa(isa, &model, &fluid, d_p, &inputs, n, &mut out);
+            match (&want, got) {
+                (Ok(w), Ok(())) => {
+                    for l in 0..n {
+                        assert_eq!(
+                            ok_bits(&out[l]),
+                            ok_bits(&w[l]),
+                            "{isa:?} block {b} lane {l}"
+                        );
+                    }
+                }
+                (Err(w), Err(g)) => assert_eq!(err_key(&g), err_key(w), "{isa:?} block {b}"),
+                (w, g) => panic!("{isa:?} block {b}: fluid_force {w:?}, fluid_forces {g:?}"),
+            }
+        }
+        match &want {
+            Ok(w) => {
+                clean += 1;
+                skipped += w.iter().filter(|f| f.lift_skipped).count();
+            }
+            Err(_) => refused += 1,
+        }
+        // Lanes that went to the sub-models without an error (a non-finite input that the
+        // model ignores, e.g. ω without lift and torque).
+        if b % 3 == 0 && want.is_ok() {
+            fallback += 1;
+        }
+        // Stale lanes for the next block: NaN everywhere beyond n.
+        for l in n..LANES {
+            inputs.set(
+                l,
+                f64::NAN,
+                Vec3::repeat(f64::NAN),
+                Vec3::repeat(f64::NAN),
+                Vec3::repeat(f64::NAN),
+                Vec3::repeat(f64::NAN),
+            );
+        }
+    }
+    println!(
+        "{clean} clean blocks, {refused} refused, {skipped} lifts skipped, {fallback} fallbacks"
+    );
+    assert!(
+        clean >= 3000 && refused >= 1000 && skipped >= 1000 && fallback >= 100,
+        "coverage: {clean} clean blocks, {refused} refused, {skipped} lifts skipped, {fallback} fallbacks"
+    );
 }

@@ -8,9 +8,11 @@
 //! no-slip mirror) and the first interior node.
 
 use crate::Vec3;
+use crate::coupling::particle_forces::LANES;
 use crate::coupling::trilinear::{Lattice, Stencil};
 use crate::error::{ModelError, Result};
 use crate::fluid::{Field, Grid};
+use crate::particles::Isa;
 use crate::voidage::{SolidVolume, UniformGrid};
 
 /// The lattice of `u_d` (faces normal to axis d) with its ghosts.
@@ -329,6 +331,246 @@ impl SharedStencils {
                 corners([c[0], c[1], f[2]], cc, st[2], sp[2]),
             ],
             centre: corners(c, cc, st[3], sp[3]),
+        }
+    }
+}
+
+/// 2⁵²: for `0 ≤ s < 2⁵²`, `(s + 2⁵²) − 2⁵²` is `s` rounded to an integer, and the bits of
+/// `n + 2⁵²` less those of 2⁵² are the integer `n` itself.
+const TWO52: f64 = 4_503_599_627_370_496.0;
+
+impl Axis {
+    /// [`Axis::basis`] with the base node as a double (`⌊s⌋` by the 2⁵² rounding instead of
+    /// a conversion, so that a loop of it needs no instruction beyond SSE2 and AVX's):
+    /// the same numbers. For `0 ≤ s < 2⁵²` the rounded `t` less 1 where it rounded up is
+    /// `⌊s⌋`; beyond 2⁵² (and for +∞) `t ≥ s` is past the last base node, as the saturating
+    /// conversion is, and the clamp makes both the last base node; NaN takes node 0.
+    #[inline(always)]
+    fn basis_f(&self, x: f64, last_base: f64) -> (f64, [f64; 2]) {
+        if self.last_base < 0 {
+            return (0.0, [1.0, 0.0]);
+        }
+        let s = (x - self.origin) / self.spacing;
+        let b = if s >= 0.0 {
+            let t = (s + TWO52) - TWO52;
+            let floor = if t > s { t - 1.0 } else { t };
+            floor.min(last_base)
+        } else {
+            0.0
+        };
+        let f = (s - b).clamp(0.0, 1.0);
+        (b, [1.0 - f, f])
+    }
+}
+
+/// The stencils of [`SharedStencils::stencils`] for a block of up to [`LANES`] points, one
+/// array per lattice and corner (`weight[lattice][corner][lane]`; lattices `u_x`, `u_y`,
+/// `u_z`, centre), so that the loops over the block's points run in vector instructions:
+/// [`SharedStencils::fill_block`] computes them, [`StencilBlock::velocity`] and
+/// [`StencilBlock::centred4`] interpolate, and the `give_*` methods distribute. Each lane
+/// holds exactly the indices and weights of [`SharedStencils::stencils`] of its point, and
+/// every sum is taken over the corners in the same order, so the results equal those of the
+/// point-by-point [`FluidStencils`] bit for bit (`tests/coupling_fast_paths.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StencilBlock {
+    /// Points in the block.
+    n: usize,
+    /// Index of corner 0 on each lattice, per lane.
+    base: [[usize; LANES]; 4],
+    /// The eight weights on each lattice, per lane.
+    weight: [[[f64; LANES]; 8]; 4],
+    /// Each lattice's offset from corner 0 to corner c (the same for every point).
+    offset: [[usize; 8]; 4],
+}
+
+impl StencilBlock {
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the block holds no point.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// The stencil of lane `l` on lattice `lattice` (0, 1, 2: `u_x`, `u_y`, `u_z`; 3: centre)
+    /// as a [`Stencil`]: the one [`SharedStencils::stencils`] gives for the point.
+    pub fn stencil(&self, lattice: usize, l: usize) -> Stencil {
+        Stencil {
+            index: self.offset[lattice].map(|o| self.base[lattice][l] + o),
+            weight: [0, 1, 2, 3, 4, 5, 6, 7].map(|c| self.weight[lattice][c][l]),
+        }
+    }
+
+    /// The fluid velocity at each point of the block (m/s), as [`FluidStencils::velocity`]:
+    /// `out[d][l]` for component d of lane l. `u` are the fields on the lattices the block
+    /// was filled for.
+    pub fn velocity(&self, u: &[Field; 3], out: &mut [[f64; LANES]; 3]) {
+        for d in 0..3 {
+            self.interpolate(d, &u[d].data, &mut out[d]);
+        }
+    }
+
+    /// `Σ_c w_c values[index_c]` on lattice `lattice` for each lane, summed over the corners
+    /// in order as [`Stencil::interpolate`] does.
+    #[inline(always)]
+    fn interpolate(&self, lattice: usize, values: &[f64], out: &mut [f64; LANES]) {
+        // Indices are nodes of the lattice by construction; `min` with the last one tells
+        // the compiler so (no bounds check inside the loop) and changes none of them.
+        let Some(last) = values.len().checked_sub(1) else {
+            return;
+        };
+        let (base, weight, offset) = (
+            &self.base[lattice],
+            &self.weight[lattice],
+            &self.offset[lattice],
+        );
+        for l in 0..self.n.min(LANES) {
+            let b = base[l];
+            let mut acc = weight[0][l] * values[(b + offset[0]).min(last)];
+            for c in 1..8 {
+                acc += weight[c][l] * values[(b + offset[c]).min(last)];
+            }
+            out[l] = acc;
+        }
+    }
+
+    /// The four packed centre fields ([`CentredFields::values`]) at each point, as
+    /// [`Stencil::interpolate4`] of the centre stencil: `out[k][l]` for field k of lane l.
+    pub fn centred4(&self, values: &[[f64; 4]], out: &mut [[f64; LANES]; 4]) {
+        let Some(last) = values.len().checked_sub(1) else {
+            return;
+        };
+        let (base, weight, offset) = (&self.base[3], &self.weight[3], &self.offset[3]);
+        for l in 0..self.n.min(LANES) {
+            let b = base[l];
+            let v0 = values[(b + offset[0]).min(last)];
+            let mut acc = [0, 1, 2, 3].map(|k| weight[0][l] * v0[k]);
+            for c in 1..8 {
+                let v = values[(b + offset[c]).min(last)];
+                for k in 0..4 {
+                    acc[k] += weight[c][l] * v[k];
+                }
+            }
+            for k in 0..4 {
+                out[k][l] = acc[k];
+            }
+        }
+    }
+
+    /// [`FluidStencils::give_force_and_coefficient_packed`] for lane `l`.
+    #[inline]
+    pub fn give_force_and_coefficient_packed(
+        &self,
+        l: usize,
+        f: Vec3,
+        k: f64,
+        into: &mut Reactions,
+    ) {
+        for (d, values) in into.values.iter_mut().enumerate() {
+            let b = self.base[d][l];
+            for c in 0..8 {
+                let w = self.weight[d][c][l];
+                let node = &mut values[b + self.offset[d][c]];
+                node[0] += w * f[d];
+                node[1] += w * k;
+            }
+        }
+    }
+
+    /// [`FluidStencils::give_force_packed`] for lane `l`.
+    #[inline]
+    pub fn give_force_packed(&self, l: usize, f: Vec3, into: &mut Reactions) {
+        for (d, values) in into.values.iter_mut().enumerate() {
+            let b = self.base[d][l];
+            for c in 0..8 {
+                values[b + self.offset[d][c]][0] += self.weight[d][c][l] * f[d];
+            }
+        }
+    }
+}
+
+impl SharedStencils {
+    /// An empty block of stencils on these lattices.
+    pub fn new_block(&self) -> StencilBlock {
+        let offset = self.steps.map(|[sx, sy, sz]| {
+            [0, 1, 2, 3, 4, 5, 6, 7].map(|c| (c & 1) * sx + (c >> 1 & 1) * sy + (c >> 2) * sz)
+        });
+        StencilBlock {
+            n: 0,
+            base: [[0; LANES]; 4],
+            weight: [[[0.0; LANES]; 8]; 4],
+            offset,
+        }
+    }
+
+    /// The stencils of the points `x` (m; at most [`LANES`], the rest ignored) into `out`
+    /// (a block from [`Self::new_block`] of these lattices), compiled for the widest
+    /// instruction set the processor has ([`crate::particles::isa`]; the same numbers in
+    /// every version).
+    pub fn fill_block(&self, x: &[Vec3], out: &mut StencilBlock) {
+        self.fill_block_isa(Isa::best(), x, out)
+    }
+
+    /// [`Self::fill_block`] compiled for `isa` (an unsupported one falls back to the
+    /// baseline).
+    pub fn fill_block_isa(&self, isa: Isa, x: &[Vec3], out: &mut StencilBlock) {
+        let x = &x[..x.len().min(LANES)];
+        match isa.or_baseline() {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
+            Isa::Avx2 => unsafe { self.fill_avx2(x, out) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above, for AVX-512F.
+            Isa::Avx512 => unsafe { self.fill_avx512(x, out) },
+            _ => self.fill(x, out),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fill_avx2(&self, x: &[Vec3], out: &mut StencilBlock) {
+        self.fill(x, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn fill_avx512(&self, x: &[Vec3], out: &mut StencilBlock) {
+        self.fill(x, out)
+    }
+
+    /// The loop of [`Self::fill_block`]: per point the six 1-D bases, the products
+    /// `w_x w_y` and the corner weights `(w_x w_y) w_z` of [`Self::stencils`], and the index
+    /// of corner 0 as `Σ_a b_a stride_a` (exact in doubles below 2⁵², read back through the
+    /// 2⁵² bits).
+    #[inline(always)]
+    fn fill(&self, x: &[Vec3], out: &mut StencilBlock) {
+        let n = x.len().min(LANES);
+        out.n = n;
+        let last = |a: &Axis| a.last_base.max(0) as f64;
+        let (lf, lc) = (self.face.map(|a| last(&a)), self.centre.map(|a| last(&a)));
+        let strides = self.strides.map(|s| s.map(|v| v as f64));
+        for (l, p) in x.iter().enumerate().take(n) {
+            let f = [0, 1, 2].map(|a| self.face[a].basis_f(p[a], lf[a]));
+            let c = [0, 1, 2].map(|a| self.centre[a].basis_f(p[a], lc[a]));
+            let cc = products_xy(c[0].1, c[1].1);
+            let lattices = [
+                ([f[0], c[1], c[2]], products_xy(f[0].1, c[1].1)),
+                ([c[0], f[1], c[2]], products_xy(c[0].1, f[1].1)),
+                ([c[0], c[1], f[2]], cc),
+                (c, cc),
+            ];
+            for (lat, (b, xy)) in lattices.into_iter().enumerate() {
+                let st = strides[lat];
+                let base = b[0].0 * st[0] + b[1].0 * st[1] + b[2].0 * st[2];
+                out.base[lat][l] = ((base + TWO52).to_bits() - TWO52.to_bits()) as usize;
+                let wz = b[2].1;
+                for (c, &w) in xy.iter().enumerate() {
+                    out.weight[lat][c][l] = w * wz[0];
+                    out.weight[lat][c + 4][l] = w * wz[1];
+                }
+            }
         }
     }
 }

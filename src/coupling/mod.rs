@@ -15,7 +15,8 @@ pub mod particle_forces;
 pub mod trilinear;
 
 pub use fluid_fields::{
-    CentredFields, FluidLattices, FluidStencils, Reactions, SharedStencils, VoidageMap,
+    CentredFields, FluidLattices, FluidStencils, Reactions, SharedStencils, StencilBlock,
+    VoidageMap,
 };
 pub use particle_forces::{FluidForce, FluidForceModel, drag_factor_for_field, fluid_force};
 pub use trilinear::{Lattice, Stencil};

@@ -14,7 +14,9 @@
 use std::f64::consts::PI;
 
 use crate::drag::{DragCorrection, drag_force};
+use crate::elementary;
 use crate::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
+use crate::particles::Isa;
 use crate::properties::{Fluid, Particle};
 use crate::torque::ViscousTorque;
 use crate::{ModelError, Result, Vec3};
@@ -111,15 +113,6 @@ pub fn fluid_force(
     }
 }
 
-/// Whether all three components of `a` are finite: `x − x` is exactly +0 for a finite `x`
-/// and NaN for ±∞ or NaN, so the sum is 0 exactly when every component is finite (one
-/// comparison instead of three bit tests).
-#[inline]
-#[allow(clippy::eq_op)] // x − x is the test: not 0 for x = ±∞ or NaN
-fn finite3(a: Vec3) -> bool {
-    (a.x - a.x) + (a.y - a.y) + (a.z - a.z) == 0.0
-}
-
 /// Whether `x` is finite and strictly positive (false for NaN).
 #[inline]
 fn positive_finite(x: f64) -> bool {
@@ -133,11 +126,119 @@ fn finite(x: f64) -> bool {
     x - x == 0.0
 }
 
-/// [`fluid_force`] evaluated without the sub-models' validation and `Result`s: the same
-/// floating-point operations in the same order (the same `sqrt`, `log10`, `exp`, `powf`
-/// calls with the same arguments, nalgebra's `norm` and `cross`), each shared quantity
-/// (`|u−v|`, `|∇×u|`, `ω_r`, `|ω_r|`, `Re_ω`, `A`) computed once. `None` wherever
-/// [`composed`] could err or branch otherwise; then the caller asks it.
+/// The quantities of [`lane`] that are the same for every particle of a run: the fluid, the
+/// diameter and Д, and the products of them that the formulas begin with (each computed
+/// with the operations, in the order, that the formulas write).
+#[derive(Debug, Clone, Copy)]
+struct Uniform {
+    /// ρf, μf, d_p finite and > 0, 0 < Д ≤ 1.
+    valid: bool,
+    rho_f: f64,
+    mu_f: f64,
+    d_p: f64,
+    drag_factor: f64,
+    /// A = π d_p²/4, m².
+    area: f64,
+    /// ρf d_p (the first product of Re_p).
+    rho_d: f64,
+    /// ρf d_p d_p and 4 μf (Re_ω).
+    rho_dd: f64,
+    four_mu: f64,
+    /// μf ρf and 1.61 d_p d_p (Saffman).
+    mu_rho: f64,
+    saffman: f64,
+    /// ½ ρf (Magnus).
+    half_rho: f64,
+    /// −π μf d_p³ and −2.01 μf d_p³ (the torques).
+    torque_low: f64,
+    torque_dennis: f64,
+}
+
+impl Uniform {
+    #[inline(always)]
+    fn new(model: &FluidForceModel, fluid: &Fluid, d_p: f64) -> Self {
+        let (rho_f, mu_f, drag_factor) = (fluid.rho_f, fluid.mu_f, model.drag_factor);
+        let base = mu_f * d_p.powi(3);
+        Uniform {
+            valid: positive_finite(rho_f)
+                && positive_finite(mu_f)
+                && positive_finite(d_p)
+                && drag_factor > 0.0
+                && drag_factor <= 1.0,
+            rho_f,
+            mu_f,
+            d_p,
+            drag_factor,
+            area: PI * d_p * d_p / 4.0,
+            rho_d: rho_f * d_p,
+            rho_dd: rho_f * d_p * d_p,
+            four_mu: 4.0 * mu_f,
+            mu_rho: mu_f * rho_f,
+            saffman: 1.61 * d_p * d_p,
+            half_rho: 0.5 * rho_f,
+            torque_low: -PI * base,
+            torque_dennis: -2.01 * base,
+        }
+    }
+}
+
+/// One particle's result from [`lane`]: the fields of [`FluidForce`] as plain numbers, and
+/// whether the straight path holds for this input (`ok`); if not, the numbers mean nothing.
+#[derive(Debug, Clone, Copy, Default)]
+struct LaneForce {
+    drag: [f64; 3],
+    lift: [f64; 3],
+    torque: [f64; 3],
+    re_p: f64,
+    ok: bool,
+    lift_skipped: bool,
+    torque_extrapolated: bool,
+}
+
+/// `√(x² + y² + z²)`, added in nalgebra's order (`Vec3::norm`).
+#[inline(always)]
+fn norm3(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+/// `a × b` in nalgebra's operations (`Vec3::cross`).
+#[inline(always)]
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+fn scale3(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+/// Whether all three components of `a` are finite: `x − x` is exactly +0 for a finite `x`
+/// and NaN for ±∞ or NaN, so the sum is 0 exactly when every component is finite (one
+/// comparison instead of three bit tests).
+#[inline(always)]
+#[allow(clippy::eq_op)] // x − x is the test: not 0 for x = ±∞ or NaN
+fn finite3(a: [f64; 3]) -> bool {
+    (a[0] - a[0]) + (a[1] - a[1]) + (a[2] - a[2]) == 0.0
+}
+
+/// `if c { a } else { +0 }`, component by component.
+#[inline(always)]
+fn select3(c: bool, a: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|k| if c { a[k] } else { 0.0 })
+}
+
+/// [`fluid_force`] of one particle without the sub-models' validation and `Result`s, and
+/// without a branch: every formula is evaluated, and where a sub-model would take another
+/// branch the value is chosen by a select (so that a loop of it over a block of particles
+/// is compiled into vector instructions, [`fluid_forces`]). The same floating-point
+/// operations in the same order as the sub-models (`sqrt`, nalgebra's `norm` and `cross`,
+/// the [`crate::elementary`] `log10`, `exp` and `pow_positive` with the same arguments), each
+/// shared quantity (`|u−v|`, `|∇×u|`, `ω_r`, `|ω_r|`, `Re_ω`, `A`) computed once. `ok` is
+/// false wherever [`composed`] could err or branch otherwise; then the caller asks it.
 ///
 /// The conditions, and the checks of the sub-models they stand for:
 /// * ρf, μf, d_p finite and > 0; 0 < ε ≤ 1; 0 < Д ≤ 1; u, v finite (all sub-models);
@@ -148,11 +249,117 @@ fn finite(x: f64) -> bool {
 /// * with lift: `|∇×u|` finite, `F_SL,0` and Λ finite (Eq. 2.2-13, 2.2-15), Mei's factor
 ///   finite (Eq. 2.2-14), `F_ML` finite (Eq. 2.2-18); with torque: `T` finite (2.2-20/21).
 ///
-/// The branches are the sub-models' own: no Mei factor when `|∇×u| = 0` or `u = v`, Λ
-/// outside `0.005 < Λ < 0.4` skips the Saffman–Mei lift (flagged), no Magnus lift when
-/// `u = v` or `ω_r = 0`, no torque when `ω_r = 0`, the low-Re torque for `Re_ω < 20`,
-/// Dennis's up to 1000 and beyond it (flagged).
-#[inline]
+/// The branches are the sub-models' own: no drag and `Re_p = 0` when `u = v`, no Mei factor
+/// when `|∇×u| = 0` or `u = v`, Λ outside `0.005 < Λ < 0.4` skips the Saffman–Mei lift
+/// (flagged), no Magnus lift when `u = v` or `ω_r = 0`, no torque when `ω_r = 0`, the
+/// low-Re torque for `Re_ω < 20`, Dennis's up to 1000 and beyond it (flagged). A quantity
+/// left out is +0, as in the sub-models' sums (`0 + F_SL` holds no −0, so adding a left-out
+/// +0 Magnus term changes no bit).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn lane(
+    c: &Uniform,
+    lift_on: bool,
+    torque_on: bool,
+    eps: f64,
+    u: [f64; 3],
+    curl_u: [f64; 3],
+    v: [f64; 3],
+    omega: [f64; 3],
+) -> LaneForce {
+    let mut ok = c.valid && eps > 0.0 && eps <= 1.0 && finite3(u) && finite3(v);
+
+    // Drag, Eq. 2.2-11 with Dallavalle's C_D0 (Eq. 2.2-10), β of Eq. 2.2-12 and Д:
+    // F_D = Д C_D0 ε^−β ½ ρf |u−v| (u−v) A, A = π d_p²/4 (m²), Re_p = ρf d_p |u−v| / μf.
+    let slip = [u[0] - v[0], u[1] - v[1], u[2] - v[2]];
+    let speed = norm3(slip);
+    ok &= finite(speed);
+    let moving = speed != 0.0;
+    let re_p = c.rho_d * speed / c.mu_f;
+    let t = 0.632 + 4.8 / re_p.sqrt();
+    let cd0 = t * t;
+    let x = 1.5 - elementary::log10(re_p);
+    let beta = 3.7 - 0.65 * elementary::exp(-0.5 * x * x);
+    let c_d = cd0 * elementary::pow_positive(eps, -beta);
+    let cd = c.drag_factor * c_d;
+    let drag = scale3(slip, cd * 0.5 * c.rho_f * speed * c.area);
+    ok &= !moving || (re_p > 0.0 && re_p < 2.0e5 && finite(cd0) && finite(c_d) && finite3(drag));
+    let mut out = LaneForce {
+        drag: select3(moving, drag),
+        re_p: if moving { re_p } else { 0.0 },
+        ..LaneForce::default()
+    };
+    if !(lift_on || torque_on) {
+        out.ok = ok;
+        return out;
+    }
+
+    // Relative spin ω_r = ω − ½∇×u (rad/s, Eq. 2.2-16) and Re_ω = ρf d_p² |ω_r| / (4 μf)
+    // (Eq. 2.2-17).
+    ok &= finite3(omega) && finite3(curl_u);
+    let omega_r = [0, 1, 2].map(|k| omega[k] - 0.5 * curl_u[k]);
+    let spin = norm3(omega_r);
+    let re_omega = c.rho_dd * spin / c.four_mu;
+    ok &= finite(spin) && finite(re_omega);
+
+    if lift_on {
+        // Saffman, Eq. 2.2-13: F_SL,0 = 1.61 d_p² (μf ρf / |∇×u|)^½ (u−v) × ∇×u (N), times
+        // Mei's factor (Eq. 2.2-14 as written, K-4) of Λ = d_p |∇×u| / (2 |u−v|) (Eq. 2.2-15).
+        let vorticity = norm3(curl_u);
+        ok &= finite(vorticity);
+        let sheared = vorticity != 0.0 && moving;
+        let scale = c.saffman * (c.mu_rho / vorticity).sqrt();
+        let f0 = scale3(cross3(slip, curl_u), scale);
+        let lambda = c.d_p * vorticity / (2.0 * speed);
+        let inside = lambda > 0.005 && lambda < 0.4;
+        let a = 0.3314 * lambda.sqrt();
+        let factor = if re_omega <= 40.0 {
+            (1.0 - a) * elementary::exp(-0.1 * re_omega) + a
+        } else {
+            0.0524 * (lambda * re_omega).sqrt()
+        };
+        ok &= !sheared || (finite3(f0) && finite(lambda) && (!inside || finite(factor)));
+        let saffman = sheared && inside;
+        out.lift_skipped = sheared && !inside;
+        let mut lift = [0, 1, 2].map(|k| 0.0 + if saffman { f0[k] * factor } else { 0.0 });
+
+        // Magnus, Eq. 2.2-18 with C_L = min(0.5, d_p |ω_r| / |u−v|) (Eq. 2.2-19):
+        // F_ML = ½ ρf |u−v| C_L A ((u−v) × ω_r) / |ω_r| (N); zero for u = v or ω_r = 0.
+        let spinning = moving && spin != 0.0;
+        let c_l = (c.d_p * spin / speed).min(0.5);
+        let f_ml = scale3(
+            cross3(slip, omega_r),
+            c.half_rho * speed * c_l * c.area / spin,
+        );
+        ok &= !spinning || finite3(f_ml);
+        let f_ml = select3(spinning, f_ml);
+        for k in 0..3 {
+            lift[k] += f_ml[k];
+        }
+        out.lift = lift;
+    }
+
+    if torque_on {
+        // Eq. 2.2-20, T = −π μf d_p³ ω_r, for Re_ω < 20; Eq. 2.2-21 (Dennis, K-5),
+        // T = −2.01 μf d_p³ ω_r (1 + 0.201 Re_ω^½), for 20 ≤ Re_ω ≤ 1000 and beyond (N·m).
+        let turning = spin > 0.0;
+        let low = re_omega < 20.0;
+        let s = if low {
+            c.torque_low
+        } else {
+            c.torque_dennis * (1.0 + 0.201 * re_omega.sqrt())
+        };
+        let torque = scale3(omega_r, s);
+        ok &= !turning || finite3(torque);
+        out.torque = select3(turning, torque);
+        out.torque_extrapolated = turning && !low && re_omega > 1000.0;
+    }
+    out.ok = ok;
+    out
+}
+
+/// [`lane`] for the scalar [`fluid_force`]: `None` where the straight path does not hold.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn straight_path(
     model: &FluidForceModel,
@@ -164,130 +371,256 @@ fn straight_path(
     v: Vec3,
     omega: Vec3,
 ) -> Option<FluidForce> {
-    let rho_f = fluid.rho_f;
-    let mu_f = fluid.mu_f;
-    let drag_factor = model.drag_factor;
-    let inputs_ok = positive_finite(rho_f)
-        && positive_finite(mu_f)
-        && positive_finite(d_p)
-        && eps > 0.0
-        && eps <= 1.0
-        && drag_factor > 0.0
-        && drag_factor <= 1.0
-        && finite3(u)
-        && finite3(v);
-    if !inputs_ok {
-        return None;
-    }
-    let mut out = FluidForce::default();
+    let c = Uniform::new(model, fluid, d_p);
+    let a = |w: Vec3| [w.x, w.y, w.z];
+    let f = lane(
+        &c,
+        model.lift,
+        model.torque,
+        eps,
+        a(u),
+        a(curl_u),
+        a(v),
+        a(omega),
+    );
+    f.ok.then(|| f.into_force())
+}
 
-    // Drag, Eq. 2.2-11 with Dallavalle's C_D0 (Eq. 2.2-10), β of Eq. 2.2-12 and Д:
-    // F_D = Д C_D0 ε^−β ½ ρf |u−v| (u−v) A, A = π d_p²/4 (m²), Re_p = ρf d_p |u−v| / μf.
-    let slip = u - v;
-    let speed = slip.norm();
-    if !finite(speed) {
-        return None;
-    }
-    let area = PI * d_p * d_p / 4.0;
-    if speed != 0.0 {
-        let re_p = rho_f * d_p * speed / mu_f;
-        if !(re_p > 0.0 && re_p < 2.0e5) {
-            return None;
+impl LaneForce {
+    #[inline(always)]
+    fn into_force(self) -> FluidForce {
+        let v = |a: [f64; 3]| Vec3::new(a[0], a[1], a[2]);
+        FluidForce {
+            drag: v(self.drag),
+            lift: v(self.lift),
+            torque: v(self.torque),
+            re_p: self.re_p,
+            lift_skipped: self.lift_skipped,
+            torque_extrapolated: self.torque_extrapolated,
         }
-        let cd0 = (0.632 + 4.8 / re_p.sqrt()).powi(2);
-        let x = 1.5 - re_p.log10();
-        let beta = 3.7 - 0.65 * (-0.5 * x * x).exp();
-        let c_d = cd0 * eps.powf(-beta);
-        if !(finite(cd0) && finite(c_d)) {
-            return None;
-        }
-        let cd = drag_factor * c_d;
-        let drag = slip * (cd * 0.5 * rho_f * speed * area);
-        if !finite3(drag) {
-            return None;
-        }
-        out.drag = drag;
-        out.re_p = re_p;
     }
-    if !(model.lift || model.torque) {
-        return Some(out);
-    }
+}
 
-    // Relative spin ω_r = ω − ½∇×u (rad/s, Eq. 2.2-16) and Re_ω = ρf d_p² |ω_r| / (4 μf)
-    // (Eq. 2.2-17).
-    if !(finite3(omega) && finite3(curl_u)) {
-        return None;
-    }
-    let omega_r = relative_spin(omega, curl_u);
-    let spin = omega_r.norm();
-    let re_omega = rho_f * d_p * d_p * spin / (4.0 * mu_f);
-    if !(finite(spin) && finite(re_omega)) {
-        return None;
-    }
+/// Particles per block of [`fluid_forces`]. The block loop runs over a number of lanes known
+/// only at run time, so that the compiler vectorises it rather than unrolling it into
+/// scalar code.
+pub const LANES: usize = 32;
 
-    if model.lift {
-        // Saffman, Eq. 2.2-13: F_SL,0 = 1.61 d_p² (μf ρf / |∇×u|)^½ (u−v) × ∇×u (N), times
-        // Mei's factor (Eq. 2.2-14 as written, K-4) of Λ = d_p |∇×u| / (2 |u−v|) (Eq. 2.2-15).
-        let mut lift = Vec3::zeros();
-        let vorticity = curl_u.norm();
-        if !finite(vorticity) {
-            return None;
-        }
-        if vorticity != 0.0 && speed != 0.0 {
-            let scale = 1.61 * d_p * d_p * (mu_f * rho_f / vorticity).sqrt();
-            let f0 = slip.cross(&curl_u) * scale;
-            let lambda = d_p * vorticity / (2.0 * speed);
-            if !(finite3(f0) && finite(lambda)) {
-                return None;
-            }
-            if lambda > 0.005 && lambda < 0.4 {
-                let a = 0.3314 * lambda.sqrt();
-                let factor = if re_omega <= 40.0 {
-                    (1.0 - a) * (-0.1 * re_omega).exp() + a
-                } else {
-                    0.0524 * (lambda * re_omega).sqrt()
-                };
-                if !finite(factor) {
-                    return None;
-                }
-                lift += f0 * factor;
-            } else {
-                out.lift_skipped = true;
-            }
-        }
-        // (With |∇×u| = 0 or u = v the sub-model adds a zero vector: no change, as `lift`
-        // holds +0 there.)
+/// The inputs of [`fluid_force`] for a block of up to [`LANES`] particles, one array per
+/// quantity and component (`u[1][l]` is `u_y` of the particle in lane l): ε, u and ∇×u at
+/// the particle, and its v and ω (units as in [`fluid_force`]). [`Default`] fills every lane
+/// with a particle at rest in fluid at rest (ε = 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluidForceInputs {
+    pub eps: [f64; LANES],
+    pub u: [[f64; LANES]; 3],
+    pub curl_u: [[f64; LANES]; 3],
+    pub v: [[f64; LANES]; 3],
+    pub omega: [[f64; LANES]; 3],
+}
 
-        // Magnus, Eq. 2.2-18 with C_L = min(0.5, d_p |ω_r| / |u−v|) (Eq. 2.2-19):
-        // F_ML = ½ ρf |u−v| C_L A ((u−v) × ω_r) / |ω_r| (N); zero for u = v or ω_r = 0 (then
-        // adding it changes nothing: `lift` holds no −0 after `0 + F_SL`).
-        if speed != 0.0 && spin != 0.0 {
-            let c_l = (d_p * spin / speed).min(0.5);
-            let f_ml = slip.cross(&omega_r) * (0.5 * rho_f * speed * c_l * area / spin);
-            if !finite3(f_ml) {
-                return None;
-            }
-            lift += f_ml;
+impl Default for FluidForceInputs {
+    fn default() -> Self {
+        FluidForceInputs {
+            eps: [1.0; LANES],
+            u: [[0.0; LANES]; 3],
+            curl_u: [[0.0; LANES]; 3],
+            v: [[0.0; LANES]; 3],
+            omega: [[0.0; LANES]; 3],
         }
-        out.lift = lift;
     }
+}
 
-    if model.torque && spin > 0.0 {
-        // Eq. 2.2-20, T = −π μf d_p³ ω_r, for Re_ω < 20; Eq. 2.2-21 (Dennis, K-5),
-        // T = −2.01 μf d_p³ ω_r (1 + 0.201 Re_ω^½), for 20 ≤ Re_ω ≤ 1000 and beyond (N·m).
-        let base = mu_f * d_p.powi(3);
-        let torque = if re_omega < 20.0 {
-            omega_r * (-PI * base)
+impl FluidForceInputs {
+    /// Puts one particle's inputs into lane `l` (< [`LANES`]).
+    #[inline]
+    pub fn set(&mut self, l: usize, eps: f64, u: Vec3, curl_u: Vec3, v: Vec3, omega: Vec3) {
+        self.eps[l] = eps;
+        for k in 0..3 {
+            self.u[k][l] = u[k];
+            self.curl_u[k][l] = curl_u[k];
+            self.v[k][l] = v[k];
+            self.omega[k][l] = omega[k];
+        }
+    }
+}
+
+/// [`fluid_force`] of the first `n` (≤ [`LANES`]) particles of a block, into `out[..n]`:
+/// every lane gets exactly the bits (or, at the first lane whose input a sub-model refuses,
+/// the error) that [`fluid_force`] gives for it. The straight path is evaluated for all
+/// lanes at once, in vector instructions of the widest instruction set the processor has
+/// ([`crate::particles::isa`]; every version gives the same bits, as each lane performs the
+/// same IEEE-754 operations); a lane it does not hold for is handed to the sub-models.
+/// `tests/fluid_force_fast_path.rs` checks this for every supported instruction set.
+pub fn fluid_forces(
+    model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
+    inputs: &FluidForceInputs,
+    n: usize,
+    out: &mut [FluidForce; LANES],
+) -> Result<()> {
+    fluid_forces_isa(Isa::best(), model, fluid, d_p, inputs, n, out)
+}
+
+/// [`fluid_forces`] compiled for the instruction set `isa` (an unsupported one falls back to
+/// [`Isa::Baseline`]); every version gives the same bits.
+#[allow(clippy::too_many_arguments)]
+pub fn fluid_forces_isa(
+    isa: Isa,
+    model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
+    inputs: &FluidForceInputs,
+    n: usize,
+    out: &mut [FluidForce; LANES],
+) -> Result<()> {
+    let n = n.min(LANES);
+    let c = Uniform::new(model, fluid, d_p);
+    let mut lanes = LaneOutputs::default();
+    match isa.or_baseline() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
+        Isa::Avx2 => unsafe { block_avx2(&c, model, inputs, n, &mut lanes) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above, for AVX-512F.
+        Isa::Avx512 => unsafe { block_avx512(&c, model, inputs, n, &mut lanes) },
+        _ => block(&c, model, inputs, n, &mut lanes),
+    }
+    for l in 0..n {
+        out[l] = if lanes.ok[l] != 0 {
+            lanes.force(l)
         } else {
-            out.torque_extrapolated = re_omega > 1000.0;
-            omega_r * (-2.01 * base * (1.0 + 0.201 * re_omega.sqrt()))
+            let a = |w: &[[f64; LANES]; 3]| Vec3::new(w[0][l], w[1][l], w[2][l]);
+            composed(
+                model,
+                fluid,
+                d_p,
+                inputs.eps[l],
+                a(&inputs.u),
+                a(&inputs.curl_u),
+                a(&inputs.v),
+                a(&inputs.omega),
+            )?
         };
-        if !finite3(torque) {
-            return None;
-        }
-        out.torque = torque;
     }
-    Some(out)
+    Ok(())
+}
+
+/// [`lane`]'s results for a block, one array per quantity and component (so that the block
+/// loop stores them with vector instructions); the flags as 0 or 1.
+#[derive(Debug, Clone, Copy)]
+struct LaneOutputs {
+    drag: [[f64; LANES]; 3],
+    lift: [[f64; LANES]; 3],
+    torque: [[f64; LANES]; 3],
+    re_p: [f64; LANES],
+    ok: [u8; LANES],
+    lift_skipped: [u8; LANES],
+    torque_extrapolated: [u8; LANES],
+}
+
+impl Default for LaneOutputs {
+    fn default() -> Self {
+        LaneOutputs {
+            drag: [[0.0; LANES]; 3],
+            lift: [[0.0; LANES]; 3],
+            torque: [[0.0; LANES]; 3],
+            re_p: [0.0; LANES],
+            ok: [0; LANES],
+            lift_skipped: [0; LANES],
+            torque_extrapolated: [0; LANES],
+        }
+    }
+}
+
+impl LaneOutputs {
+    /// Lane `l` as a [`FluidForce`].
+    fn force(&self, l: usize) -> FluidForce {
+        let v = |a: &[[f64; LANES]; 3]| Vec3::new(a[0][l], a[1][l], a[2][l]);
+        FluidForce {
+            drag: v(&self.drag),
+            lift: v(&self.lift),
+            torque: v(&self.torque),
+            re_p: self.re_p[l],
+            lift_skipped: self.lift_skipped[l] != 0,
+            torque_extrapolated: self.torque_extrapolated[l] != 0,
+        }
+    }
+}
+
+/// [`block`] with AVX2 enabled (four lanes per vector instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn block_avx2(
+    c: &Uniform,
+    model: &FluidForceModel,
+    inputs: &FluidForceInputs,
+    n: usize,
+    out: &mut LaneOutputs,
+) {
+    block(c, model, inputs, n, out)
+}
+
+/// [`block`] with AVX-512F enabled (eight lanes per vector instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn block_avx512(
+    c: &Uniform,
+    model: &FluidForceModel,
+    inputs: &FluidForceInputs,
+    n: usize,
+    out: &mut LaneOutputs,
+) {
+    block(c, model, inputs, n, out)
+}
+
+/// [`lane`] over the first `n` lanes of a block, with the model's switches as constants.
+#[inline(always)]
+fn block(
+    c: &Uniform,
+    model: &FluidForceModel,
+    inputs: &FluidForceInputs,
+    n: usize,
+    out: &mut LaneOutputs,
+) {
+    match (model.lift, model.torque) {
+        (true, true) => block_with::<true, true>(c, inputs, n, out),
+        (true, false) => block_with::<true, false>(c, inputs, n, out),
+        (false, true) => block_with::<false, true>(c, inputs, n, out),
+        (false, false) => block_with::<false, false>(c, inputs, n, out),
+    }
+}
+
+#[inline(always)]
+fn block_with<const LIFT: bool, const TORQUE: bool>(
+    c: &Uniform,
+    x: &FluidForceInputs,
+    n: usize,
+    out: &mut LaneOutputs,
+) {
+    for l in 0..n.min(LANES) {
+        let at = |w: &[[f64; LANES]; 3]| [w[0][l], w[1][l], w[2][l]];
+        let f = lane(
+            c,
+            LIFT,
+            TORQUE,
+            x.eps[l],
+            at(&x.u),
+            at(&x.curl_u),
+            at(&x.v),
+            at(&x.omega),
+        );
+        for k in 0..3 {
+            out.drag[k][l] = f.drag[k];
+            out.lift[k][l] = f.lift[k];
+            out.torque[k][l] = f.torque[k];
+        }
+        out.re_p[l] = f.re_p;
+        out.ok[l] = u8::from(f.ok);
+        out.lift_skipped[l] = u8::from(f.lift_skipped);
+        out.torque_extrapolated[l] = u8::from(f.torque_extrapolated);
+    }
 }
 
 /// [`fluid_force`] composed of the sub-models, each validating its inputs: the path for the

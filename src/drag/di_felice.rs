@@ -22,6 +22,7 @@ use std::f64::consts::PI;
 
 use super::single_sphere::SingleSphere;
 use super::{check_fluid, particle_reynolds};
+use crate::elementary;
 use crate::error::{finite, finite_vec, in_range, positive, voidage};
 use crate::properties::Fluid;
 use crate::{Result, Vec3};
@@ -39,8 +40,8 @@ use crate::{Result, Vec3};
 pub fn beta(re_p: f64) -> Result<f64> {
     const MODEL: &str = "Eq. 2.2-12 Di Felice beta";
     positive(MODEL, "Re_p", re_p)?;
-    let x = 1.5 - re_p.log10();
-    Ok(3.7 - 0.65 * (-0.5 * x * x).exp())
+    let x = 1.5 - elementary::log10(re_p);
+    Ok(3.7 - 0.65 * elementary::exp(-0.5 * x * x))
 }
 
 /// Di Felice's drag coefficient in a bed, Eq. 2.2-11 with Dallavalle's `C_D0` (Eq. 2.2-10):
@@ -55,7 +56,7 @@ pub fn drag_coefficient(re_p: f64, eps: f64) -> Result<f64> {
     voidage(MODEL, eps)?;
     let cd0 = SingleSphere::Dallavalle.cd0(re_p)?;
     let b = beta(re_p)?;
-    finite(MODEL, "C_D", cd0 * eps.powf(-b))
+    finite(MODEL, "C_D", cd0 * elementary::pow_positive(eps, -b))
 }
 
 /// The drag on one particle and the numbers it came from.

@@ -18,6 +18,7 @@
 //! ```
 
 use super::{relative_spin, rotation_reynolds, saffman};
+use crate::elementary;
 use crate::error::{finite, finite_vec, in_range, non_negative, positive};
 use crate::properties::Fluid;
 use crate::{ModelError, Result, Vec3};
@@ -48,7 +49,7 @@ pub fn mei_factor(lambda: f64, re_omega: f64) -> Result<f64> {
     non_negative(MODEL, "Re_omega", re_omega)?;
     let a = 0.3314 * lambda.sqrt();
     let factor = if re_omega <= 40.0 {
-        (1.0 - a) * (-0.1 * re_omega).exp() + a
+        (1.0 - a) * elementary::exp(-0.1 * re_omega) + a
     } else {
         0.0524 * (lambda * re_omega).sqrt()
     };

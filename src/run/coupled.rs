@@ -5,7 +5,8 @@
 //! 2. `DTRATIO` times: the voidage of every fluid cell from the particles
 //!    ([`VoidageMap`]); the fluid velocity and voidage at each particle (trilinear on the
 //!    staggered fields); the fluid's drag (with the run's Д), lift and torque on it
-//!    ([`fluid_force`]), handed to the particle engine as external forces; the reaction
+//!    ([`crate::coupling::fluid_force`], evaluated for blocks of beads at once by
+//!    [`fluid_forces`]), handed to the particle engine as external forces; the reaction
 //!    `−(drag + lift)` distributed with the same weights to the momentum control volumes and
 //!    accumulated; one particle step (collisions, magnetic forces, gravity and buoyancy,
 //!    integration);
@@ -20,9 +21,10 @@
 
 use std::time::{Duration, Instant};
 
+use crate::coupling::particle_forces::{FluidForceInputs, LANES, fluid_forces};
 use crate::coupling::{
-    CentredFields, FluidForceModel, FluidLattices, Reactions, SharedStencils, VoidageMap,
-    fluid_force,
+    CentredFields, FluidForce, FluidForceModel, FluidLattices, Reactions, SharedStencils,
+    VoidageMap,
 };
 use crate::fluid::{Field, FluidError, FluidSolver, FluidState, StepReport};
 use crate::particles::{Engine, EngineSnapshot, ParticleError};
@@ -371,6 +373,10 @@ impl Coupled {
         let euler = self.engine.config().integrator == crate::integrators::Integrator::Euler;
         let implicit_particles = self.config.implicit_drag && euler;
         let mut explicit_drag: Option<DragStiffness> = None;
+        let mut inputs = FluidForceInputs::default();
+        let mut block_stencils = self.lattices.new_block();
+        let mut centred = [[0.0; LANES]; 4];
+        let mut block_forces = [FluidForce::default(); LANES];
         for _ in 0..self.config.dt_ratio {
             self.times.coupling += lap(&mut clock);
             solid = self.update_voidage()?;
@@ -378,66 +384,94 @@ impl Coupled {
             self.centred.set_voidage(&self.fluid.state.eps);
             let n = self.engine.state().len();
             let dt_over_m = self.engine.config().dt / self.engine.state().species().mass();
-            for i in 0..n {
+            // The beads in blocks of `LANES`: the fluid state interpolated to each bead of
+            // the block, the fluid forces of the whole block at once (vector instructions,
+            // the same bits as bead by bead), then each bead's reaction and external force in
+            // bead order, as a bead-by-bead loop would.
+            for start in (0..n).step_by(LANES) {
+                let m = (n - start).min(LANES);
                 let st = self.engine.state();
-                let (x, v, omega) = (st.positions()[i], st.velocities()[i], st.spins()[i]);
-                let stencils = self.lattices.stencils(x);
-                let u = stencils.velocity(&self.fluid.state.u);
+                self.lattices
+                    .fill_block(&st.positions()[start..start + m], &mut block_stencils);
+                block_stencils.velocity(&self.fluid.state.u, &mut inputs.u);
                 // ε and ∇×u from one read of the packed centre nodes.
-                let [eps, cx, cy, cz] = stencils.centre.interpolate4(self.centred.values());
-                let eps = eps.clamp(f64::MIN_POSITIVE, 1.0);
-                let curl = Vec3::new(cx, cy, cz);
-                let f = fluid_force(&self.config.forces, &fluid, d_p, eps, u, curl, v, omega)?;
-                lift_skipped += usize::from(f.lift_skipped);
-                torque_extrapolated += usize::from(f.torque_extrapolated);
-                let reaction = f.on_fluid();
-                total += reaction;
-                scale += reaction.abs().sum();
-                let slip = (u - v).norm();
-                // The drag's coefficient K = |F_D|/|u − v| (kg/s), 0 without slip.
-                let k = if slip > 0.0 {
-                    f.drag.norm() / slip
-                } else {
-                    0.0
-                };
-                let mut k_particle = 0.0;
-                if self.config.implicit_drag && slip > 0.0 {
-                    // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
-                    stencils.give_force_and_coefficient_packed(
-                        k * v - f.lift,
-                        k,
-                        &mut self.accumulated,
-                    );
-                    if euler {
-                        k_particle = k;
-                    }
-                } else {
-                    stencils.give_force_packed(reaction, &mut self.accumulated);
-                    if slip > 0.0 {
-                        stencils.centre.distribute(k, &mut self.exchange.data);
+                block_stencils.centred4(self.centred.values(), &mut centred);
+                for (l, i) in (start..start + m).enumerate() {
+                    let (v, omega) = (st.velocities()[i], st.spins()[i]);
+                    inputs.eps[l] = centred[0][l].clamp(f64::MIN_POSITIVE, 1.0);
+                    for k in 0..3 {
+                        inputs.curl_u[k][l] = centred[1 + k][l];
+                        inputs.v[k][l] = v[k];
+                        inputs.omega[k][l] = omega[k];
                     }
                 }
-                if implicit_particles {
-                    self.engine.implicit_drag_mut()[i] = k_particle;
-                } else if slip > 0.0 {
-                    let value = dt_over_m * k;
-                    if explicit_drag.is_none_or(|s: DragStiffness| value > s.value) {
-                        explicit_drag = Some(DragStiffness {
-                            value,
-                            particle: self.engine.state().ids()[i],
-                            position: x,
-                        });
+                fluid_forces(
+                    &self.config.forces,
+                    &fluid,
+                    d_p,
+                    &inputs,
+                    m,
+                    &mut block_forces,
+                )?;
+                for (l, f) in block_forces.iter().enumerate().take(m) {
+                    let i = start + l;
+                    let u = Vec3::new(inputs.u[0][l], inputs.u[1][l], inputs.u[2][l]);
+                    let st = self.engine.state();
+                    let (x, v) = (st.positions()[i], st.velocities()[i]);
+                    lift_skipped += usize::from(f.lift_skipped);
+                    torque_extrapolated += usize::from(f.torque_extrapolated);
+                    let reaction = f.on_fluid();
+                    total += reaction;
+                    scale += reaction.abs().sum();
+                    let slip = (u - v).norm();
+                    // The drag's coefficient K = |F_D|/|u − v| (kg/s), 0 without slip.
+                    let k = if slip > 0.0 {
+                        f.drag.norm() / slip
+                    } else {
+                        0.0
+                    };
+                    let mut k_particle = 0.0;
+                    if self.config.implicit_drag && slip > 0.0 {
+                        // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
+                        block_stencils.give_force_and_coefficient_packed(
+                            l,
+                            k * v - f.lift,
+                            k,
+                            &mut self.accumulated,
+                        );
+                        if euler {
+                            k_particle = k;
+                        }
+                    } else {
+                        block_stencils.give_force_packed(l, reaction, &mut self.accumulated);
+                        if slip > 0.0 {
+                            block_stencils
+                                .stencil(3, l)
+                                .distribute(k, &mut self.exchange.data);
+                        }
                     }
+                    if implicit_particles {
+                        self.engine.implicit_drag_mut()[i] = k_particle;
+                    } else if slip > 0.0 {
+                        let value = dt_over_m * k;
+                        if explicit_drag.is_none_or(|s: DragStiffness| value > s.value) {
+                            explicit_drag = Some(DragStiffness {
+                                value,
+                                particle: self.engine.state().ids()[i],
+                                position: x,
+                            });
+                        }
+                    }
+                    let (f_ext, t_ext) = self.engine.external_mut();
+                    // With the implicit drag the engine takes −K v at the new velocity: only
+                    // K u goes in here.
+                    f_ext[i] = if k_particle > 0.0 {
+                        k_particle * u + f.lift
+                    } else {
+                        f.drag + f.lift
+                    };
+                    t_ext[i] = f.torque;
                 }
-                let (f_ext, t_ext) = self.engine.external_mut();
-                // With the implicit drag the engine takes −K v at the new velocity: only K u
-                // goes in here.
-                f_ext[i] = if k_particle > 0.0 {
-                    k_particle * u + f.lift
-                } else {
-                    f.drag + f.lift
-                };
-                t_ext[i] = f.torque;
             }
             self.times.coupling += lap(&mut clock);
             self.engine.step()?;

@@ -1,0 +1,209 @@
+//! The elementary functions of `src/elementary.rs` (`exp`, `ln`, `log10`, `pow_positive`,
+//! used by the Di Felice drag, Eqs. 2.2-11 and 2.2-12, and Mei's lift factor, Eq. 2.2-14)
+//! against the platform's libm.
+//!
+//! Measured: the distance from libm's result in units in the last place (ulp: adjacent
+//! doubles are 1 apart), over fixed grids and a fixed-seed random sample spanning each
+//! function's whole finite range and, densely, the range the drag uses. The platform's libm
+//! (glibc here) is itself within about ½ ulp of the exact value, so the bounds below are the
+//! accuracy claimed in the module doc plus that half. The bounds are the measured maxima,
+//! not looser: a change of algorithm that loses accuracy fails here.
+//!
+//! Also: the special values (±0, ±∞, NaN, negative arguments, overflow, underflow and
+//! subnormal results), exactness where the method is exact (`exp 0 = 1`, `ln 1 = 0`), and
+//! monotonicity over the drag's range.
+
+use magbed::elementary::{exp, ln, log10, pow_positive};
+
+/// Distance between two finite doubles of the same sign in ulp.
+fn ulps(a: f64, b: f64) -> u64 {
+    if a == b {
+        return 0;
+    }
+    assert!(a.is_finite() && b.is_finite(), "{a} vs {b}");
+    assert_eq!(a.is_sign_negative(), b.is_sign_negative(), "{a} vs {b}");
+    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+}
+
+/// SplitMix64, for a reproducible sample.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((self.next() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// Points of `[lo, hi]`: a uniform grid of `n` and `n` random ones.
+fn points(lo: f64, hi: f64, n: usize, seed: u64) -> Vec<f64> {
+    let mut r = Rng(seed);
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .chain((0..n).map(|_| r.uniform(lo, hi)))
+        .collect()
+}
+
+/// The largest ulp distance of `f` from `reference` over `xs`, skipping points whose
+/// reference is not a normal double (handled by the special-value tests).
+fn worst(xs: &[f64], f: impl Fn(f64) -> f64, reference: impl Fn(f64) -> f64) -> (u64, f64) {
+    let mut w = (0, f64::NAN);
+    for &x in xs {
+        let r = reference(x);
+        if !r.is_normal() && r != 0.0 {
+            continue;
+        }
+        let d = ulps(f(x), r);
+        if d > w.0 || w.1.is_nan() {
+            w = (d, x);
+        }
+    }
+    w
+}
+
+#[test]
+fn exp_is_within_one_ulp_of_libm_over_its_normal_range() {
+    // Whole normal range, and densely where the drag evaluates it: −0.5 x² of β (≤ 0) and
+    // −0.1 Re_ω (Mei), and −β ln ε (0 … 5 for ε ≥ 0.26).
+    let mut xs = points(-708.3, 709.7, 200_000, 1);
+    xs.extend(points(-40.0, 6.0, 200_000, 2));
+    xs.extend(points(-1e-3, 1e-3, 20_000, 3));
+    let (d, at) = worst(&xs, exp, f64::exp);
+    println!("exp: worst {d} ulp at x = {at:e}");
+    assert!(d <= 1, "exp: {d} ulp from libm at x = {at:e}");
+}
+
+#[test]
+fn ln_is_within_one_ulp_of_libm_from_subnormal_to_max() {
+    // Log-uniform over every binade, and densely near 1 (where ln is small and the relative
+    // error hardest to keep) and over the voidages and Reynolds numbers of a bed.
+    let mut xs: Vec<f64> = points(-1074.0, 1023.99, 200_000, 4)
+        .into_iter()
+        .map(|e| e.exp2())
+        .collect();
+    xs.extend(points(0.5, 2.0, 200_000, 5));
+    xs.extend(points(1.0 - 1e-6, 1.0 + 1e-6, 20_000, 6));
+    xs.extend(points(0.2, 1.0, 100_000, 7));
+    xs.extend(points(1e-3, 2e5, 100_000, 8));
+    let (d, at) = worst(&xs, ln, f64::ln);
+    println!("ln: worst {d} ulp at x = {at:e}");
+    assert!(d <= 1, "ln: {d} ulp from libm at x = {at:e}");
+}
+
+#[test]
+fn log10_is_within_two_ulp_of_libm() {
+    let mut xs: Vec<f64> = points(-1074.0, 1023.99, 200_000, 9)
+        .into_iter()
+        .map(|e| e.exp2())
+        .collect();
+    xs.extend(points(1e-3, 2e5, 200_000, 10));
+    let (d, at) = worst(&xs, log10, f64::log10);
+    println!("log10: worst {d} ulp at x = {at:e}");
+    assert!(d <= 2, "log10: {d} ulp from libm at x = {at:e}");
+}
+
+#[test]
+fn pow_positive_of_the_voidage_factor_is_within_its_bound_of_libm() {
+    // ε^−β for the voidages of a bed and β in [3.05, 3.7] (Eq. 2.2-12), and a wider range
+    // of bases and exponents. The bound grows with |y ln x|: `ln x` is within 1 ulp and the
+    // product adds ½, an absolute error of up to 1.5 |y ln x| 2⁻⁵² in the exponent, which
+    // the exponential turns into a relative error, up to 3 |y ln x| ulp of the result (an
+    // ulp is 2⁻⁵³ to 2⁻⁵² of it); plus 1 of `exp` and libm's ½.
+    let mut r = Rng(11);
+    let mut bed_worst = 0;
+    for i in 0..400_000 {
+        let bed = i % 2 == 0;
+        let (x, y) = if bed {
+            (r.uniform(0.2, 1.0), -r.uniform(3.05, 3.7))
+        } else {
+            (r.uniform(1e-3, 1e3), r.uniform(-30.0, 30.0))
+        };
+        let want = x.powf(y);
+        if !want.is_normal() {
+            continue;
+        }
+        let d = ulps(pow_positive(x, y), want);
+        let bound = 2.0 + 3.0 * (y * x.ln()).abs();
+        assert!(
+            d as f64 <= bound,
+            "{x}^{y}: {d} ulp from libm, bound {bound}"
+        );
+        if bed {
+            bed_worst = bed_worst.max(d);
+        }
+    }
+    println!("pow_positive: worst {bed_worst} ulp over the bed's ε and β");
+    // Over the bed's range |y ln x| ≤ 3.7 ln 5 ≈ 6, so the bound there is about 20 ulp;
+    // measured it is 8, a relative 1.8·10⁻¹⁵ (this assertion pins the measurement).
+    assert!(bed_worst <= 8, "ε^−β: {bed_worst} ulp from libm");
+}
+
+#[test]
+fn special_values_follow_ieee_conventions() {
+    assert_eq!(exp(0.0).to_bits(), 1.0f64.to_bits());
+    assert_eq!(exp(-0.0).to_bits(), 1.0f64.to_bits());
+    assert_eq!(exp(f64::NEG_INFINITY), 0.0);
+    assert_eq!(exp(f64::INFINITY), f64::INFINITY);
+    assert!(exp(f64::NAN).is_nan());
+    // Overflow just above ln(MAX), the largest finite result just below it.
+    assert_eq!(exp(709.79), f64::INFINITY);
+    assert!(exp(709.78).is_finite() && exp(709.78) > 1e308);
+    // Subnormal results, and underflow to zero below ln(2^-1074) − ln 2 / 2.
+    for x in [-709.0, -720.0, -740.0, -745.0] {
+        let (a, b) = (exp(x), x.exp());
+        assert!(a > 0.0 && !a.is_normal(), "exp({x}) = {a:e}");
+        assert!(ulps(a, b) <= 1, "exp({x}) = {a:e}, libm {b:e}");
+    }
+    assert_eq!(exp(-745.2), 0.0);
+    assert_eq!(exp(-1e300), 0.0);
+
+    assert_eq!(ln(1.0).to_bits(), 0.0f64.to_bits());
+    assert_eq!(ln(0.0), f64::NEG_INFINITY);
+    assert_eq!(ln(-0.0), f64::NEG_INFINITY);
+    assert_eq!(ln(f64::INFINITY), f64::INFINITY);
+    assert!(ln(-1e-300).is_nan() && ln(-1.0).is_nan() && ln(f64::NEG_INFINITY).is_nan());
+    assert!(ln(f64::NAN).is_nan());
+    for x in [f64::from_bits(1), 1e-310, f64::MIN_POSITIVE, f64::MAX] {
+        assert!(
+            ulps(ln(x), x.ln()) <= 1,
+            "ln({x:e}) = {}, libm {}",
+            ln(x),
+            x.ln()
+        );
+    }
+    // Exact powers of two: e ln 2 from the split constant.
+    for e in [-1074, -1022, -1, 1, 2, 10, 1023] {
+        let x = 2f64.powi(e);
+        assert!(ulps(ln(x), x.ln()) <= 1, "ln(2^{e})");
+    }
+    assert_eq!(log10(0.0), f64::NEG_INFINITY);
+    assert!(log10(-2.0).is_nan());
+    assert!(pow_positive(-0.5, 2.0).is_nan());
+    assert_eq!(pow_positive(1.0, -3.7), 1.0);
+    assert_eq!(pow_positive(f64::MIN_POSITIVE, -3.7), f64::INFINITY);
+}
+
+#[test]
+fn the_drag_factors_are_monotone_where_the_model_uses_them() {
+    // ε^−β decreases with ε at fixed β, exp increases: checked on adjacent grid points of
+    // the bed's range, where a non-monotone step would show as a reversed sign.
+    let mut prev = f64::INFINITY;
+    for i in 0..=100_000 {
+        let eps = 0.25 + 0.75 * i as f64 / 100_000.0;
+        let p = pow_positive(eps, -3.4);
+        assert!(p <= prev, "ε^−3.4 at ε = {eps}");
+        prev = p;
+    }
+    let mut prev = 0.0;
+    for i in 0..=100_000 {
+        let x = -50.0 + 50.0 * i as f64 / 100_000.0;
+        let e = exp(x);
+        assert!(e >= prev, "exp({x})");
+        prev = e;
+    }
+}
