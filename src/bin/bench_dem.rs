@@ -10,6 +10,8 @@
 //!     [--skin S] [--save-settled PREFIX | --load-settled PREFIX]
 //! ```
 //!
+//! (`--help` lists them; an unknown flag or a bad value is an error naming it.)
+//!
 //! For each N: a hexagonal close pack (gap 0.1 %) on the floor is settled for `--settle`
 //! steps with the field off (untimed); from that state, for field off and on, `--repeats`
 //! runs of `--steps` steps each are timed (wall clock, one thread); each run starts from the
@@ -40,6 +42,7 @@
 
 use std::time::Instant;
 
+use clap::{Parser, ValueEnum};
 use sha2::{Digest, Sha256};
 
 use magbed::Vec3;
@@ -47,10 +50,68 @@ use magbed::particles::state::close_pack;
 use magbed::particles::{BedMagnetics, Domain, Engine, EngineConfig, ParticleState};
 use magbed::properties::Particle;
 
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|k| args.get(k + 1).cloned())
+/// Which magnetic field settings to measure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Fields {
+    Off,
+    On,
+    Both,
+}
+
+/// The particle engine's particle-steps per second on a settled bed of the thesis's beads,
+/// field off and on (issue 5, item 7).
+#[derive(Debug, Parser)]
+#[command(name = "bench_dem")]
+struct Args {
+    /// Particle counts, comma-separated.
+    #[arg(long = "n", value_delimiter = ',', default_value = "10000,50000")]
+    n: Vec<usize>,
+    /// Timed steps per repeat (≥ 1).
+    #[arg(long, default_value_t = 200, value_parser = at_least_one_u64)]
+    steps: u64,
+    /// Timed repeats (≥ 1).
+    #[arg(long, default_value_t = 5, value_parser = at_least_one)]
+    repeats: usize,
+    /// Untimed settling steps of the close pack, field off.
+    #[arg(long, default_value_t = 4000)]
+    settle: u64,
+    /// Field off, on, or both.
+    #[arg(long, value_enum, default_value_t = Fields::Both)]
+    field: Fields,
+    /// Verlet skin of the timed runs, in particle diameters (default: the engine's 0.1).
+    #[arg(long, value_parser = non_negative_finite)]
+    skin: Option<f64>,
+    /// Write each settled bed to PREFIX.<N>.txt.
+    #[arg(
+        long = "save-settled",
+        value_name = "PREFIX",
+        conflicts_with = "load_settled"
+    )]
+    save_settled: Option<String>,
+    /// Start from PREFIX.<N>.txt instead of settling.
+    #[arg(long = "load-settled", value_name = "PREFIX")]
+    load_settled: Option<String>,
+}
+
+/// A count of at least 1.
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("{s:?} is not a whole number ≥ 1")),
+    }
+}
+
+/// A step count of at least 1.
+fn at_least_one_u64(s: &str) -> Result<u64, String> {
+    at_least_one(s).map(|n| n as u64)
+}
+
+/// A finite number ≥ 0.
+fn non_negative_finite(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x >= 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("{s:?} is not a finite number ≥ 0")),
+    }
 }
 
 /// CPU time (user + system) of this process in seconds from `/proc/self/stat`, assuming the
@@ -153,23 +214,15 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let ns: Vec<usize> = arg(&args, "--n")
-        .unwrap_or_else(|| "10000,50000".to_string())
-        .split(',')
-        .map(|s| s.trim().parse())
-        .collect::<Result<_, _>>()?;
-    let steps: u64 = arg(&args, "--steps").map_or(Ok(200), |s| s.parse())?;
-    let repeats: usize = arg(&args, "--repeats").map_or(Ok(5), |s| s.parse())?;
-    let settle: u64 = arg(&args, "--settle").map_or(Ok(4000), |s| s.parse())?;
-    let fields: Vec<bool> = match arg(&args, "--field").as_deref() {
-        Some("off") => vec![false],
-        Some("on") => vec![true],
-        _ => vec![false, true],
+    let args = Args::parse();
+    let (ns, steps, repeats, settle, skin) =
+        (args.n, args.steps, args.repeats, args.settle, args.skin);
+    let fields: Vec<bool> = match args.field {
+        Fields::Off => vec![false],
+        Fields::On => vec![true],
+        Fields::Both => vec![false, true],
     };
-    let skin: Option<f64> = arg(&args, "--skin").map(|s| s.parse()).transpose()?;
-    let save = arg(&args, "--save-settled");
-    let load = arg(&args, "--load-settled");
+    let (save, load) = (args.save_settled, args.load_settled);
     let bead = Particle::thesis();
     let domain = Domain::column();
     println!(

@@ -10,6 +10,8 @@
 //!     [--out validation/results]
 //! ```
 //!
+//! (`--help` lists them; an unknown flag or a bad value is an error naming it.)
+//!
 //! Each run: the embedded default case's settings (`fixtures/cases/default.toml`: thesis
 //! beads, Hooke contacts, DTRATIO 50, lift) on 5 mm cells with 10 mm voidage cells
 //! (CELLRATIO 2), `--n` beads close-packed, a constant inlet at the row's u0, the field B0
@@ -41,15 +43,72 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use clap::{Parser, ValueEnum};
+
 use magbed::Vec3;
 use magbed::bed::steady::{BedProperties, Correction, solve};
 use magbed::case::Case;
 use magbed::drag::DragCorrection;
 
-fn arg(args: &[String], name: &str) -> Option<String> {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|k| args.get(k + 1).cloned())
+/// The column of a validation run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Column {
+    /// 0.03 × 0.15 × 0.03 m, 2000 beads; the probe read over 0.2 H .. 0.7 H.
+    Reduced,
+    /// The thesis's height on the reduced cross-section, 0.03 × 0.45 × 0.03 m, 8775 beads;
+    /// the probe read as the experiment was (0.05 < y < 0.25 m).
+    Tall,
+}
+
+/// The fluid equations' form (K-3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Formulation {
+    /// The thesis's.
+    Thesis,
+    /// The consistent one, whose dynamic pressure gradient is the manometer's.
+    Consistent,
+}
+
+/// Table 5.1's conditions in the 3-D coupled model (VALIDATION.md; see the module doc).
+#[derive(Debug, Parser)]
+#[command(name = "validate_table_5_1")]
+struct Args {
+    /// Conditions of Table 5.1, comma-separated (`<flow>LPM <current>A`).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "5LPM 0A,5LPM 60A,8LPM 0A,8LPM 60A"
+    )]
+    cases: Vec<String>,
+    /// The column.
+    #[arg(long, value_enum, default_value_t = Column::Reduced)]
+    column: Column,
+    /// The fluid equations' form (K-3).
+    #[arg(long, value_enum, default_value_t = Formulation::Thesis)]
+    formulation: Formulation,
+    /// Beads (default 2000 in the reduced column, 8775 in the tall one).
+    #[arg(long)]
+    n: Option<usize>,
+    /// The initial bed.
+    #[arg(long, value_enum, default_value_t = Start::Packed)]
+    start: Start,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 3.0, value_parser = positive_finite)]
+    time: f64,
+    /// Averaging window at the end of the run, s.
+    #[arg(long, default_value_t = 1.0, value_parser = positive_finite)]
+    avg: f64,
+    /// Output folder.
+    #[arg(long, default_value = "validation/results")]
+    out: String,
+}
+
+/// A finite number > 0.
+fn positive_finite(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("{s:?} is not a finite number > 0")),
+    }
 }
 
 struct Row {
@@ -82,7 +141,7 @@ struct Setup {
 }
 
 /// The initial bed of a validation run.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Start {
     /// Close-packed on the floor (the case's default): the bed expands from below.
     Packed,
@@ -307,42 +366,21 @@ fn simulate(
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let cases: Vec<String> = arg(&args, "--cases")
-        .unwrap_or_else(|| "5LPM 0A,5LPM 60A,8LPM 0A,8LPM 60A".to_string())
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let tall = match arg(&args, "--column").as_deref() {
-        None | Some("reduced") => false,
-        Some("tall") => true,
-        Some(other) => return Err(format!("--column {other}: allowed reduced or tall").into()),
-    };
-    let consistent = match arg(&args, "--formulation").as_deref() {
-        None | Some("thesis") => false,
-        Some("consistent") => true,
-        Some(other) => {
-            return Err(format!("--formulation {other}: allowed thesis or consistent").into());
-        }
-    };
-    let n: usize = arg(&args, "--n").map_or(Ok(if tall { 8775 } else { 2000 }), |s| s.parse())?;
-    let start = match arg(&args, "--start").as_deref() {
-        None | Some("packed") => Start::Packed,
-        Some("random") => Start::Random,
-        Some("steady") => Start::Steady,
-        Some(other) => {
-            return Err(format!("--start {other}: allowed packed, random or steady").into());
-        }
-    };
+    let args = Args::parse();
+    let cases: Vec<String> = args.cases.iter().map(|s| s.trim().to_string()).collect();
+    let tall = args.column == Column::Tall;
+    let consistent = args.formulation == Formulation::Consistent;
+    let n = args.n.unwrap_or(if tall { 8775 } else { 2000 });
     let setup = Setup {
         tall,
         consistent,
         n,
-        start,
+        start: args.start,
     };
-    let time: f64 = arg(&args, "--time").map_or(Ok(3.0), |s| s.parse())?;
-    let avg: f64 = arg(&args, "--avg").map_or(Ok(1.0), |s| s.parse())?;
-    let out = arg(&args, "--out").unwrap_or_else(|| "validation/results".to_string());
+    let (time, avg, out) = (args.time, args.avg, args.out);
+    if avg > time {
+        return Err(format!("--avg {avg} is longer than --time {time}").into());
+    }
     let table = magbed::experiment::table_5_1();
     let mut rows = Vec::new();
     for name in &cases {
@@ -417,7 +455,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stem = format!(
         "table_5_1_3d{}{}{}",
         if tall { "_tall" } else { "" },
-        match start {
+        match setup.start {
             Start::Packed => "",
             Start::Random => "_random",
             Start::Steady => "_steady",
