@@ -1,6 +1,7 @@
-//! The elementary functions of the hot fluid-force path — `exp`, `ln`, `log10` and `x^y` for
-//! `x > 0` — written out in IEEE-754 adds, multiplies, one division, selects and integer
-//! operations on the bits, with no table and no branch.
+//! The elementary functions of the hot paths — `exp`, `ln`, `log10` and `x^y` for `x > 0` of
+//! the fluid forces, `atan2` of the voidage — written out in IEEE-754 adds, multiplies, one
+//! or two divisions, selects and integer operations on the bits, with no table and no
+//! branch.
 //!
 //! # Why not the platform's libm
 //! Two reasons, both about the oracle:
@@ -8,7 +9,8 @@
 //!   differ between libraries and versions (glibc, musl, macOS, a GPU's). These functions are
 //!   made only of correctly rounded operations in a fixed order, so they give the same bits on
 //!   every IEEE-754 machine and compiler that does not contract `a * b + c` (Rust does not).
-//!   A faster implementation can copy them and reproduce magbed's drag to the bit.
+//!   A faster implementation can copy them and reproduce magbed's drag and voidage to the
+//!   bit.
 //! * **Many beads at once.** Without a branch or a table, a loop of them over a block of beads
 //!   is compiled into vector instructions (two, four or eight lanes; `super::particles::isa`),
 //!   where a libm call handles one value at a time. The coupled step evaluates the drag of
@@ -18,7 +20,7 @@
 //! # Accuracy
 //! Measured against glibc's (which is within 1 ulp of the exact value) in
 //! `tests/elementary_functions.rs`, with the bound asserted there: `exp` and `ln` within
-//! 1 ulp, `log10` within 2 ulp; [`pow_positive`]`(x, y)` within `2 + 3 |y ln x|` ulp (the
+//! 1 ulp, `log10` and `atan2` within 2 ulp; [`pow_positive`]`(x, y)` within `2 + 3 |y ln x|` ulp (the
 //! rounding of `y ln x` becomes a relative error of the exponential): over a bed's voidages
 //! and Di Felice's β, `ε^−β` is within 8 ulp of glibc's `powf` (a relative 1.8·10⁻¹⁵; glibc's
 //! is correctly rounded to within 1 ulp, at the cost of extended precision and a branch).
@@ -33,6 +35,14 @@
 //!   `ln(1 + f) = 2 atanh s = f − (f²/2 − s (f²/2 + R))`, `R = Σₖ 2 s²ᵏ/(2k + 1)` to k = 10
 //!   (the next term is < 2⁻⁶¹ of the sum), so that the exact `f` leads and only the small
 //!   corrections carry rounding; subnormal `x` is first scaled by 2⁵⁴.
+//! * `atan2(y, x)`: the angle of `(|x|, |y|)` is `atan t` or `π/2 − atan t` with
+//!   `t = min/max` in `[0, 1]`; `atan t = atan c_k + atan((t − c_k)/(1 + c_k t))` with
+//!   `c_k` the double nearest `tan(kπ/8)`, k = 0, 1, 2 by whether t is below `tan(π/16)`,
+//!   `tan(3π/16)` or above, so that `|u| ≤ tan(π/16)`; `atan u` by its Taylor series to
+//!   `u²³/23` (the next term is < 2⁻⁵⁹ of u); `atan c_k` as a double plus a small correction
+//!   (for c₁, `π/8` plus the arctangent of the double's distance from `tan(π/8)`); then the
+//!   quadrant: `atan t`, `π/2 ∓ atan t` or `π − atan t` by whether `|y| > |x|` and x < 0 (or
+//!   x = −0), the large constant added last; the sign of y.
 
 use std::f64::consts::{LN_2, LOG2_E, LOG10_E};
 
@@ -186,4 +196,99 @@ pub fn log10(x: f64) -> f64 {
 #[inline(always)]
 pub fn pow_positive(x: f64, y: f64) -> f64 {
     exp(y * ln(x))
+}
+
+/// `tan(π/16)` and `tan(3π/16)` (rounded: they only choose the reduction, any nearby value
+/// is as exact).
+const TAN_PI_16: f64 = 0.198_912_367_379_658;
+const TAN_3PI_16: f64 = 0.668_178_637_919_298_9;
+
+/// The double nearest `tan(π/8) = √2 − 1`.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+
+/// `atan(TAN_PI_8) − π/8`-as-a-double: the part of `π/8` beyond the double `FRAC_PI_8` plus
+/// `(TAN_PI_8 − tan(π/8))/(1 + tan²(π/8))`, computed in 60-digit decimals.
+const ATAN_C1_LO: f64 = 3.060_132_146_563_891e-18;
+
+/// `π/4 −` the double `FRAC_PI_4`, `π/2 − FRAC_PI_2` and `π − PI`.
+const PI_4_LO: f64 = 3.061_616_997_868_383e-17;
+const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+
+/// `(−1)ᵏ/(2k + 1)` for k = 1..=11, the Taylor series of `atan u` beyond u.
+const ATAN_TAYLOR: [f64; 11] = [
+    -1.0 / 3.0,
+    1.0 / 5.0,
+    -1.0 / 7.0,
+    1.0 / 9.0,
+    -1.0 / 11.0,
+    1.0 / 13.0,
+    -1.0 / 15.0,
+    1.0 / 17.0,
+    -1.0 / 19.0,
+    1.0 / 21.0,
+    -1.0 / 23.0,
+];
+
+/// The four-quadrant arctangent of `y/x`, in `[−π, π]` rad, within 2 ulp (module doc). The
+/// voidage's closed form (`crate::voidage::sphere_box`) takes its angles from it.
+///
+/// `y`, `x`: any doubles; the special values are C99's: `atan2(±0, +0) = ±0`,
+/// `atan2(±0, −0) = ±π`, `atan2(y ≠ 0, ±0) = ±π/2`, `atan2(±∞, ±∞)` the odd multiples of
+/// `π/4`, NaN for a NaN argument.
+///
+/// ```
+/// use magbed::elementary::atan2;
+/// use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+/// assert_eq!(atan2(1.0, 1.0), FRAC_PI_4);
+/// assert_eq!(atan2(1.0, 0.0), FRAC_PI_2);
+/// assert_eq!(atan2(0.0, -1.0), PI);
+/// assert_eq!(atan2(-0.0, 1.0).to_bits(), (-0.0f64).to_bits());
+/// ```
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
+    // Both infinite: the ratio is taken as 1 (the diagonal); both zero: as 0.
+    let both_inf = num == f64::INFINITY;
+    let t = if both_inf {
+        1.0
+    } else if den == 0.0 {
+        0.0
+    } else {
+        num / den
+    };
+    let (c, hi, lo) = if t <= TAN_PI_16 {
+        (0.0, 0.0, 0.0)
+    } else if t <= TAN_3PI_16 {
+        (TAN_PI_8, FRAC_PI_8, ATAN_C1_LO)
+    } else {
+        (1.0, FRAC_PI_4, PI_4_LO)
+    };
+    let u = (t - c) / (1.0 + c * t);
+    let z = u * u;
+    let mut p = ATAN_TAYLOR[10];
+    for &k in ATAN_TAYLOR[..10].iter().rev() {
+        p = k + z * p;
+    }
+    // atan t = hi + a, a the small part (u and the series, plus atan c_k's correction).
+    let a = u + (u * (z * p) + lo);
+    // The angle of (|x|, |y|) or of (−|x|, |y|) (x < 0 or x = −0): by quadrant half,
+    // `base + (base_lo ± a)` with the large constant first and the small terms together.
+    let left = x.is_sign_negative();
+    let (base, base_lo, a) = match (left, swap) {
+        (false, false) => (hi, 0.0, a),
+        (false, true) => (FRAC_PI_2 - hi, PI_2_LO, -a),
+        (true, true) => (FRAC_PI_2 + hi, PI_2_LO, a),
+        (true, false) => (PI - hi, PI_LO, -a),
+    };
+    let angle = base + (base_lo + a);
+    // NaN in, NaN out; the sign of y (±0 included).
+    if x.is_nan() || y.is_nan() {
+        f64::NAN
+    } else {
+        angle.copysign(y)
+    }
 }

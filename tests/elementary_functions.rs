@@ -1,6 +1,6 @@
 //! The elementary functions of `src/elementary.rs` (`exp`, `ln`, `log10`, `pow_positive`,
-//! used by the Di Felice drag, Eqs. 2.2-11 and 2.2-12, and Mei's lift factor, Eq. 2.2-14)
-//! against the platform's libm.
+//! used by the Di Felice drag, Eqs. 2.2-11 and 2.2-12, and Mei's lift factor, Eq. 2.2-14;
+//! `atan2`, used by the voidage's exact sphere–box volume) against the platform's libm.
 //!
 //! Measured: the distance from libm's result in units in the last place (ulp: adjacent
 //! doubles are 1 apart), over fixed grids and a fixed-seed random sample spanning each
@@ -13,7 +13,7 @@
 //! subnormal results), exactness where the method is exact (`exp 0 = 1`, `ln 1 = 0`), and
 //! monotonicity over the drag's range.
 
-use magbed::elementary::{exp, ln, log10, pow_positive};
+use magbed::elementary::{atan2, exp, ln, log10, pow_positive};
 
 /// Distance between two finite doubles of the same sign in ulp.
 fn ulps(a: f64, b: f64) -> u64 {
@@ -206,4 +206,87 @@ fn the_drag_factors_are_monotone_where_the_model_uses_them() {
         assert!(e >= prev, "exp({x})");
         prev = e;
     }
+}
+
+#[test]
+fn atan2_is_within_two_ulp_of_libm_in_every_quadrant() {
+    let mut r = Rng(12);
+    let mut worst = (0, 0.0, 0.0);
+    let mut check = |y: f64, x: f64| {
+        let (a, b) = (atan2(y, x), y.atan2(x));
+        let d = ulps(a, b);
+        if d > worst.0 {
+            worst = (d, y, x);
+        }
+    };
+    // The voidage's arguments: lengths of a sphere's planes and vertices, both ≥ 0 and of
+    // the bead's size, densely; ratios over many decades; then all four quadrants.
+    for _ in 0..400_000 {
+        check(r.uniform(0.0, 1.315e-3), r.uniform(0.0, 1.315e-3));
+    }
+    for _ in 0..200_000 {
+        let (e1, e2) = (r.uniform(-30.0, 30.0), r.uniform(-30.0, 30.0));
+        check(10f64.powf(e1), 10f64.powf(e2));
+    }
+    for _ in 0..200_000 {
+        check(r.uniform(-1.0, 1.0), r.uniform(-1.0, 1.0));
+    }
+    // Across each reduction boundary, tan(π/16) and tan(3π/16), and the diagonal.
+    for &t in &[0.198_912_367_379_658, 0.668_178_637_919_298_9, 1.0] {
+        for k in -2000i64..=2000 {
+            let y = t + k as f64 * 1e-15;
+            check(y, 1.0);
+            check(1.0, y);
+        }
+    }
+    println!(
+        "atan2: worst {} ulp at ({:e}, {:e})",
+        worst.0, worst.1, worst.2
+    );
+    assert!(
+        worst.0 <= 2,
+        "atan2: {} ulp from libm at ({:e}, {:e})",
+        worst.0,
+        worst.1,
+        worst.2
+    );
+}
+
+#[test]
+fn atan2_special_values_are_c99s() {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    let inf = f64::INFINITY;
+    let cases = [
+        (0.0, 0.0, 0.0),
+        (-0.0, 0.0, -0.0),
+        (0.0, -0.0, PI),
+        (-0.0, -0.0, -PI),
+        (0.0, -1.0, PI),
+        (-0.0, -1.0, -PI),
+        (1.0, 0.0, FRAC_PI_2),
+        (1.0, -0.0, FRAC_PI_2),
+        (-1.0, 0.0, -FRAC_PI_2),
+        (inf, inf, FRAC_PI_4),
+        (inf, -inf, 3.0 * FRAC_PI_4),
+        (-inf, inf, -FRAC_PI_4),
+        (-inf, -inf, -3.0 * FRAC_PI_4),
+        (1.0, inf, 0.0),
+        (1.0, -inf, PI),
+        (inf, 1.0, FRAC_PI_2),
+        (1.0, 1.0, FRAC_PI_4),
+    ];
+    for (y, x, want) in cases {
+        let got = atan2(y, x);
+        assert_eq!(
+            got.to_bits(),
+            want.to_bits(),
+            "atan2({y}, {x}) = {got}, want {want}"
+        );
+        assert_eq!(
+            got.to_bits(),
+            y.atan2(x).to_bits(),
+            "atan2({y}, {x}) against libm"
+        );
+    }
+    assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
 }

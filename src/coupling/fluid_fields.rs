@@ -552,27 +552,65 @@ impl SharedStencils {
         let (lf, lc) = (self.face.map(|a| last(&a)), self.centre.map(|a| last(&a)));
         let strides = self.strides.map(|s| s.map(|v| v as f64));
         for (l, p) in x.iter().enumerate().take(n) {
-            let f = [0, 1, 2].map(|a| self.face[a].basis_f(p[a], lf[a]));
-            let c = [0, 1, 2].map(|a| self.centre[a].basis_f(p[a], lc[a]));
-            let cc = products_xy(c[0].1, c[1].1);
-            let lattices = [
-                ([f[0], c[1], c[2]], products_xy(f[0].1, c[1].1)),
-                ([c[0], f[1], c[2]], products_xy(c[0].1, f[1].1)),
-                ([c[0], c[1], f[2]], cc),
-                (c, cc),
+            // Written out axis by axis (no array `map`: its closure was not inlined into the
+            // instruction-set versions, which kept the loop scalar).
+            let f = [
+                self.face[0].basis_f(p.x, lf[0]),
+                self.face[1].basis_f(p.y, lf[1]),
+                self.face[2].basis_f(p.z, lf[2]),
             ];
-            for (lat, (b, xy)) in lattices.into_iter().enumerate() {
-                let st = strides[lat];
-                let base = b[0].0 * st[0] + b[1].0 * st[1] + b[2].0 * st[2];
-                out.base[lat][l] = ((base + TWO52).to_bits() - TWO52.to_bits()) as usize;
-                let wz = b[2].1;
-                for (c, &w) in xy.iter().enumerate() {
-                    out.weight[lat][c][l] = w * wz[0];
-                    out.weight[lat][c + 4][l] = w * wz[1];
-                }
-            }
+            let c = [
+                self.centre[0].basis_f(p.x, lc[0]),
+                self.centre[1].basis_f(p.y, lc[1]),
+                self.centre[2].basis_f(p.z, lc[2]),
+            ];
+            let cc = products_xy(c[0].1, c[1].1);
+            put(
+                out,
+                0,
+                l,
+                &strides[0],
+                [f[0], c[1], c[2]],
+                products_xy(f[0].1, c[1].1),
+            );
+            put(
+                out,
+                1,
+                l,
+                &strides[1],
+                [c[0], f[1], c[2]],
+                products_xy(c[0].1, f[1].1),
+            );
+            put(out, 2, l, &strides[2], [c[0], c[1], f[2]], cc);
+            put(out, 3, l, &strides[3], c, cc);
         }
     }
+}
+
+/// Lane `l` of lattice `lat` of a [`StencilBlock`]: the index of corner 0,
+/// `Σ_a b_a stride_a` (exact in doubles below 2⁵², read back through the 2⁵² bits), and
+/// the weights `(w_x w_y) w_z` of [`corners`].
+#[inline(always)]
+fn put(
+    out: &mut StencilBlock,
+    lat: usize,
+    l: usize,
+    st: &[f64; 3],
+    b: [(f64, [f64; 2]); 3],
+    xy: [f64; 4],
+) {
+    let base = b[0].0 * st[0] + b[1].0 * st[1] + b[2].0 * st[2];
+    out.base[lat][l] = ((base + TWO52).to_bits() - TWO52.to_bits()) as usize;
+    let wz = b[2].1;
+    let w = &mut out.weight[lat];
+    w[0][l] = xy[0] * wz[0];
+    w[1][l] = xy[1] * wz[0];
+    w[2][l] = xy[2] * wz[0];
+    w[3][l] = xy[3] * wz[0];
+    w[4][l] = xy[0] * wz[1];
+    w[5][l] = xy[1] * wz[1];
+    w[6][l] = xy[2] * wz[1];
+    w[7][l] = xy[3] * wz[1];
 }
 
 /// The cell-centred fields a particle reads, side by side per node: `[ε, (∇×u)_x, (∇×u)_y,

@@ -412,10 +412,15 @@ pub const LANES: usize = 32;
 /// with a particle at rest in fluid at rest (ε = 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FluidForceInputs {
+    /// Voidage at the particle, 0 < ε ≤ 1.
     pub eps: [f64; LANES],
+    /// Interstitial fluid velocity at the particle, m/s, per component.
     pub u: [[f64; LANES]; 3],
+    /// Fluid vorticity ∇×u at the particle, 1/s, per component.
     pub curl_u: [[f64; LANES]; 3],
+    /// Particle velocity, m/s, per component.
     pub v: [[f64; LANES]; 3],
+    /// Particle spin, rad/s, per component.
     pub omega: [[f64; LANES]; 3],
 }
 

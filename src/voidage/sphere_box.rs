@@ -40,7 +40,9 @@
 //! the vertex height `z_ab`, `asin(b/ρ_a)`, `asin(a/ρ_b)` and `θ_ab` (`PlanePair`). A sphere
 //! cut by one plane per axis needs the orthants `W(a, b, c)`, `W(a, b, 0)`, `W(a, 0, c)`,
 //! `W(0, b, c)` (the reflections below), which share these: the voidage grid evaluates each
-//! pair once, 9 `atan2` and 3 square roots for all of them.
+//! pair once, 9 `atan2` and 3 square roots for all of them. The `atan2` is magbed's own
+//! ([`crate::elementary::atan2`], within 2 ulp of glibc's, R-16), inlined, so that the
+//! volumes have the same bits on every platform.
 //!
 //! Negative bounds reflect: `{x > a} = ℝ − {−x > −a}` and the two halves of a symmetric slab
 //! are equal, so `W(a, b, c) = 2 W(0, b, c) − W(−a, b, c)` for `a < 0`, likewise in b and c.
@@ -50,6 +52,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::Vec3;
+use crate::elementary;
 use crate::error::{ModelError, Result, finite_vec, positive};
 
 /// Volume of the ball of radius `r` (centred at the origin) in the orthant
@@ -227,9 +230,9 @@ impl PlanePair {
         let top = (r * r - hj * hj - hk * hk).max(0.0).sqrt();
         PlanePair {
             top,
-            asin_on_j: hk.atan2(top),
-            asin_on_k: hj.atan2(top),
-            theta: (r * top).atan2(hj * hk),
+            asin_on_j: elementary::atan2(hk, top),
+            asin_on_k: elementary::atan2(hj, top),
+            theta: elementary::atan2(r * top, hj * hk),
         }
     }
 
