@@ -340,6 +340,26 @@ impl Rng {
     }
 }
 
+/// The model, fluid and diameter of draw `i` of the fixed-seed sweeps: Д < 1 one time in
+/// three, lift and torque each off one time in four, another diameter one time in five.
+fn sweep_model(rng: &mut Rng, i: u32) -> (FluidForceModel, Fluid, f64) {
+    let model = FluidForceModel {
+        drag_factor: if i.is_multiple_of(3) {
+            0.3 + 0.7 * rng.unit()
+        } else {
+            1.0
+        },
+        lift: i % 4 != 1,
+        torque: i % 4 != 2,
+    };
+    let d_p = if i.is_multiple_of(5) {
+        1e-4 + 1e-2 * rng.unit()
+    } else {
+        2.63e-3
+    };
+    (model, Fluid::water(), d_p)
+}
+
 /// A fixed-seed sweep over water and the thesis's beads with every branch of the models
 /// reached (the counts are asserted), plus each input made non-finite in turn.
 #[test]
@@ -347,21 +367,7 @@ fn fixed_seed_sweep_reaches_every_branch_with_equal_bits() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut seen = Reached::default();
     for i in 0..200_000u32 {
-        let model = FluidForceModel {
-            drag_factor: if i % 3 == 0 {
-                0.3 + 0.7 * rng.unit()
-            } else {
-                1.0
-            },
-            lift: i % 4 != 1,
-            torque: i % 4 != 2,
-        };
-        let fluid = Fluid::water();
-        let d_p = if i % 5 == 0 {
-            1e-4 + 1e-2 * rng.unit()
-        } else {
-            2.63e-3
-        };
+        let (model, fluid, d_p) = sweep_model(&mut rng, i);
         let eps = if i % 7 == 0 {
             1.0
         } else {
@@ -575,21 +581,7 @@ fn fluid_forces_of_a_block_equal_fluid_force_lane_by_lane_for_every_isa() {
         omega: Vec3::zeros(),
     }; LANES];
     for b in 0..6_000u32 {
-        let model = FluidForceModel {
-            drag_factor: if b % 3 == 0 {
-                0.3 + 0.7 * rng.unit()
-            } else {
-                1.0
-            },
-            lift: b % 4 != 1,
-            torque: b % 4 != 2,
-        };
-        let fluid = Fluid::water();
-        let d_p = if b % 5 == 0 {
-            1e-4 + 1e-2 * rng.unit()
-        } else {
-            2.63e-3
-        };
+        let (model, fluid, d_p) = sweep_model(&mut rng, b);
         let n = 1 + (b as usize * 7) % LANES;
         for (l, x) in lanes.iter_mut().enumerate().take(n) {
             let u = rng.vector(-6.0, 0.5);
