@@ -19,10 +19,12 @@
 //! steps (`DTRATIO` particle steps each). Printed: the median particle-steps per wall-clock
 //! second over the blocks, the median share of each phase of `Coupled::fluid_step`
 //! (particles, voidage, interpolation and coupling, fluid, with the median pressure-correction
-//! sweeps per fluid step), and the engine's own step on the same state and settings (no fluid
-//! forces) timed over the same number of particle steps, with the ratio coupled / engine per
-//! particle step
-//! (the target is ≤ 1.5). Then the SHA-256 of the final coupled state (the postcard
+//! sweeps per fluid step), and the engine's own step (no fluid forces) on a copy of the state
+//! each block reached, timed right after that block over the same number of particle steps:
+//! the median of the blocks' ratios coupled / engine per particle step (the target is
+//! ≤ 1.5; timed back to back, so that a shift of the machine's load between blocks moves both
+//! sides), and the ratio of the coupled step to its own particle phase (100 / its share; the
+//! same engine doing the same step inside the same blocks). Then the SHA-256 of the final coupled state (the postcard
 //! bytes of `Coupled::snapshot()`, floats as their IEEE bits) after the warm-up and timed
 //! steps, so that a change meant to be bit-identical is checked on the same run.
 
@@ -108,8 +110,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let sub = case.control.dt_ratio;
             let mut rates = Vec::new();
             let mut shares = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-            let mut per_step = Vec::new();
             let mut sweeps = Vec::new();
+            // Each timed block of the coupled run is followed by the engine alone on a copy of
+            // the state just reached (gravity, buoyancy, contacts, magnetics; no fluid
+            // forces), over as many particle steps: the two are timed back to back, so that a
+            // change of the machine's load between blocks shifts both.
+            let mut engine_per_step = Vec::new();
+            let mut ratios = Vec::new();
             for _ in 0..repeats {
                 let before = run.times();
                 let t = Instant::now();
@@ -120,7 +127,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let secs = t.elapsed().as_secs_f64();
                 let particle_steps = (n * sub * steps) as f64;
                 rates.push(particle_steps / secs);
-                per_step.push(secs / (sub * steps) as f64);
+                let coupled = secs / (sub * steps) as f64;
                 let after = run.times();
                 let total = (after.total() - before.total()).as_secs_f64();
                 for (k, d) in [
@@ -134,32 +141,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 {
                     shares[k].push(100.0 * d.as_secs_f64() / total);
                 }
+                let mut engine = Engine::new(run.engine.state().clone(), *run.engine.config())?;
+                engine.step()?; // list build: set-up
+                let t = Instant::now();
+                engine.run((sub * steps) as u64)?;
+                let alone = t.elapsed().as_secs_f64() / (sub * steps) as f64;
+                engine_per_step.push(alone);
+                ratios.push(coupled / alone);
             }
             let bytes = postcard::to_stdvec(&run.snapshot())?;
             let digest: String = Sha256::digest(&bytes)
                 .iter()
                 .map(|b| format!("{b:02x}"))
                 .collect();
-            // The engine alone on the same state and settings (gravity, buoyancy, contacts,
-            // magnetics; no fluid forces), over as many particle steps.
-            let mut engine = Engine::new(run.engine.state().clone(), *run.engine.config())?;
-            engine.step()?; // list build: set-up
-            let mut engine_per_step = Vec::new();
-            for _ in 0..repeats {
-                let t = Instant::now();
-                engine.run((sub * steps) as u64)?;
-                engine_per_step.push(t.elapsed().as_secs_f64() / (sub * steps) as f64);
-            }
             let (lo, hi) = rates
                 .iter()
                 .fold((f64::INFINITY, 0.0f64), |(a, b), &r| (a.min(r), b.max(r)));
             let med = median(&mut rates);
             let s: Vec<f64> = shares.iter_mut().map(|v| median(v)).collect();
-            let coupled_step = median(&mut per_step);
             let engine_step = median(&mut engine_per_step);
+            let ratio = median(&mut ratios);
             let pc_sweeps = median(&mut sweeps);
             println!(
-                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1} (pressure-correction sweeps per fluid step, median {pc_sweeps}); engine alone {:.3} M/s; coupled/engine per particle step {:.2}; state sha256 {digest}",
+                "N = {n} field {}: coupled median {:.3} M particle-steps/s (min {:.3}, max {:.3}); phases % particles {:.1} voidage {:.1} coupling {:.1} fluid {:.1} (pressure-correction sweeps per fluid step, median {pc_sweeps}); engine alone {:.3} M/s; coupled/engine per particle step, median of the blocks {ratio:.2}; coupled/its own particle phase {:.2}; state sha256 {digest}",
                 if field_on { "on " } else { "off" },
                 med / 1e6,
                 lo / 1e6,
@@ -169,7 +173,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 s[2],
                 s[3],
                 n as f64 / engine_step / 1e6,
-                coupled_step / engine_step
+                100.0 / s[0]
             );
         }
     }
