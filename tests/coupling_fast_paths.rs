@@ -2,9 +2,9 @@
 //! replace, bit for bit:
 //! - [`SharedStencils::stencils`] (six 1-D bases shared by the four staggered lattices) equals
 //!   [`Lattice::stencil`] of each lattice of [`FluidLattices::new`], inside and outside the
-//!   lattices, on random grids, and far outside them (where `⌊s⌋`, taken through `i64`,
-//!   saturates as the reference's `usize` does), and on lattices with axes of a single node
-//!   (whose corner offset [`SharedStencils`] fixes to 0 once, where the reference decides it
+//!   lattices, on random grids, and far outside them (where `⌊s⌋`, taken by 2⁵² rounding,
+//!   clamps as the reference's saturating `usize` conversion does), and on lattices with axes
+//!   of a single node (whose corner offset [`SharedStencils`] fixes to 0 once, where the reference decides it
 //!   per point);
 //! - [`Stencil::interpolate4`] on the packed centre fields equals [`Stencil::interpolate`]
 //!   of each field, and [`CentredFields`] packs ε and `∇×u` in that order;

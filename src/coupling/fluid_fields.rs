@@ -112,23 +112,47 @@ impl FluidStencils {
     /// index (and one bounds check) per node instead of one per field.
     pub fn give_force_and_coefficient_packed(&self, f: Vec3, k: f64, into: &mut Reactions) {
         for (d, values) in into.values.iter_mut().enumerate() {
-            let st = &self.velocity[d];
-            for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
-                let node = &mut values[i];
-                node[0] += w * f[d];
-                node[1] += w * k;
-            }
+            give_force_and_coefficient(self.velocity[d].nodes(), f[d], k, values);
         }
     }
 
     /// [`Self::give_force`] into slot 0 of the packed [`Reactions`] (slot 1 untouched).
     pub fn give_force_packed(&self, f: Vec3, into: &mut Reactions) {
         for (d, values) in into.values.iter_mut().enumerate() {
-            let st = &self.velocity[d];
-            for (&i, &w) in st.index.iter().zip(st.weight.iter()) {
-                values[i][0] += w * f[d];
-            }
+            give_force(self.velocity[d].nodes(), f[d], values);
         }
+    }
+}
+
+/// `w f_d` into slot 0 and `w k` into slot 1 of each node `(i, w)` of one velocity stencil,
+/// in corner order.
+#[inline(always)]
+fn give_force_and_coefficient(
+    nodes: impl Iterator<Item = (usize, f64)>,
+    f_d: f64,
+    k: f64,
+    values: &mut [[f64; 2]],
+) {
+    for (i, w) in nodes {
+        let node = &mut values[i];
+        node[0] += w * f_d;
+        node[1] += w * k;
+    }
+}
+
+/// `w f_d` into slot 0 of each node `(i, w)` of one velocity stencil, in corner order.
+#[inline(always)]
+fn give_force(nodes: impl Iterator<Item = (usize, f64)>, f_d: f64, values: &mut [[f64; 2]]) {
+    for (i, w) in nodes {
+        values[i][0] += w * f_d;
+    }
+}
+
+impl Stencil {
+    /// The nodes `(index, weight)` in corner order.
+    #[inline(always)]
+    fn nodes(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.index.iter().copied().zip(self.weight.iter().copied())
     }
 }
 
@@ -190,27 +214,44 @@ impl Axis {
 
     /// Along this axis, for coordinate `x`: the base node `b` and the weights `[1 − f, f]` of
     /// the lower and upper node, the operations of [`Lattice::stencil`] (module doc of
-    /// [`crate::coupling::trilinear`]). Whether the axis steps at all is the lattice's, not
-    /// the point's: [`SharedStencils`] keeps it as the corner offsets `steps`.
-    ///
-    /// `⌊s⌋` goes through `i64` rather than `usize`: on x86-64 the conversions between `f64`
-    /// and `i64` are single instructions, those of `usize` a dozen (its upper half has no
-    /// hardware conversion). For `s ≥ 0` both truncate, and both saturate far beyond the
-    /// last base node, so after the clamp `b` and `b as f64` are the same numbers.
+    /// [`crate::coupling::trilinear`]); [`Axis::basis_f`] with the base node as an index.
+    /// Whether the axis steps at all is the lattice's, not the point's: [`SharedStencils`]
+    /// keeps it as the corner offsets `steps`.
     fn basis(&self, x: f64) -> (usize, [f64; 2]) {
+        let (b, w) = self.basis_f(x, self.last_base.max(0) as f64);
+        (b as usize, w)
+    }
+
+    /// Along this axis, for coordinate `x` and the last base node `last_base`
+    /// (`self.last_base` as a double, hoisted by the callers): the base node `b = ⌊s⌋`,
+    /// `s = (x − origin)/spacing`, clamped to `[0, last_base]`, as a double, and the weights
+    /// `[1 − f, f]`, `f = s − b` clamped to [0, 1] ([`Lattice::stencil`]'s numbers). `⌊s⌋` by the
+    /// 2⁵² rounding instead of a conversion, so that a loop of it needs no instruction beyond
+    /// SSE2 and AVX's: for `0 ≤ s < 2⁵²` the rounded `t` less 1 where it rounded up is `⌊s⌋`;
+    /// beyond 2⁵² (and for +∞) `t ≥ s` is past the last base node, as `Lattice::stencil`'s
+    /// saturating conversion is, and the clamp makes both the last base node; NaN takes node
+    /// 0.
+    #[inline(always)]
+    fn basis_f(&self, x: f64, last_base: f64) -> (f64, [f64; 2]) {
         if self.last_base < 0 {
-            return (0, [1.0, 0.0]);
+            return (0.0, [1.0, 0.0]);
         }
         let s = (x - self.origin) / self.spacing;
         let b = if s >= 0.0 {
-            (s as i64).min(self.last_base)
+            let t = (s + TWO52) - TWO52;
+            let floor = if t > s { t - 1.0 } else { t };
+            floor.min(last_base)
         } else {
-            0
+            0.0
         };
-        let f = (s - b as f64).clamp(0.0, 1.0);
-        (b as usize, [1.0 - f, f])
+        let f = (s - b).clamp(0.0, 1.0);
+        (b, [1.0 - f, f])
     }
 }
+
+/// 2⁵²: for `0 ≤ s < 2⁵²`, `(s + 2⁵²) − 2⁵²` is `s` rounded to an integer, and the bits of
+/// `n + 2⁵²` less those of 2⁵² are the integer `n` itself.
+const TWO52: f64 = 4_503_599_627_370_496.0;
 
 /// The eight corners of a stencil from the per-axis bases of x, y, z, with `xy` the products
 /// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1), the lattice's strides and
@@ -335,34 +376,6 @@ impl SharedStencils {
     }
 }
 
-/// 2⁵²: for `0 ≤ s < 2⁵²`, `(s + 2⁵²) − 2⁵²` is `s` rounded to an integer, and the bits of
-/// `n + 2⁵²` less those of 2⁵² are the integer `n` itself.
-const TWO52: f64 = 4_503_599_627_370_496.0;
-
-impl Axis {
-    /// [`Axis::basis`] with the base node as a double (`⌊s⌋` by the 2⁵² rounding instead of
-    /// a conversion, so that a loop of it needs no instruction beyond SSE2 and AVX's):
-    /// the same numbers. For `0 ≤ s < 2⁵²` the rounded `t` less 1 where it rounded up is
-    /// `⌊s⌋`; beyond 2⁵² (and for +∞) `t ≥ s` is past the last base node, as the saturating
-    /// conversion is, and the clamp makes both the last base node; NaN takes node 0.
-    #[inline(always)]
-    fn basis_f(&self, x: f64, last_base: f64) -> (f64, [f64; 2]) {
-        if self.last_base < 0 {
-            return (0.0, [1.0, 0.0]);
-        }
-        let s = (x - self.origin) / self.spacing;
-        let b = if s >= 0.0 {
-            let t = (s + TWO52) - TWO52;
-            let floor = if t > s { t - 1.0 } else { t };
-            floor.min(last_base)
-        } else {
-            0.0
-        };
-        let f = (s - b).clamp(0.0, 1.0);
-        (b, [1.0 - f, f])
-    }
-}
-
 /// The stencils of [`SharedStencils::stencils`] for a block of up to [`LANES`] points, one
 /// array per lattice and corner (`weight[lattice][corner][lane]`; lattices `u_x`, `u_y`,
 /// `u_z`, centre), so that the loops over the block's points run in vector instructions:
@@ -401,6 +414,17 @@ impl StencilBlock {
             index: self.offset[lattice].map(|o| self.base[lattice][l] + o),
             weight: [0, 1, 2, 3, 4, 5, 6, 7].map(|c| self.weight[lattice][c][l]),
         }
+    }
+
+    /// The nodes `(index, weight)` of lane `l` on lattice `lattice`, in corner order.
+    #[inline(always)]
+    fn nodes(&self, lattice: usize, l: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let (b, off, w) = (
+            self.base[lattice][l],
+            &self.offset[lattice],
+            &self.weight[lattice],
+        );
+        (0..8).map(move |c| (b + off[c], w[c][l]))
     }
 
     /// The fluid velocity at each point of the block (m/s), as [`FluidStencils::velocity`]:
@@ -469,13 +493,7 @@ impl StencilBlock {
         into: &mut Reactions,
     ) {
         for (d, values) in into.values.iter_mut().enumerate() {
-            let b = self.base[d][l];
-            for c in 0..8 {
-                let w = self.weight[d][c][l];
-                let node = &mut values[b + self.offset[d][c]];
-                node[0] += w * f[d];
-                node[1] += w * k;
-            }
+            give_force_and_coefficient(self.nodes(d, l), f[d], k, values);
         }
     }
 
@@ -483,10 +501,7 @@ impl StencilBlock {
     #[inline]
     pub fn give_force_packed(&self, l: usize, f: Vec3, into: &mut Reactions) {
         for (d, values) in into.values.iter_mut().enumerate() {
-            let b = self.base[d][l];
-            for c in 0..8 {
-                values[b + self.offset[d][c]][0] += self.weight[d][c][l] * f[d];
-            }
+            give_force(self.nodes(d, l), f[d], values);
         }
     }
 }
@@ -516,7 +531,6 @@ impl SharedStencils {
     /// [`Self::fill_block`] compiled for `isa` (an unsupported one falls back to the
     /// baseline).
     pub fn fill_block_isa(&self, isa: Isa, x: &[Vec3], out: &mut StencilBlock) {
-        let x = &x[..x.len().min(LANES)];
         match isa.or_baseline() {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
