@@ -30,19 +30,14 @@
 
 use std::time::Instant;
 
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 use sha2::{Digest, Sha256};
+
+mod common;
+use common::{Fields, at_least_one, median};
 
 use magbed::case::Case;
 use magbed::particles::Engine;
-
-/// Which magnetic field settings to measure.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum Fields {
-    Off,
-    On,
-    Both,
-}
 
 /// The coupled step's particle-steps per second on the thesis's sample geometry, its phase
 /// shares and the ratio to the particle engine alone (issue 6, item 9).
@@ -66,34 +61,10 @@ struct Args {
     repeats: usize,
 }
 
-/// A count of at least 1.
-fn at_least_one(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(n) if n >= 1 => Ok(n),
-        _ => Err(format!("{s:?} is not a whole number ≥ 1")),
-    }
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let (ns, warm, steps, repeats) = (args.n, args.warm, args.steps, args.repeats);
-    let fields: Vec<bool> = match args.field {
-        Fields::Off => vec![false],
-        Fields::On => vec![true],
-        Fields::Both => vec![false, true],
-    };
+    let fields = args.field.settings();
     println!(
         "magbed bench_coupled: thesis sample geometry 20 x 90 x 10 cells, DTRATIO 50, implicit drag; warm {warm}, {repeats} x {steps} fluid steps, one thread"
     );

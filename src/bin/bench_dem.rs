@@ -42,21 +42,16 @@
 
 use std::time::Instant;
 
-use clap::{Parser, ValueEnum};
+use clap::Parser;
 use sha2::{Digest, Sha256};
+
+mod common;
+use common::{Fields, at_least_one, median};
 
 use magbed::Vec3;
 use magbed::particles::state::close_pack;
 use magbed::particles::{BedMagnetics, Domain, Engine, EngineConfig, ParticleState};
 use magbed::properties::Particle;
-
-/// Which magnetic field settings to measure.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum Fields {
-    Off,
-    On,
-    Both,
-}
 
 /// The particle engine's particle-steps per second on a settled bed of the thesis's beads,
 /// field off and on (issue 5, item 7).
@@ -91,14 +86,6 @@ struct Args {
     /// Start from PREFIX.<N>.txt instead of settling.
     #[arg(long = "load-settled", value_name = "PREFIX")]
     load_settled: Option<String>,
-}
-
-/// A count of at least 1.
-fn at_least_one(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(n) if n >= 1 => Ok(n),
-        _ => Err(format!("{s:?} is not a whole number ≥ 1")),
-    }
 }
 
 /// A step count of at least 1.
@@ -201,27 +188,11 @@ fn digests(e: &Engine) -> Result<(String, String), Box<dyn std::error::Error>> {
     Ok((hex(&h.finalize()), hex(&Sha256::digest(&bytes))))
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let (ns, steps, repeats, settle, skin) =
         (args.n, args.steps, args.repeats, args.settle, args.skin);
-    let fields: Vec<bool> = match args.field {
-        Fields::Off => vec![false],
-        Fields::On => vec![true],
-        Fields::Both => vec![false, true],
-    };
+    let fields = args.field.settings();
     let (save, load) = (args.save_settled, args.load_settled);
     let bead = Particle::thesis();
     let domain = Domain::column();
