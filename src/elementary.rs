@@ -88,6 +88,29 @@ const LN_SERIES: [f64; 10] = [
     2.0 / 21.0,
 ];
 
+/// 2⁵²: for `0 ≤ s < 2⁵²`, `(s + 2⁵²) − 2⁵²` is `s` rounded to an integer, and the bits of
+/// `n + 2⁵²` less those of 2⁵² are the integer `n` itself.
+pub(crate) const TWO52: f64 = 4_503_599_627_370_496.0;
+
+/// `⌊s⌋` clamped to `[0, last]` (`last` a whole number ≥ 0), as a double: the cell or base
+/// node of a coordinate `s` in units of the spacing, for the coupling's stencils and the
+/// voidage's cells. By the 2⁵² rounding instead of a conversion, so that a loop of it is
+/// compiled into SSE2, AVX2 or AVX-512 instructions alike: for `0 ≤ s < 2⁵²` the rounded `t`
+/// less 1 where it rounded up is `⌊s⌋`; beyond 2⁵² (and for +∞) `t ≥ s` is past any `last`,
+/// as a saturating conversion is, and the clamp makes both `last`; `s < 0` and NaN give 0.
+/// The same number as `(s as usize).min(last as usize)` for `s ≥ 0` (0 otherwise), which
+/// `tests/elementary_functions.rs` checks.
+#[inline(always)]
+pub fn clamped_floor(s: f64, last: f64) -> f64 {
+    if s >= 0.0 {
+        let t = (s + TWO52) - TWO52;
+        let floor = if t > s { t - 1.0 } else { t };
+        floor.min(last)
+    } else {
+        0.0
+    }
+}
+
 /// `2ⁿ` for an exponent `n` of a normal double (−1022 ≤ n ≤ 1023), built from its bits.
 #[inline(always)]
 fn two_to(n: i64) -> f64 {

@@ -13,7 +13,7 @@
 //! subnormal results), exactness where the method is exact (`exp 0 = 1`, `ln 1 = 0`), and
 //! monotonicity over the drag's range.
 
-use magbed::elementary::{atan2, exp, ln, log10, pow_positive};
+use magbed::elementary::{atan2, clamped_floor, exp, ln, log10, pow_positive};
 
 /// Distance between two finite doubles of the same sign in ulp.
 fn ulps(a: f64, b: f64) -> u64 {
@@ -289,4 +289,40 @@ fn atan2_special_values_are_c99s() {
         );
     }
     assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
+}
+
+/// `clamped_floor` (the cells of the voidage and the base nodes of the coupling's stencils,
+/// by the 2⁵² rounding) is exactly the truncation it replaces, `(s as usize).min(last)` for
+/// `s ≥ 0` and 0 below or for NaN: at and one ulp either side of every integer up to 70, at
+/// and around 2⁵², 2⁵³ and 2⁶⁴, at ±∞, and on a random sample of magnitudes (tolerance zero:
+/// both are integers).
+#[test]
+fn clamped_floor_is_the_clamped_truncation() {
+    let truncated = |s: f64, last: f64| {
+        if s >= 0.0 {
+            (s as usize).min(last as usize) as f64
+        } else {
+            0.0
+        }
+    };
+    let mut s: Vec<f64> = vec![0.0, -0.0, f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+    for k in 0..=70 {
+        let k = k as f64;
+        s.extend([k, k.next_up(), k.next_down(), -k, -k.next_up()]);
+    }
+    for p in [52, 53, 63, 64, 70] {
+        let x = 2f64.powi(p);
+        s.extend([x, x.next_up(), x.next_down(), x + 0.5, x - 0.5]);
+    }
+    let mut rng = Rng(7);
+    for _ in 0..10_000 {
+        let magnitude = 10f64.powi(rng.uniform(-4.0, 16.0) as i32);
+        s.push(rng.uniform(0.0, 1.0) * magnitude);
+    }
+    for &x in &s {
+        for last in [0.0, 1.0, 19.0, 89.0, 1e6] {
+            let (got, want) = (clamped_floor(x, last), truncated(x, last));
+            assert_eq!(got.to_bits(), want.to_bits(), "s = {x:e}, last = {last}");
+        }
+    }
 }

@@ -71,8 +71,11 @@ impl RadialMap {
     /// polar one found from cos θ against the sector edges' cosines (no arccosine).
     ///
     /// O(N k), k the neighbours within r_max: the particles are binned in cells of side
-    /// ≥ r_max, each particle scans its own and the 26 adjacent cells, and each pair is
-    /// evaluated once for both of its ends.
+    /// ≥ r_max/2, each cell is paired with itself and the 62 cells after it within two cells
+    /// (half of the 5 × 5 × 5 around it), and each pair is evaluated once for both of its
+    /// ends. The counts are integers, so any order of the pairs gives the same map
+    /// (`tests/radial_distribution.rs` checks it against a direct count of every ordered
+    /// pair).
     pub fn add_frame(&mut self, positions: &[Vec3], axis: Vec3, lo: Vec3, hi: Vec3) -> Result<()> {
         const MODEL: &str = "App. E radial distribution map";
         finite_vec(MODEL, "axis", axis)?;
@@ -86,11 +89,12 @@ impl RadialMap {
         for p in positions {
             finite_vec(MODEL, "position", *p)?;
         }
-        // Cells of side ≥ r_max over the box (particles outside it in the edge cells): the
-        // neighbours of a centre lie in its own and the 26 adjacent cells.
+        // Cells of side ≥ r_max/2 over the box (particles outside it in the edge cells): the
+        // neighbours of a centre lie in its own cell and the cells up to two away.
         let (r_max, r2_max) = (self.r_max, self.r_max * self.r_max);
-        let dims: [usize; 3] =
-            std::array::from_fn(|k| ((extent[k] / r_max).floor() as usize).clamp(1, 1 << 10));
+        let dims: [usize; 3] = std::array::from_fn(|k| {
+            ((extent[k] / (0.5 * r_max)).floor() as usize).clamp(1, 1 << 10)
+        });
         let cell_of = |p: &Vec3| -> [usize; 3] {
             std::array::from_fn(|k| {
                 let s = (p[k] - lo[k]) / extent[k] * dims[k] as f64;
@@ -103,7 +107,7 @@ impl RadialMap {
         };
         let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
         let n_cells = dims[0] * dims[1] * dims[2];
-        // Counting sort of the particle indices by cell.
+        // Counting sort of the particle indices by cell (ascending within a cell).
         let mut start = vec![0usize; n_cells + 1];
         for p in positions {
             start[flat(cell_of(p)) + 1] += 1;
@@ -121,40 +125,63 @@ impl RadialMap {
         let dr = r_max / self.n_r as f64;
         let dtheta = PI / self.n_theta as f64;
         // Polar sector of cos θ: θ ≥ k Δθ ⇔ cos θ ≤ cos(k Δθ), so the sector is the number of
-        // inner edges k = 1 … n_θ − 1 whose cosine is ≥ cos θ (no arccosine per pair).
+        // inner edges k = 1 … n_θ − 1 whose cosine is ≥ cos θ (no arccosine per pair); the
+        // edges' cosines descend, so those are a prefix, found by bisection.
         let edges: Vec<f64> = (1..self.n_theta)
             .map(|k| (k as f64 * dtheta).cos())
             .collect();
-        let polar = |cos_t: f64| edges.iter().filter(|&&c| cos_t <= c).count();
+        let polar = |cos_t: f64| edges.partition_point(|&c| cos_t <= c);
         let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
         let is_centre: Vec<bool> = positions.iter().map(inside).collect();
         self.centres += is_centre.iter().filter(|&&c| c).count() as u64;
-        // Each pair once (j > i): seen from i it is d = x_j − x_i, from j exactly −d, so the
-        // same r and the opposite cos θ; each end that is a centre counts the other.
-        for (i, pi) in positions.iter().enumerate() {
-            let c = cell_of(pi);
-            let range = |k: usize| c[k].saturating_sub(1)..=(c[k] + 1).min(dims[k] - 1);
-            for cz in range(2) {
-                for cy in range(1) {
-                    for cx in range(0) {
-                        let cell = flat([cx, cy, cz]);
-                        for &j in &items[start[cell]..start[cell + 1]] {
-                            if j <= i || !(is_centre[i] || is_centre[j]) {
-                                continue;
-                            }
-                            let d = positions[j] - pi;
-                            let r2 = d.norm_squared();
-                            if r2 == 0.0 || r2 >= r2_max {
-                                continue;
-                            }
-                            let r = r2.sqrt();
-                            let cos_t = (d.dot(&e) / r).clamp(-1.0, 1.0);
-                            let ir = ((r / dr) as usize).min(self.n_r - 1);
-                            if is_centre[i] {
-                                self.counts[ir * self.n_theta + polar(cos_t)] += 1;
-                            }
-                            if is_centre[j] {
-                                self.counts[ir * self.n_theta + polar(-cos_t)] += 1;
+        // Each pair once: within a cell the later particle of the two, between cells the cell
+        // later in (z, y, x) order (the 62 offsets of [−2, 2]³ after (0, 0, 0)). Seen from one
+        // end the pair is d = x_j − x_i, from the other exactly −d, so the same r and the
+        // opposite cos θ; each end that is a centre counts the other.
+        let mut count = |i: usize, j: usize| {
+            if !(is_centre[i] || is_centre[j]) {
+                return;
+            }
+            let d = positions[j] - positions[i];
+            let r2 = d.norm_squared();
+            if r2 == 0.0 || r2 >= r2_max {
+                return;
+            }
+            let r = r2.sqrt();
+            let cos_t = (d.dot(&e) / r).clamp(-1.0, 1.0);
+            let ir = ((r / dr) as usize).min(self.n_r - 1);
+            if is_centre[i] {
+                self.counts[ir * self.n_theta + polar(cos_t)] += 1;
+            }
+            if is_centre[j] {
+                self.counts[ir * self.n_theta + polar(-cos_t)] += 1;
+            }
+        };
+        let forward: Vec<[isize; 3]> = (-2..=2)
+            .flat_map(|z| (-2..=2).flat_map(move |y| (-2..=2).map(move |x| [x, y, z])))
+            .filter(|&[x, y, z]| (z, y, x) > (0, 0, 0))
+            .collect();
+        for cz in 0..dims[2] {
+            for cy in 0..dims[1] {
+                for cx in 0..dims[0] {
+                    let own = &items[start[flat([cx, cy, cz])]..start[flat([cx, cy, cz]) + 1]];
+                    for (a, &i) in own.iter().enumerate() {
+                        for &j in &own[a + 1..] {
+                            count(i, j);
+                        }
+                    }
+                    for off in &forward {
+                        let c = [cx, cy, cz];
+                        let at =
+                            |k: usize| c[k].checked_add_signed(off[k]).filter(|&v| v < dims[k]);
+                        let (Some(x), Some(y), Some(z)) = (at(0), at(1), at(2)) else {
+                            continue;
+                        };
+                        let nb = [x, y, z];
+                        let other = &items[start[flat(nb)]..start[flat(nb) + 1]];
+                        for &i in own {
+                            for &j in other {
+                                count(i, j);
                             }
                         }
                     }

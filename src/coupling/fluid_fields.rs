@@ -10,6 +10,7 @@
 use crate::Vec3;
 use crate::coupling::particle_forces::LANES;
 use crate::coupling::trilinear::{Lattice, Stencil};
+use crate::elementary::{self, TWO52};
 use crate::error::{ModelError, Result};
 use crate::fluid::{Field, Grid};
 use crate::particles::Isa;
@@ -225,33 +226,21 @@ impl Axis {
     /// Along this axis, for coordinate `x` and the last base node `last_base`
     /// (`self.last_base` as a double, hoisted by the callers): the base node `b = ⌊s⌋`,
     /// `s = (x − origin)/spacing`, clamped to `[0, last_base]`, as a double, and the weights
-    /// `[1 − f, f]`, `f = s − b` clamped to [0, 1] ([`Lattice::stencil`]'s numbers). `⌊s⌋` by the
-    /// 2⁵² rounding instead of a conversion, so that a loop of it needs no instruction beyond
-    /// SSE2 and AVX's: for `0 ≤ s < 2⁵²` the rounded `t` less 1 where it rounded up is `⌊s⌋`;
-    /// beyond 2⁵² (and for +∞) `t ≥ s` is past the last base node, as `Lattice::stencil`'s
-    /// saturating conversion is, and the clamp makes both the last base node; NaN takes node
-    /// 0.
+    /// `[1 − f, f]`, `f = s − b` clamped to [0, 1] ([`Lattice::stencil`]'s numbers). `⌊s⌋` by
+    /// [`elementary::clamped_floor`] (the 2⁵² rounding, so that a loop of it vectorises;
+    /// beyond 2⁵² and for +∞ the last base node, as `Lattice::stencil`'s saturating
+    /// conversion gives; NaN takes node 0).
     #[inline(always)]
     fn basis_f(&self, x: f64, last_base: f64) -> (f64, [f64; 2]) {
         if self.last_base < 0 {
             return (0.0, [1.0, 0.0]);
         }
         let s = (x - self.origin) / self.spacing;
-        let b = if s >= 0.0 {
-            let t = (s + TWO52) - TWO52;
-            let floor = if t > s { t - 1.0 } else { t };
-            floor.min(last_base)
-        } else {
-            0.0
-        };
+        let b = elementary::clamped_floor(s, last_base);
         let f = (s - b).clamp(0.0, 1.0);
         (b, [1.0 - f, f])
     }
 }
-
-/// 2⁵²: for `0 ≤ s < 2⁵²`, `(s + 2⁵²) − 2⁵²` is `s` rounded to an integer, and the bits of
-/// `n + 2⁵²` less those of 2⁵² are the integer `n` itself.
-const TWO52: f64 = 4_503_599_627_370_496.0;
 
 /// The eight corners of a stencil from the per-axis bases of x, y, z, with `xy` the products
 /// `w_x w_y` in corner order (c = 0..4: δ_x = c & 1, δ_y = c >> 1), the lattice's strides and
@@ -721,9 +710,7 @@ impl VoidageMap {
     /// an error naming the cell, not a silent negative voidage.
     pub fn compute(&mut self, centers: &[Vec3], radius: f64, eps: &mut Field) -> Result<f64> {
         self.solid.clear();
-        for c in centers {
-            self.solid.add_sphere(*c, radius)?;
-        }
+        self.solid.add_spheres(centers, radius)?;
         let total: f64 = self.solid.volumes().iter().sum();
         let l = self.grid.cells;
         if self.ratio == 1 {

@@ -14,8 +14,19 @@
 use std::f64::consts::PI;
 
 use super::sphere_box::{OrthantMemo, PlanePair, cap, corner_orthant};
-use crate::Vec3;
 use crate::error::{ModelError, Result, finite_vec, positive};
+use crate::particles::Isa;
+use crate::{Vec3, elementary};
+
+/// The two other axes of the pair of planes indexed by its third axis (`[(y, z), (x, z),
+/// (x, y)]`, the order of [`corner_orthant`]'s pairs).
+const PAIR_AXES: [[usize; 2]; 3] = [[1, 2], [0, 2], [0, 1]];
+
+/// `(−1)^{|S|}` for the subsets S of three axes (bits).
+const PARITY_SIGN: [f64; 8] = [1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0];
+
+/// Spheres per block of [`SolidVolume::add_spheres`].
+pub const SPHERE_LANES: usize = 32;
 
 /// The most grid planes one sphere may cross along one axis (a sphere may span at most
 /// `MAX_CUTS + 1` cells per axis; the thesis's beads span at most 2).
@@ -78,6 +89,58 @@ pub struct SolidVolume {
     /// The positive orthants of the sphere being added ([`OrthantMemo`]: its corners share
     /// them through the reflections of negative bounds).
     memo: OrthantMemo,
+    /// The lanes of a block of [`SolidVolume::add_spheres`] (work memory).
+    lanes: Box<SphereLanes>,
+}
+
+/// A block of spheres for [`SolidVolume::add_spheres`], by lane: the centres by component
+/// (m); per axis the first cell, the number of planes crossed and whether the far side of
+/// the plane is the upper one (0/1 doubles, so that the lane loop stores no bytes), and the
+/// plane's distance `h` from the centre (m; `r` along an uncut axis); the caps `Q({k})`; and
+/// the pairs of cut planes as a compact list of jobs (`job_h`, evaluated side by side into
+/// `job_pair` and `job_quarter`, `Q({j, k})`), `job_of[l][p]` the job of lane l's pair p.
+#[derive(Debug, Clone, PartialEq)]
+struct SphereLanes {
+    center: [[f64; SPHERE_LANES]; 3],
+    first: [[f64; SPHERE_LANES]; 3],
+    planes: [[f64; SPHERE_LANES]; 3],
+    upper_far: [[f64; SPHERE_LANES]; 3],
+    h: [[f64; SPHERE_LANES]; 3],
+    cap: [[f64; SPHERE_LANES]; 3],
+    job_h: [[f64; PAIR_JOBS]; 2],
+    job_pair: [[f64; PAIR_JOBS]; 4],
+    job_quarter: [f64; PAIR_JOBS],
+    job_of: [[usize; 3]; SPHERE_LANES],
+}
+
+/// Room for every pair of planes of a block (three per sphere).
+const PAIR_JOBS: usize = 3 * SPHERE_LANES;
+
+impl SphereLanes {
+    fn new() -> Self {
+        SphereLanes {
+            center: [[0.0; SPHERE_LANES]; 3],
+            first: [[0.0; SPHERE_LANES]; 3],
+            planes: [[0.0; SPHERE_LANES]; 3],
+            upper_far: [[0.0; SPHERE_LANES]; 3],
+            h: [[0.0; SPHERE_LANES]; 3],
+            cap: [[0.0; SPHERE_LANES]; 3],
+            job_h: [[0.0; PAIR_JOBS]; 2],
+            job_pair: [[0.0; PAIR_JOBS]; 4],
+            job_quarter: [0.0; PAIR_JOBS],
+            job_of: [[0; 3]; SPHERE_LANES],
+        }
+    }
+
+    /// The pair of planes of job `k` ([`PlanePair`]).
+    fn pair(&self, k: usize) -> PlanePair {
+        PlanePair {
+            top: self.job_pair[0][k],
+            asin_on_j: self.job_pair[1][k],
+            asin_on_k: self.job_pair[2][k],
+            theta: self.job_pair[3][k],
+        }
+    }
 }
 
 impl SolidVolume {
@@ -102,6 +165,7 @@ impl SolidVolume {
             volume: vec![0.0; grid.len()],
             corners: vec![0.0; (MAX_CUTS + 2).pow(3)],
             memo: OrthantMemo::default(),
+            lanes: Box::new(SphereLanes::new()),
         })
     }
 
@@ -216,6 +280,159 @@ impl SolidVolume {
         Ok(())
     }
 
+    /// [`SolidVolume::add_sphere`] for every sphere of `centers` (m), all of one `radius`
+    /// (m, positive), in order: the same cells get the same volumes, bit for bit, added in the
+    /// same order (`tests/voidage_blocks.rs` checks it on every instruction set).
+    ///
+    /// Blocks of [`SPHERE_LANES`] spheres are evaluated side by side in vector instructions
+    /// (the widest the processor has, [`crate::particles::isa`]): each sphere's cells, planes
+    /// and caps; then the pairs of planes that are both cut, gathered into one list, with
+    /// their transcendental parts and quarter spaces ([`SolidVolume::add_once_cut`]). The
+    /// corner of a sphere cut along all three axes and the cells are then written sphere by
+    /// sphere. A sphere crossing more than one plane along an axis, or with a non-finite
+    /// centre, goes through [`SolidVolume::add_sphere`] in its turn (which gives the error).
+    /// Errors: as [`SolidVolume::add_sphere`]; the spheres before the failing one have been
+    /// added.
+    pub fn add_spheres(&mut self, centers: &[Vec3], radius: f64) -> Result<()> {
+        self.add_spheres_isa(Isa::best(), centers, radius)
+    }
+
+    /// [`SolidVolume::add_spheres`] compiled for `isa` (an unsupported one falls back to the
+    /// baseline; every version gives the same bits).
+    pub fn add_spheres_isa(&mut self, isa: Isa, centers: &[Vec3], radius: f64) -> Result<()> {
+        positive("voidage: sphere in grid", "radius", radius)?;
+        let isa = isa.or_baseline();
+        let whole = 4.0 / 3.0 * PI * radius * radius * radius;
+        for block in centers.chunks(SPHERE_LANES) {
+            match isa {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
+                Isa::Avx2 => unsafe { self.sphere_lanes_avx2(block, radius) },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: as above, for AVX-512F.
+                Isa::Avx512 => unsafe { self.sphere_lanes_avx512(block, radius) },
+                _ => self.sphere_lanes(block, radius),
+            }
+            for (l, c) in block.iter().enumerate() {
+                let lanes = &*self.lanes;
+                let planes = [lanes.planes[0][l], lanes.planes[1][l], lanes.planes[2][l]];
+                // More than one plane, or NaN from a non-finite centre.
+                if planes.iter().any(|&p| p > 1.0 || p.is_nan()) {
+                    self.add_sphere(*c, radius)?;
+                    continue;
+                }
+                let bits =
+                    |v: [f64; 3]| (0..3).fold(0usize, |m, a| m | (usize::from(v[a] == 1.0) << a));
+                let mask = bits(planes);
+                let upper_far = bits([
+                    lanes.upper_far[0][l],
+                    lanes.upper_far[1][l],
+                    lanes.upper_far[2][l],
+                ]) & mask;
+                let first = [
+                    lanes.first[0][l] as usize,
+                    lanes.first[1][l] as usize,
+                    lanes.first[2][l] as usize,
+                ];
+                // Q(T) as SolidVolume::add_once_cut has them; those of uncut axes are not read.
+                let mut q = [0.0f64; 8];
+                q[0] = whole;
+                for k in 0..3 {
+                    q[1 << k] = lanes.cap[k][l];
+                }
+                for (p, [j, k]) in PAIR_AXES.iter().enumerate() {
+                    let both = (1 << j) | (1 << k);
+                    if mask & both == both {
+                        q[both] = lanes.job_quarter[lanes.job_of[l][p]];
+                    }
+                }
+                if mask == 7 {
+                    let h = [lanes.h[0][l], lanes.h[1][l], lanes.h[2][l]];
+                    let pairs = lanes.job_of[l].map(|k| lanes.pair(k));
+                    q[7] = corner_orthant(h, radius, &pairs);
+                }
+                self.scatter_once_cut(first, mask, upper_far, &q);
+            }
+        }
+        Ok(())
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sphere_lanes_avx2(&mut self, block: &[Vec3], radius: f64) {
+        self.sphere_lanes(block, radius)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn sphere_lanes_avx512(&mut self, block: &[Vec3], radius: f64) {
+        self.sphere_lanes(block, radius)
+    }
+
+    /// The lanes of [`SolidVolume::add_spheres`] for `block` (at most [`SPHERE_LANES`]
+    /// spheres; the lanes after them repeat its first sphere and are not read): per axis the
+    /// operations of [`SolidVolume::add_sphere`] (its cells by
+    /// [`elementary::clamped_floor`], the same number as its truncation) and the caps; then
+    /// the pairs of planes both cut, gathered into a list and evaluated side by side
+    /// ([`PlanePair::new`] and the quarter space of [`SolidVolume::add_once_cut`]), so that no
+    /// lane evaluates a pair it does not need (in the thesis's bed a pair of a sphere's planes
+    /// is cut together about a quarter of the time).
+    #[inline(always)]
+    fn sphere_lanes(&mut self, block: &[Vec3], radius: f64) {
+        let g = self.grid;
+        let r = radius;
+        let lanes = &mut *self.lanes;
+        for l in 0..SPHERE_LANES {
+            let c = block.get(l).unwrap_or(&block[0]);
+            lanes.center[0][l] = c.x;
+            lanes.center[1][l] = c.y;
+            lanes.center[2][l] = c.z;
+        }
+        let last = g.cells.map(|n| (n - 1) as f64);
+        for axis in 0..3 {
+            let (o, d, last) = (g.origin[axis], g.spacing[axis], last[axis]);
+            for l in 0..SPHERE_LANES {
+                let c = lanes.center[axis][l];
+                let lo = elementary::clamped_floor((c - r - o) / d, last);
+                let hi = elementary::clamped_floor((c + r - o) / d, last);
+                let plane = o + (lo + 1.0) * d - c;
+                // A non-finite centre takes cell 0; NaN planes send it to `add_sphere`.
+                let planes = if c.is_finite() { hi - lo } else { f64::NAN };
+                let h = if planes == 1.0 { plane.abs() } else { r };
+                lanes.first[axis][l] = lo;
+                lanes.planes[axis][l] = planes;
+                lanes.upper_far[axis][l] = if plane >= 0.0 { 1.0 } else { 0.0 };
+                lanes.h[axis][l] = h;
+                lanes.cap[axis][l] = cap(h, r);
+            }
+        }
+        // The pairs of cut planes, in lane order.
+        let mut jobs = 0;
+        for l in 0..block.len() {
+            for (p, [j, k]) in PAIR_AXES.iter().enumerate() {
+                if lanes.planes[*j][l] == 1.0 && lanes.planes[*k][l] == 1.0 {
+                    lanes.job_h[0][jobs] = lanes.h[*j][l];
+                    lanes.job_h[1][jobs] = lanes.h[*k][l];
+                    lanes.job_of[l][p] = jobs;
+                    jobs += 1;
+                }
+            }
+        }
+        // Whole groups of 8 (AVX-512F's width), the padding a pair that cuts nothing.
+        let end = jobs.div_ceil(8) * 8;
+        lanes.job_h[0][jobs..end].fill(r);
+        lanes.job_h[1][jobs..end].fill(r);
+        for k in 0..end.min(PAIR_JOBS) {
+            let (hj, hk) = (lanes.job_h[0][k], lanes.job_h[1][k]);
+            let p = PlanePair::new(hj, hk, r);
+            lanes.job_pair[0][k] = p.top;
+            lanes.job_pair[1][k] = p.asin_on_j;
+            lanes.job_pair[2][k] = p.asin_on_k;
+            lanes.job_pair[3][k] = p.theta;
+            lanes.job_quarter[k] = p.quarter_space(hj, hk, r);
+        }
+    }
+
     /// [`SolidVolume::add_sphere`] for a sphere cut by at most one plane per axis (always so
     /// when a cell is wider than a sphere): cut axes in `n_cuts` (0 or 1), the planes' signed
     /// distances from the centre in `cut` (plane − centre, m; unused along an uncut axis), the
@@ -241,7 +458,6 @@ impl SolidVolume {
         n_cuts: [usize; 3],
         cut: [f64; 3],
     ) {
-        let g = self.grid;
         let r = radius;
         let mask = (0..3).fold(0usize, |m, a| m | (n_cuts[a] << a));
         let h = [cut[0].abs(), cut[1].abs(), cut[2].abs()];
@@ -254,11 +470,7 @@ impl SolidVolume {
         }
         // The pairs of cut axes, indexed by their third axis.
         let pair = |l: usize| {
-            let [j, k] = match l {
-                0 => [1, 2],
-                1 => [0, 2],
-                _ => [0, 1],
-            };
+            let [j, k] = PAIR_AXES[l];
             let both = (1 << j) | (1 << k);
             (mask & both == both).then(|| (both, PlanePair::new(h[j], h[k], r), h[j], h[k]))
         };
@@ -271,22 +483,28 @@ impl SolidVolume {
         }
         // The axes whose upper side is the far side (the plane at or above the centre).
         let upper_far = (0..3).fold(0usize, |m, a| m | (usize::from(cut[a] >= 0.0) << a)) & mask;
+        self.scatter_once_cut(first, mask, upper_far, &q);
+    }
+
+    /// The cells of a sphere cut by at most one plane per axis from its `Q(T)` (`q[T]`, T a
+    /// subset of the axes as bits; only the subsets of `mask`, the cut axes, are read): cell
+    /// `u` (bit k: the upper side along k) of the cells from `first` gets
+    /// `Σ_{S ⊆ near} (−1)^{|S|} Q(far ∪ S)` ([`SolidVolume::add_once_cut`]), `upper_far` the
+    /// cut axes whose upper side is the far side. The terms are summed largest subset first
+    /// (submask enumeration), the sign as a factor ±1 (exact, so `v + (−1)·t` is `v − t`).
+    #[inline(always)]
+    fn scatter_once_cut(&mut self, first: [usize; 3], mask: usize, upper_far: usize, q: &[f64; 8]) {
+        let g = self.grid;
         for u in 0..8usize {
             if u & !mask != 0 {
                 continue;
             }
             let far = !(u ^ upper_far) & mask;
             let near = mask & !far;
-            // Σ over the subsets S of `near`, largest first (submask enumeration).
             let mut v = 0.0;
             let mut s = near;
             loop {
-                let term = q[far | s];
-                v = if s.count_ones() % 2 == 0 {
-                    v + term
-                } else {
-                    v - term
-                };
+                v += PARITY_SIGN[s] * q[far | s];
                 if s == 0 {
                     break;
                 }

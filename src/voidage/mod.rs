@@ -11,5 +11,5 @@
 pub mod field;
 pub mod sphere_box;
 
-pub use field::{SolidVolume, UniformGrid};
+pub use field::{SPHERE_LANES, SolidVolume, UniformGrid};
 pub use sphere_box::{OrthantMemo, sphere_box_volume, sphere_orthant_volume};

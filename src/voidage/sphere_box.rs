@@ -201,12 +201,11 @@ fn positive_orthant(a: f64, b: f64, c: f64, r: f64) -> f64 {
 
 /// The volume of the ball of radius `r` beyond one plane at signed distance `h` from its
 /// centre (`h ≥ −r`), `π (r − h)² (2r + h)/3`, m³ (0 for `h ≥ r`).
+#[inline(always)]
 pub(crate) fn cap(h: f64, r: f64) -> f64 {
-    if h >= r {
-        0.0
-    } else {
-        PI * (r - h) * (r - h) * (2.0 * r + h) / 3.0
-    }
+    // Evaluated, then selected (no branch, so that a loop of it vectorises).
+    let v = PI * (r - h) * (r - h) * (2.0 * r + h) / 3.0;
+    if h >= r { 0.0 } else { v }
 }
 
 /// The transcendental parts of the pair of planes `x_j = h_j`, `x_k = h_k` (`h_j, h_k ≥ 0`)
@@ -216,14 +215,16 @@ pub(crate) fn cap(h: f64, r: f64) -> f64 {
 /// the two circles at the vertex. A zero bound gives the arcsine 0 towards it and θ = π/2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct PlanePair {
-    top: f64,
-    asin_on_j: f64,
-    asin_on_k: f64,
-    theta: f64,
+    pub(crate) top: f64,
+    pub(crate) asin_on_j: f64,
+    pub(crate) asin_on_k: f64,
+    pub(crate) theta: f64,
 }
 
 impl PlanePair {
-    /// The pair `h_j`, `h_k` (m, ≥ 0) of a ball of radius `r` (m).
+    /// The pair `h_j`, `h_k` (m, ≥ 0) of a ball of radius `r` (m). Finite for any finite
+    /// `h_j, h_k ≥ 0`, also where the corner lies outside the ball (`top` is then 0).
+    #[inline(always)]
     pub(crate) fn new(hj: f64, hk: f64, r: f64) -> Self {
         // ≥ 0 when the pair's corner is inside the ball; the clamp keeps a rounding at the
         // surface from giving a NaN.
@@ -238,29 +239,30 @@ impl PlanePair {
 
     /// The ball's volume beyond both planes (`x_j > h_j, x_k > h_k`, the third axis
     /// unbounded), `2 W(h_j, h_k, 0)`, m³: the closed form of the module doc with one bound 0
-    /// (its face has no weight and the angles at it are π/2).
+    /// (its face has no weight and the angles at it are π/2). 0 where the corner is outside
+    /// the ball (evaluated, then selected: no branch).
+    #[inline(always)]
     pub(crate) fn quarter_space(&self, hj: f64, hk: f64, r: f64) -> f64 {
         let r2 = r * r;
-        if hj * hj + hk * hk >= r2 {
-            return 0.0;
-        }
+        let outside = hj * hj + hk * hk >= r2;
         let arc_j = FRAC_PI_2 - self.asin_on_j;
         let arc_k = FRAC_PI_2 - self.asin_on_k;
         let face_j = 0.5 * (r2 - hj * hj) * arc_j - 0.5 * hk * self.top;
         let face_k = 0.5 * (r2 - hk * hk) * arc_k - 0.5 * hj * self.top;
         let sphere = r2 * self.theta - r * (hj * arc_j + hk * arc_k);
-        2.0 * ((r * sphere - hj * face_j - hk * face_k) / 3.0).max(0.0)
+        let v = 2.0 * ((r * sphere - hj * face_j - hk * face_k) / 3.0).max(0.0);
+        if outside { 0.0 } else { v }
     }
 }
 
 /// `W(a, b, c)` for `h = (a, b, c) ≥ 0`, m³, the closed form of the module doc from the three
-/// pairs of planes, indexed by the third axis: `pairs = [(b, c), (a, c), (a, b)]`.
+/// pairs of planes, indexed by the third axis: `pairs = [(b, c), (a, c), (a, b)]`. 0 where the
+/// corner is outside the ball (evaluated, then selected: no branch).
+#[inline(always)]
 pub(crate) fn corner_orthant(h: [f64; 3], r: f64, pairs: &[PlanePair; 3]) -> f64 {
     let [a, b, c] = h;
     let r2 = r * r;
-    if a * a + b * b + c * c >= r2 {
-        return 0.0;
-    }
+    let outside = a * a + b * b + c * c >= r2;
     let [p_bc, p_ac, p_ab] = pairs;
     // The arc of each face: π/2 less its arcsines towards the other two planes.
     let arc_a = FRAC_PI_2 - p_ab.asin_on_j - p_ac.asin_on_j;
@@ -271,7 +273,8 @@ pub(crate) fn corner_orthant(h: [f64; 3], r: f64, pairs: &[PlanePair; 3]) -> f64
     let face_c = 0.5 * (r2 - c * c) * arc_c - 0.5 * a * p_ac.top - 0.5 * b * p_bc.top + a * b;
     let sphere =
         r2 * (p_ab.theta + p_ac.theta + p_bc.theta - PI) - r * (a * arc_a + b * arc_b + c * arc_c);
-    ((r * sphere - a * face_a - b * face_b - c * face_c) / 3.0).max(0.0)
+    let v = ((r * sphere - a * face_a - b * face_b - c * face_c) / 3.0).max(0.0);
+    if outside { 0.0 } else { v }
 }
 
 /// The volume of a sphere inside an axis-aligned box, m³.
