@@ -125,37 +125,27 @@ impl RadialMap {
         let dr = r_max / self.n_r as f64;
         let dtheta = PI / self.n_theta as f64;
         // Polar sector of cos θ: θ ≥ k Δθ ⇔ cos θ ≤ cos(k Δθ), so the sector is the number of
-        // inner edges k = 1 … n_θ − 1 whose cosine is ≥ cos θ (no arccosine per pair); the
-        // edges' cosines descend, so those are a prefix, found by bisection.
+        // inner edges k = 1 … n_θ − 1 whose cosine is ≥ cos θ (no arccosine per pair; counted
+        // over all edges, without a branch: a bisection's branches mispredict).
         let edges: Vec<f64> = (1..self.n_theta)
             .map(|k| (k as f64 * dtheta).cos())
             .collect();
-        let polar = |cos_t: f64| edges.partition_point(|&c| cos_t <= c);
         let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
         let is_centre: Vec<bool> = positions.iter().map(inside).collect();
         self.centres += is_centre.iter().filter(|&&c| c).count() as u64;
-        // Each pair once: within a cell the later particle of the two, between cells the cell
-        // later in (z, y, x) order (the 62 offsets of [−2, 2]³ after (0, 0, 0)). Seen from one
-        // end the pair is d = x_j − x_i, from the other exactly −d, so the same r and the
-        // opposite cos θ; each end that is a centre counts the other.
-        let mut count = |i: usize, j: usize| {
-            if !(is_centre[i] || is_centre[j]) {
-                return;
-            }
-            let d = positions[j] - positions[i];
-            let r2 = d.norm_squared();
-            if r2 == 0.0 || r2 >= r2_max {
-                return;
-            }
-            let r = r2.sqrt();
-            let cos_t = (d.dot(&e) / r).clamp(-1.0, 1.0);
-            let ir = ((r / dr) as usize).min(self.n_r - 1);
-            if is_centre[i] {
-                self.counts[ir * self.n_theta + polar(cos_t)] += 1;
-            }
-            if is_centre[j] {
-                self.counts[ir * self.n_theta + polar(-cos_t)] += 1;
-            }
+        // Each pair once (`Frame::pair` counts both ends): within a cell the later particle of
+        // the two, between cells the cell later in (z, y, x) order (the 62 offsets of
+        // [−2, 2]³ after (0, 0, 0)).
+        let mut frame = Frame {
+            positions,
+            is_centre: &is_centre,
+            edges: &edges,
+            axis: e,
+            dr,
+            r2_max,
+            n_r: self.n_r,
+            n_theta: self.n_theta,
+            counts: &mut self.counts,
         };
         let forward: Vec<[isize; 3]> = (-2..=2)
             .flat_map(|z| (-2..=2).flat_map(move |y| (-2..=2).map(move |x| [x, y, z])))
@@ -167,7 +157,7 @@ impl RadialMap {
                     let own = &items[start[flat([cx, cy, cz])]..start[flat([cx, cy, cz]) + 1]];
                     for (a, &i) in own.iter().enumerate() {
                         for &j in &own[a + 1..] {
-                            count(i, j);
+                            frame.pair(i, j);
                         }
                     }
                     for off in &forward {
@@ -181,7 +171,7 @@ impl RadialMap {
                         let other = &items[start[flat(nb)]..start[flat(nb) + 1]];
                         for &i in own {
                             for &j in other {
-                                count(i, j);
+                                frame.pair(i, j);
                             }
                         }
                     }
@@ -219,5 +209,54 @@ impl RadialMap {
                 self.counts[ir * self.n_theta + it] as f64 / (c * n * self.sector_volume(ir, it))
             })
             .collect()
+    }
+}
+
+/// One frame of [`RadialMap::add_frame`]: what counting a pair needs.
+struct Frame<'a> {
+    positions: &'a [Vec3],
+    is_centre: &'a [bool],
+    /// The cosines of the inner polar edges, descending.
+    edges: &'a [f64],
+    /// The unit polar axis.
+    axis: Vec3,
+    dr: f64,
+    r2_max: f64,
+    n_r: usize,
+    n_theta: usize,
+    counts: &'a mut [u64],
+}
+
+impl Frame<'_> {
+    /// The polar sector of cos θ: the number of inner edges whose cosine is ≥ cos θ (counted
+    /// over all edges, without a branch: a bisection's branches mispredict).
+    #[inline(always)]
+    fn polar(&self, cos_t: f64) -> usize {
+        self.edges.iter().filter(|&&c| cos_t <= c).count()
+    }
+
+    /// Counts the pair (i, j) at each end that is a centre, if closer than r_max and not
+    /// coincident. Seen from i it is d = x_j − x_i, from j exactly −d: the same r and the
+    /// opposite cos θ, so the order of i and j does not matter.
+    #[inline(always)]
+    fn pair(&mut self, i: usize, j: usize) {
+        let (ci, cj) = (self.is_centre[i], self.is_centre[j]);
+        if !(ci || cj) {
+            return;
+        }
+        let d = self.positions[j] - self.positions[i];
+        let r2 = d.norm_squared();
+        if r2 == 0.0 || r2 >= self.r2_max {
+            return;
+        }
+        let r = r2.sqrt();
+        let cos_t = (d.dot(&self.axis) / r).clamp(-1.0, 1.0);
+        let ir = ((r / self.dr) as usize).min(self.n_r - 1);
+        if ci {
+            self.counts[ir * self.n_theta + self.polar(cos_t)] += 1;
+        }
+        if cj {
+            self.counts[ir * self.n_theta + self.polar(-cos_t)] += 1;
+        }
     }
 }
