@@ -377,6 +377,7 @@ impl Coupled {
         let mut block_stencils = self.lattices.new_block();
         let mut centred = [[0.0; LANES]; 4];
         let mut block_forces = [FluidForce::default(); LANES];
+        let (mut slip, mut coefficient) = ([0.0; LANES], [0.0; LANES]);
         for _ in 0..self.config.dt_ratio {
             self.times.coupling += lap(&mut clock);
             solid = self.update_voidage()?;
@@ -413,6 +414,17 @@ impl Coupled {
                     m,
                     &mut block_forces,
                 )?;
+                // The slip |u − v| and the drag's coefficient K = |F_D|/|u − v| (kg/s; 0
+                // without slip) of the whole block, in one loop apart from the reactions:
+                // their square roots and division then overlap from bead to bead.
+                for l in 0..m {
+                    let u = Vec3::new(inputs.u[0][l], inputs.u[1][l], inputs.u[2][l]);
+                    let v = Vec3::new(inputs.v[0][l], inputs.v[1][l], inputs.v[2][l]);
+                    let s = (u - v).norm();
+                    let k = block_forces[l].drag.norm() / s;
+                    slip[l] = s;
+                    coefficient[l] = if s > 0.0 { k } else { 0.0 };
+                }
                 for (l, f) in block_forces.iter().enumerate().take(m) {
                     let i = start + l;
                     let u = Vec3::new(inputs.u[0][l], inputs.u[1][l], inputs.u[2][l]);
@@ -423,13 +435,7 @@ impl Coupled {
                     let reaction = f.on_fluid();
                     total += reaction;
                     scale += reaction.abs().sum();
-                    let slip = (u - v).norm();
-                    // The drag's coefficient K = |F_D|/|u − v| (kg/s), 0 without slip.
-                    let k = if slip > 0.0 {
-                        f.drag.norm() / slip
-                    } else {
-                        0.0
-                    };
+                    let (slip, k) = (slip[l], coefficient[l]);
                     let mut k_particle = 0.0;
                     if self.config.implicit_drag && slip > 0.0 {
                         // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
