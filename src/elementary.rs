@@ -1,7 +1,8 @@
 //! The elementary functions of the hot paths — `exp`, `ln`, `log10` and `x^y` for `x > 0` of
 //! the fluid forces, `atan2` of the voidage — written out in IEEE-754 adds, multiplies, one
 //! or two divisions, selects and integer operations on the bits, with no table and no
-//! branch.
+//! branch; and [`clamped_floor`], the cell of a coordinate for the coupling's stencils and
+//! the voidage, for the same reason (a loop of it vectorises).
 //!
 //! # Why not the platform's libm
 //! Two reasons, both about the oracle:

@@ -9,7 +9,7 @@
 //! | single-sphere drag, Table 2.1 | [`drag::single_sphere`] | `tests/drag_correlations.rs` |
 //! | Di Felice drag, 2.2-11/12 | [`drag::di_felice`] | `tests/drag_correlations.rs`, `tests/stokes_settling.rs` |
 //! | drag correction, 5.2-4 | [`drag::correction`] | `tests/drag_correlations.rs` |
-//! | `exp`, `ln`, `log10`, `xʸ` of the drag and lift (R-16) | [`elementary`] | `tests/elementary_functions.rs` |
+//! | `exp`, `ln`, `log10`, `xʸ` of the drag and lift, `atan2` of the voidage (R-16) | [`elementary`] | `tests/elementary_functions.rs` |
 //! | Saffman/Mei/Magnus lift, 2.2-13..19 | [`lift`] | `tests/lift_torque.rs` |
 //! | viscous torque, 2.2-20/21 | [`torque`] | `tests/lift_torque.rs` |
 //! | soft-sphere contacts, 2.2-22..33 | [`collision`] | `tests/collision_restitution.rs` |
@@ -18,7 +18,7 @@
 //! | dimensionless groups and the bed, Ch. 2.3/3/5 | [`bed`] | `tests/bed_numbers.rs` |
 //! | time integration, 4.2-21..23 | [`integrators`] | `tests/stokes_settling.rs` |
 //! | fluid solver, Tables 4.1–4.4, SIMPLE | [`fluid`] | `tests/hydrostatic.rs`, `tests/poiseuille_channel.rs`, `tests/manufactured_solution.rs`, … |
-//! | voidage (exact sphere–box volume) | [`voidage`] | `tests/sphere_box_volume.rs` |
+//! | voidage (exact sphere–box volume; a block of spheres) | [`voidage`] | `tests/sphere_box_volume.rs`, `tests/voidage_blocks.rs` |
 //! | coupling stencil, fluid forces per block of beads | [`coupling`] | `tests/trilinear_coupling.rs`, `tests/coupling_fast_paths.rs`, `tests/fluid_force_fast_path.rs` |
 //! | case input (App. B.4, B.5) | [`case`] | `tests/case_input.rs` |
 //! | steady bed, Table 5.1; regressions | [`bed::steady`], [`regress`] | `tests/table_5_1_*.rs`, `tests/regressions.rs` |

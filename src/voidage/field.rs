@@ -287,7 +287,7 @@ impl SolidVolume {
     /// Blocks of [`SPHERE_LANES`] spheres are evaluated side by side in vector instructions
     /// (the widest the processor has, [`crate::particles::isa`]): each sphere's cells, planes
     /// and caps; then the pairs of planes that are both cut, gathered into one list, with
-    /// their transcendental parts and quarter spaces ([`SolidVolume::add_once_cut`]). The
+    /// their transcendental parts and quarter spaces (as the private `add_once_cut` has them). The
     /// corner of a sphere cut along all three axes and the cells are then written sphere by
     /// sphere. A sphere crossing more than one plane along an axis, or with a non-finite
     /// centre, goes through [`SolidVolume::add_sphere`] in its turn (which gives the error).
