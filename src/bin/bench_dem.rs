@@ -76,14 +76,14 @@ struct Args {
     /// Verlet skin of the timed runs, in particle diameters (default: the engine's 0.1).
     #[arg(long, value_parser = non_negative_finite)]
     skin: Option<f64>,
-    /// Write each settled bed to PREFIX.<N>.txt.
+    /// Write each settled bed to PREFIX.{N}.txt (N the particle count).
     #[arg(
         long = "save-settled",
         value_name = "PREFIX",
         conflicts_with = "load_settled"
     )]
     save_settled: Option<String>,
-    /// Start from PREFIX.<N>.txt instead of settling.
+    /// Start from PREFIX.{N}.txt instead of settling.
     #[arg(long = "load-settled", value_name = "PREFIX")]
     load_settled: Option<String>,
 }

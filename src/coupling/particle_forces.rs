@@ -83,7 +83,7 @@ impl FluidForce {
 /// * `v`, `omega` — the particle's velocity (m/s) and spin (rad/s)
 ///
 /// The result (every bit) and the error are those of composing the sub-models
-/// ([`drag_force`], [`saffman_mei`], [`magnus`], [`rotation_reynolds`],
+/// ([`drag_force`], [`saffman_mei`], [`magnus()`], [`rotation_reynolds`],
 /// [`ViscousTorque::torque`]) as in the table above. The inputs are checked once, and the
 /// formulas then evaluated along one straight path with the sub-models' floating-point
 /// operations in their order; wherever a sub-model could refuse an input or take another

@@ -14,8 +14,8 @@
 //!   seen from the pair's first member (the lower array index, as in
 //!   [`crate::collision::try_pair_contact`]'s particle i).
 //! - When the list is rebuilt (and the particles possibly re-sorted) the histories are carried
-//!   over by the ids: [`ContactList::export`] keys each non-zero history by `(min id, max id)`,
-//!   oriented from the lower id, and [`ContactList::import`] finds it again for the new list
+//!   over by the ids: `ContactList::export` keys each non-zero history by `(min id, max id)`,
+//!   oriented from the lower id, and `ContactList::import` finds it again for the new list
 //!   (negating it when the new first member is the higher id, since V and hence δ_t change sign
 //!   when i and j swap, Eq. 2.2-27, 2.2-30).
 //! - A history is dropped (set to zero) in the first step the pair no longer overlaps, as
@@ -200,9 +200,9 @@ impl ContactList {
         )
     }
 
-    /// [`ContactList::apply`]'s contacts (the same arguments) evaluated pair by pair with
-    /// [`soft_sphere_force`] (`isa = None`, the reference) or in blocks compiled for `isa`
-    /// (an unsupported one falls back to [`Isa::Baseline`]); every version gives the same
+    /// The contacts of the engine's `ContactList::apply` (the same arguments) evaluated pair
+    /// by pair with [`soft_sphere_force`] (`isa = None`, the reference) or in blocks compiled
+    /// for `isa` (an unsupported one falls back to [`Isa::Baseline`]); every version gives the same
     /// bits (forces, torques, histories, counts). The arrays must all have the list's
     /// particle count ([`ModelError::Undefined`] otherwise, nothing changed).
     ///
