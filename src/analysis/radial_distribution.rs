@@ -154,14 +154,14 @@ impl RadialMap {
         for cz in 0..dims[2] {
             for cy in 0..dims[1] {
                 for cx in 0..dims[0] {
-                    let own = &items[start[flat([cx, cy, cz])]..start[flat([cx, cy, cz]) + 1]];
+                    let c = [cx, cy, cz];
+                    let own = &items[start[flat(c)]..start[flat(c) + 1]];
                     for (a, &i) in own.iter().enumerate() {
                         for &j in &own[a + 1..] {
                             frame.pair(i, j);
                         }
                     }
                     for off in &forward {
-                        let c = [cx, cy, cz];
                         let at =
                             |k: usize| c[k].checked_add_signed(off[k]).filter(|&v| v < dims[k]);
                         let (Some(x), Some(y), Some(z)) = (at(0), at(1), at(2)) else {

@@ -68,13 +68,15 @@ impl UniformGrid {
 
     /// The cell index along `axis` that contains coordinate `x`, clamped to the grid.
     fn cell_of(&self, axis: usize, x: f64) -> usize {
-        // For s ≥ 0 truncation is the floor (no library call on the baseline target).
+        self.cell_f(axis, x) as usize
+    }
+
+    /// [`UniformGrid::cell_of`] as a double, by [`elementary::clamped_floor`] (so that a loop
+    /// of it vectorises; NaN takes cell 0).
+    #[inline(always)]
+    fn cell_f(&self, axis: usize, x: f64) -> f64 {
         let s = (x - self.origin[axis]) / self.spacing[axis];
-        if s >= 0.0 {
-            (s as usize).min(self.cells[axis] - 1)
-        } else {
-            0
-        }
+        elementary::clamped_floor(s, (self.cells[axis] - 1) as f64)
     }
 }
 
@@ -371,8 +373,8 @@ impl SolidVolume {
 
     /// The lanes of [`SolidVolume::add_spheres`] for `block` (at most [`SPHERE_LANES`]
     /// spheres; the lanes after them repeat its first sphere and are not read): per axis the
-    /// operations of [`SolidVolume::add_sphere`] (its cells by
-    /// [`elementary::clamped_floor`], the same number as its truncation) and the caps; then
+    /// operations of [`SolidVolume::add_sphere`] (its cells by the same
+    /// [`UniformGrid::cell_f`]) and the caps; then
     /// the pairs of planes both cut, gathered into a list and evaluated side by side
     /// ([`PlanePair::new`] and the quarter space of [`SolidVolume::add_once_cut`]), so that no
     /// lane evaluates a pair it does not need (in the thesis's bed a pair of a sphere's planes
@@ -388,13 +390,11 @@ impl SolidVolume {
             lanes.center[1][l] = c.y;
             lanes.center[2][l] = c.z;
         }
-        let last = g.cells.map(|n| (n - 1) as f64);
         for axis in 0..3 {
-            let (o, d, last) = (g.origin[axis], g.spacing[axis], last[axis]);
+            let (o, d) = (g.origin[axis], g.spacing[axis]);
             for l in 0..SPHERE_LANES {
                 let c = lanes.center[axis][l];
-                let lo = elementary::clamped_floor((c - r - o) / d, last);
-                let hi = elementary::clamped_floor((c + r - o) / d, last);
+                let (lo, hi) = (g.cell_f(axis, c - r), g.cell_f(axis, c + r));
                 let plane = o + (lo + 1.0) * d - c;
                 // A non-finite centre takes cell 0; NaN planes send it to `add_sphere`.
                 let planes = if c.is_finite() { hi - lo } else { f64::NAN };
