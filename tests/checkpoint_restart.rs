@@ -337,7 +337,8 @@ fn the_checkpoint_layout_is_pinned_to_its_format_version() {
     // and an old file would then fail to decode as "corrupt" instead of being refused by its
     // version. This pins the bytes of a fixed small checkpoint (10 beads, no step taken)
     // together with FORMAT_VERSION: when the snapshot changes, bump FORMAT_VERSION (and
-    // MAGBED_VERSION moves with the crate version) before accepting the new snapshot.
+    // MAGBED_VERSION moves with the crate version) before accepting the new snapshot. Every
+    // optional part is present (a last time-series row), so that a field added to it shows.
     use sha2::Digest;
     let mut case = Case::default_case();
     case.particles.count = 10;
@@ -352,7 +353,23 @@ fn the_checkpoint_layout_is_pinned_to_its_format_version() {
             next_frame: 0.0,
             next_checkpoint: f64::INFINITY,
             series_bytes: 0,
-            last_row: None,
+            last_row: Some(magbed::run::SeriesRow {
+                time: 0.01,
+                inlet_factor: 0.5,
+                bed_height: 0.1,
+                voidage_from_height: 0.4,
+                pressure_drop: 3000.0,
+                probe_voidage: Some(0.45),
+                probe_gradient: Some(1700.0),
+                contacts_pp: 7,
+                contacts_pw: 3,
+                mass_residual: 1e-4,
+                mass_residual_after: 1e-6,
+                pc_sweeps: 12,
+                lift_skipped: 1,
+                torque_extrapolated: 2,
+                list_rebuilds: 5,
+            }),
             radial: magbed::analysis::RadialMap::new(1e-2, 2, 2).unwrap(),
         },
         state: run.snapshot(),

@@ -30,8 +30,8 @@
 //! magnetic list and the Verlet positions). A change meant to be bit-identical must leave both
 //! unchanged (issue 5: the engine is a reference others compare against).
 //!
-//! `--skin S` sets the Verlet skin of the timed runs to `S d_p` (default: the engine's
-//! 0.1 d_p; settling always uses the default).
+//! `--skin S` fixes the Verlet skin of the timed runs at `S d_p` (default: the engine's
+//! adaptive skin, 0.1–0.5 d_p; settling always uses the default).
 //!
 //! `--save-settled PREFIX` writes each settled bed to `PREFIX.<N>.txt` (one particle a line:
 //! position, velocity, spin, nine numbers in Rust's shortest round-trip notation), and
@@ -73,7 +73,8 @@ struct Args {
     /// Field off, on, or both.
     #[arg(long, value_enum, default_value_t = Fields::Both)]
     field: Fields,
-    /// Verlet skin of the timed runs, in particle diameters (default: the engine's 0.1).
+    /// A fixed Verlet skin for the timed runs, in particle diameters (default: the engine's
+    /// adaptive skin, 0.1–0.5 d_p).
     #[arg(long, value_parser = non_negative_finite)]
     skin: Option<f64>,
     /// Write each settled bed to PREFIX.{N}.txt (N the particle count).
@@ -233,6 +234,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut cfg = base;
             if let Some(s) = skin {
                 cfg.skin = s * bead.d_p;
+                cfg.skin_adapt = None;
             }
             if field_on {
                 cfg.magnetics = Some(BedMagnetics::thesis(Vec3::new(0.0, 0.0153, 0.0), bead.d_p));

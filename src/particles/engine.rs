@@ -8,7 +8,8 @@
 //!    skin since the last build, the particles are re-sorted by cell (if
 //!    [`EngineConfig::sort_on_rebuild`]), the contact list (cutoff `2 r_p + skin`) and the
 //!    magnetic list (cutoff `r_c + skin`) are rebuilt and the contact histories carried over
-//!    by the ids.
+//!    by the ids. With [`EngineConfig::skin_adapt`] the new lists' skin is first sized from
+//!    how many steps the last lists served.
 //! 2. **Forces**: `F_i = m_p g` (Eq. 2.2-4) `− V_p ρf g` (Eq. 2.2-5, if a fluid is given)
 //!    `+` the caller's external force (the fluid coupling), torques the caller's; then the
 //!    particle-particle contacts (2.2-22 .. 2.2-33), the six walls, and the magnetic forces
@@ -31,7 +32,7 @@ use super::magnetic::{
     BedMagnetics, DipoleModel, aligned_dipole_forces, alpha_of, dipole_pair_forces,
     external_forces, interacting_moments_listed, non_interacting_moments,
 };
-use super::neighbours::{CellGrid, NeighbourList, Verlet, pairs_cell_list};
+use super::neighbours::{AdaptiveSkin, CellGrid, NeighbourList, Verlet, pairs_cell_list};
 use super::state::{Domain, ParticleState, check_species};
 use super::{ParticleError, Result};
 use crate::Vec3;
@@ -66,8 +67,12 @@ pub struct EngineConfig {
     pub walls: bool,
     /// Magnetic model, or `None` for the field off.
     pub magnetics: Option<BedMagnetics>,
-    /// Verlet skin, m (≥ 0).
+    /// Verlet skin of the first lists, m (≥ 0): the fixed skin, or the smallest one when
+    /// `skin_adapt` sizes the later lists' skins.
     pub skin: f64,
+    /// Sizes each new list's skin from the life of the last one (`neighbours` module doc,
+    /// *Adaptive skin*), between `skin` and its `max`; `None` keeps `skin` fixed.
+    pub skin_adapt: Option<AdaptiveSkin>,
     /// Whether to re-sort the particles by cell at every list rebuild (memory locality).
     pub sort_on_rebuild: bool,
 }
@@ -76,7 +81,8 @@ impl EngineConfig {
     /// The sample run of App. B.4 without the fluid: k_n 80, k_t 8 N/m, e 0.9, γ 0.3 for
     /// both p-p and p-w contacts with the dashpots of Eq. 2.2-24 evaluated with the effective
     /// mass (K-6: `m_p/2` for a pair, `m_p` for a wall), Δt = 2·10⁻⁴ s, forward Euler,
-    /// gravity `(0, −9.81, 0)`, walls on, field off, skin `0.1 d_p`, re-sorting on.
+    /// gravity `(0, −9.81, 0)`, walls on, field off, skin `0.1 d_p` adapted up to `0.5 d_p`
+    /// for lists that serve 16 steps ([`AdaptiveSkin::thesis`]), re-sorting on.
     pub fn thesis(species: &Particle, domain: Domain) -> Result<Self> {
         check_species(species)?;
         let m = species.mass();
@@ -97,6 +103,7 @@ impl EngineConfig {
             walls: true,
             magnetics: None,
             skin: 0.1 * species.d_p,
+            skin_adapt: Some(AdaptiveSkin::thesis(species.d_p)),
             sort_on_rebuild: true,
         })
     }
@@ -221,6 +228,26 @@ impl Engine {
             }
             .into());
         }
+        if let Some(a) = config.skin_adapt {
+            if !(a.max.is_finite() && a.max >= config.skin) {
+                return Err(ModelError::OutOfRange {
+                    model: ENGINE,
+                    quantity: "skin_adapt.max",
+                    value: a.max,
+                    allowed: "finite and >= skin",
+                }
+                .into());
+            }
+            if a.target_steps == 0 {
+                return Err(ModelError::OutOfRange {
+                    model: ENGINE,
+                    quantity: "skin_adapt.target_steps",
+                    value: 0.0,
+                    allowed: ">= 1",
+                }
+                .into());
+            }
+        }
         let domain = Domain::new(config.domain.lo, config.domain.hi)?;
         let mut body_force = gravity(sp.mass(), config.gravity);
         if let Some(f) = config.fluid {
@@ -330,6 +357,11 @@ impl Engine {
         self.state.x.copy_from_slice(x);
         Ok(())
     }
+    /// The Verlet skin of the present lists, m (the configured skin until lists are rebuilt
+    /// under [`EngineConfig::skin_adapt`]).
+    pub fn skin(&self) -> f64 {
+        self.verlet.skin
+    }
     /// The parameters.
     pub fn config(&self) -> &EngineConfig {
         &self.config
@@ -413,8 +445,15 @@ impl Engine {
         if !snap.verlet.reference_len_ok(n) {
             return Err(bad("Verlet positions of another particle count".into()));
         }
-        if snap.built && snap.verlet.skin != self.verlet.skin {
-            return Err(bad("another Verlet skin".into()));
+        let (s_min, s_max) = (
+            self.config.skin,
+            self.config.skin_adapt.map_or(self.config.skin, |a| a.max),
+        );
+        let s = snap.verlet.skin;
+        if snap.built && !(s >= s_min && s <= s_max) {
+            return Err(bad(format!(
+                "a Verlet skin of {s} m, outside this engine's {s_min}..={s_max} m"
+            )));
         }
         for (k, x) in snap.state.x.iter().enumerate() {
             if !self.config.domain.contains(x) {
@@ -454,14 +493,14 @@ impl Engine {
         self.contacts.rebuild(
             &self.state.x,
             &self.state.id,
-            2.0 * r + self.config.skin,
+            2.0 * r + self.verlet.skin,
             &mut self.grid,
             records,
         );
         if let Some(mag) = &self.config.magnetics {
             pairs_cell_list(
                 &self.state.x,
-                mag.cutoff + self.config.skin,
+                mag.cutoff + self.verlet.skin,
                 &mut self.grid,
                 &mut self.mag_list,
             );
@@ -478,7 +517,7 @@ impl Engine {
         };
         if self.config.sort_on_rebuild {
             let r = self.state.species.radius();
-            self.grid.rebuild(&self.state.x, 2.0 * r + self.config.skin);
+            self.grid.rebuild(&self.state.x, 2.0 * r + self.verlet.skin);
             let order = self.grid.order().to_vec();
             // `order` comes from the grid's counting sort: always a permutation.
             let _ = self.state.permute(&order);
@@ -493,9 +532,17 @@ impl Engine {
         let t0 = Instant::now();
         let mut report = StepReport::default();
         if !self.built || self.verlet.needs_rebuild(&self.state.x) {
+            // A list that lasted until a bead moved s/2 sizes the next one's skin; lists
+            // dropped for other reasons (new positions, a re-sort) keep the skin.
+            if self.built
+                && let Some(a) = self.config.skin_adapt
+            {
+                self.verlet.skin = a.next(self.verlet.skin, self.verlet.served(), self.config.skin);
+            }
             self.rebuild();
             report.rebuilt = true;
         }
+        self.verlet.serve();
         let t1 = Instant::now();
         let cfg = self.config;
         let sp = self.state.species;

@@ -33,7 +33,7 @@ pub use engine::{Engine, EngineConfig, EngineSnapshot, PhaseTimes, StepReport};
 
 pub use isa::Isa;
 pub use magnetic::{AppliedField, BedMagnetics, DipoleModel};
-pub use neighbours::{CellGrid, NeighbourList, pairs_all_pairs, pairs_cell_list};
+pub use neighbours::{AdaptiveSkin, CellGrid, NeighbourList, pairs_all_pairs, pairs_cell_list};
 pub use state::{Domain, ParticleState, SplitMix64};
 
 use thiserror::Error;

@@ -20,6 +20,15 @@
 //! A list built with cutoff `r_c + s` contains every pair closer than `r_c` as long as no
 //! particle has moved more than `s/2` since the build ([`Verlet::needs_rebuild`]); kernels
 //! then test the true cutoff `r_c` themselves.
+//!
+//! # Adaptive skin
+//! A wider skin makes the lists longer (more pairs to test every step) and lets them serve
+//! more steps; in a dense settled bed a list lasts tens of steps with `s = 0.1 d_p`, in the
+//! thesis's expanded, fluidised bed (ε ≈ 0.65) only about four. With an [`AdaptiveSkin`] the
+//! engine sizes each new list's skin from how long the last one lasted:
+//! `s ← clamp(s · n_target / n_last, s_min, s_max)`, `n_last` the steps the last list served
+//! before a bead moved `s/2`. The rule reads only positions and step counts, so the run stays
+//! deterministic; the skin in force and the steps served are part of the engine's snapshot.
 
 use crate::Vec3;
 
@@ -377,12 +386,49 @@ pub fn pairs_all_pairs(x: &[Vec3], cutoff: f64) -> NeighbourList {
     out
 }
 
-/// The bookkeeping of a Verlet skin: the positions at the last build and the skin `s` (m).
+/// How the skin of each new list is chosen from the life of the last one (module doc,
+/// *Adaptive skin*): `s ← clamp(s · n_target / n_last, s_min, s_max)`.
+///
+/// `s_min` is the engine's configured skin (the skin of the first build); this holds the
+/// other two. The defaults ([`AdaptiveSkin::thesis`]) were measured on the thesis's sample
+/// run (48 750 beads, field on): in its expanded bed at t = 5 s a fixed skin of 0.1 d_p
+/// rebuilt every 4.2 steps, 0.4–0.5 d_p every 16–19 steps and ran ≈ 15 % faster, and 0.7 or
+/// 1.0 d_p ran slower again (the magnetic list, cutoff `6 r_p + s`, grows as its cube).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AdaptiveSkin {
+    /// Largest skin, m (≥ the engine's skin, finite).
+    pub max: f64,
+    /// Steps a list should serve (≥ 1).
+    pub target_steps: u32,
+}
+
+impl AdaptiveSkin {
+    /// The engine's default for beads of diameter `d_p` (m): at most `0.5 d_p`, 16 steps.
+    pub fn thesis(d_p: f64) -> Self {
+        AdaptiveSkin {
+            max: 0.5 * d_p,
+            target_steps: 16,
+        }
+    }
+
+    /// The skin of the next list, m: `clamp(s · n_target / n_last, s_min, max)` for a list
+    /// of skin `s` (m) that served `n_last` steps (taken as ≥ 1) before a bead moved `s/2`,
+    /// `s_min` the smallest skin (m, ≤ max); a skin of 0 gives `s_min`.
+    pub fn next(&self, s: f64, n_last: u32, s_min: f64) -> f64 {
+        let scaled = s * f64::from(self.target_steps) / f64::from(n_last.max(1));
+        scaled.clamp(s_min, self.max)
+    }
+}
+
+/// The bookkeeping of a Verlet skin: the positions at the last build, the skin `s` (m) the
+/// lists were built with, and the steps they have served since.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Verlet {
     /// Skin s, m (≥ 0; 0 rebuilds whenever anything moved).
     pub skin: f64,
     x_ref: Vec<Vec3>,
+    /// Steps taken with the present lists.
+    served: u32,
 }
 
 impl Verlet {
@@ -391,7 +437,18 @@ impl Verlet {
         Verlet {
             skin: if skin.is_finite() { skin.max(0.0) } else { 0.0 },
             x_ref: Vec::new(),
+            served: 0,
         }
+    }
+
+    /// Steps taken with the present lists (since the last [`Verlet::built`]).
+    pub fn served(&self) -> u32 {
+        self.served
+    }
+
+    /// Counts one step taken with the present lists.
+    pub fn serve(&mut self) {
+        self.served = self.served.saturating_add(1);
     }
 
     /// Whether the recorded positions are for `n` particles (or none were recorded).
@@ -403,6 +460,7 @@ impl Verlet {
     pub fn built(&mut self, x: &[Vec3]) {
         self.x_ref.clear();
         self.x_ref.extend_from_slice(x);
+        self.served = 0;
     }
 
     /// Whether a list built at the recorded positions may miss a pair now: true when the

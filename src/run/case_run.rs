@@ -223,6 +223,8 @@ pub struct SeriesRow {
     pub lift_skipped: usize,
     /// Particles whose torque used Dennis's law beyond Re_ω = 1000, summed over sub-steps.
     pub torque_extrapolated: usize,
+    /// Particle sub-steps of this fluid step that rebuilt the neighbour lists.
+    pub list_rebuilds: usize,
 }
 
 /// The final figures of a run (`summary.json`).
@@ -333,6 +335,7 @@ fn series_row(
         pc_sweeps: passes.last().map_or(0, |p| p.sor[3].iter),
         lift_skipped: report.lift_skipped,
         torque_extrapolated: report.torque_extrapolated,
+        list_rebuilds: report.list_rebuilds,
     })
 }
 

@@ -93,6 +93,9 @@ pub struct CoupledReport {
     pub lift_skipped: usize,
     /// Particles whose torque used Dennis's law beyond Re_ω = 1000, summed over sub-steps.
     pub torque_extrapolated: usize,
+    /// Sub-steps whose neighbour lists were rebuilt (a bead moved more than half the Verlet
+    /// skin since the last build).
+    pub list_rebuilds: usize,
     /// Solid volume on the grid at the last sub-step, m³ (equals N V_p to round-off).
     pub solid_volume: f64,
     /// Total force the particles gave the fluid, averaged over the sub-steps, N: the sum of
@@ -365,6 +368,7 @@ impl Coupled {
         let d_p = 2.0 * self.radius;
         let mut lift_skipped = 0;
         let mut torque_extrapolated = 0;
+        let mut list_rebuilds = 0;
         let mut solid = 0.0;
         let mut total = Vec3::zeros();
         let mut scale = 0.0;
@@ -480,7 +484,7 @@ impl Coupled {
                 }
             }
             self.times.coupling += lap(&mut clock);
-            self.engine.step()?;
+            list_rebuilds += usize::from(self.engine.step()?.rebuilt);
             self.times.particles += lap(&mut clock);
         }
         let k = 1.0 / self.config.dt_ratio as f64;
@@ -518,6 +522,7 @@ impl Coupled {
             fluid: report,
             lift_skipped,
             torque_extrapolated,
+            list_rebuilds,
             solid_volume: solid,
             force_on_fluid: total * k,
             force_in_fluid: given * k,
