@@ -8,11 +8,14 @@
 //! - **the rule** `s ← clamp(s · n_target / n_last, s_min, s_max)` on stated numbers;
 //! - **no pair lost**: in a hot granular gas with the field on (beads crossing their skin in
 //!   a few steps, so the skin grows to its maximum) and then the same beads stopped (so it
-//!   shrinks until the lists serve about their target of steps), the engine's contact count and magnetic pair count of every step equal
-//!   an all-pairs count at the positions the step started from (exact integers);
+//!   shrinks until the lists serve about their target of steps), the engine's contact count
+//!   and magnetic pair count of every step equal an all-pairs count at the positions the
+//!   step started from (exact integers);
 //! - **restart**: an engine restored from a snapshot taken with an adapted skin continues bit
 //!   for bit as the uninterrupted one; an engine whose skins cannot include the snapshot's
-//!   refuses it.
+//!   refuses it;
+//! - **bad settings**: a largest skin below the smallest, or not finite, and a target of 0
+//!   steps are typed errors naming the setting.
 
 use magbed::Vec3;
 use magbed::particles::neighbours::AdaptiveSkin;
@@ -162,4 +165,40 @@ fn a_snapshot_with_an_adapted_skin_restarts_bit_for_bit() {
     let mut fixed = Engine::new(ParticleState::at_rest(b, x).unwrap(), cfg).unwrap();
     let err = fixed.restore(&snap).unwrap_err().to_string();
     assert!(err.contains("Verlet skin"), "{err}");
+}
+
+#[test]
+fn an_adaptive_skin_out_of_range_is_refused() {
+    let b = Particle::thesis();
+    let x = vec![Vec3::new(0.05, 0.2, 0.025)];
+    let engine = |adapt: AdaptiveSkin| {
+        let mut cfg = EngineConfig::thesis(&b, Domain::column()).unwrap();
+        cfg.skin_adapt = Some(adapt);
+        Engine::new(ParticleState::at_rest(b, x.clone()).unwrap(), cfg).map(|_| ())
+    };
+    let below = engine(AdaptiveSkin {
+        max: 0.05 * b.d_p,
+        target_steps: 16,
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(below.contains("skin_adapt.max"), "{below}");
+    let nan = engine(AdaptiveSkin {
+        max: f64::NAN,
+        target_steps: 16,
+    });
+    assert!(nan.is_err());
+    let zero = engine(AdaptiveSkin {
+        max: 0.5 * b.d_p,
+        target_steps: 0,
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(zero.contains("target_steps"), "{zero}");
+    // max = skin is a fixed skin and allowed.
+    engine(AdaptiveSkin {
+        max: 0.1 * b.d_p,
+        target_steps: 16,
+    })
+    .unwrap();
 }

@@ -52,6 +52,18 @@ fn a_short_run_writes_every_output() {
         }
         assert!(!row.contains("NaN") && !row.contains("inf"), "{row}");
     }
+    // Neighbour-list rebuilds per fluid step: the first step builds the lists at its first
+    // sub-step, and no step rebuilds more often than it has sub-steps (DTRATIO 50).
+    let col = lines[0]
+        .split(',')
+        .position(|h| h == "list_rebuilds")
+        .unwrap();
+    let rebuilds: Vec<usize> = lines[1..]
+        .iter()
+        .map(|r| r.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    assert!(rebuilds[0] >= 1, "{rebuilds:?}");
+    assert!(rebuilds.iter().all(|&n| n <= 50), "{rebuilds:?}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json["particles"], 300);

@@ -449,8 +449,9 @@ impl Engine {
             self.config.skin,
             self.config.skin_adapt.map_or(self.config.skin, |a| a.max),
         );
+        // Checked built or not: the skin in force carries over to the next lists.
         let s = snap.verlet.skin;
-        if snap.built && !(s >= s_min && s <= s_max) {
+        if !(s >= s_min && s <= s_max) {
             return Err(bad(format!(
                 "a Verlet skin of {s} m, outside this engine's {s_min}..={s_max} m"
             )));
