@@ -171,34 +171,19 @@ fn a_snapshot_with_an_adapted_skin_restarts_bit_for_bit() {
 fn an_adaptive_skin_out_of_range_is_refused() {
     let b = Particle::thesis();
     let x = vec![Vec3::new(0.05, 0.2, 0.025)];
-    let engine = |adapt: AdaptiveSkin| {
+    // An engine with an adaptive skin of largest skin `max` (m) and `target_steps`.
+    let engine = |max: f64, target_steps: u32| {
         let mut cfg = EngineConfig::thesis(&b, Domain::column()).unwrap();
-        cfg.skin_adapt = Some(adapt);
-        Engine::new(ParticleState::at_rest(b, x.clone()).unwrap(), cfg).map(|_| ())
+        cfg.skin_adapt = Some(AdaptiveSkin { max, target_steps });
+        Engine::new(ParticleState::at_rest(b, x.clone()).unwrap(), cfg)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     };
-    let below = engine(AdaptiveSkin {
-        max: 0.05 * b.d_p,
-        target_steps: 16,
-    })
-    .unwrap_err()
-    .to_string();
+    let below = engine(0.05 * b.d_p, 16).unwrap_err();
     assert!(below.contains("skin_adapt.max"), "{below}");
-    let nan = engine(AdaptiveSkin {
-        max: f64::NAN,
-        target_steps: 16,
-    });
-    assert!(nan.is_err());
-    let zero = engine(AdaptiveSkin {
-        max: 0.5 * b.d_p,
-        target_steps: 0,
-    })
-    .unwrap_err()
-    .to_string();
+    assert!(engine(f64::NAN, 16).is_err());
+    let zero = engine(0.5 * b.d_p, 0).unwrap_err();
     assert!(zero.contains("target_steps"), "{zero}");
     // max = skin is a fixed skin and allowed.
-    engine(AdaptiveSkin {
-        max: 0.1 * b.d_p,
-        target_steps: 16,
-    })
-    .unwrap();
+    engine(0.1 * b.d_p, 16).unwrap();
 }
