@@ -123,43 +123,56 @@ pub struct SorReport {
 pub fn sor(c: &Coefficients, x: &mut Field, s: &SorSettings) -> FluidResult<SorReport> {
     s.validate()?;
     let strides = [x.stride(0), x.stride(1), x.stride(2)];
-    // The unknowns' linear indices and coefficients packed node by node once per solve
-    // (one contiguous record per node for the sweeps; no allocation inside them), with
-    // ω/a_P precomputed: the Gauss–Seidel chain from node to node then carries no division.
-    let mut nodes: Vec<(usize, [f64; 9])> = Vec::new();
+    // The coefficients packed node by node once per solve, in sweep order (one contiguous
+    // record per node; no allocation inside the sweeps), with ω/a_P precomputed: the
+    // Gauss–Seidel chain from node to node then carries no division. The unknowns come in
+    // rows along k (stride 1), each row starting at a linear index of `rows`.
+    // (At least 1: an empty box has no rows, and `chunks_exact` needs a length.)
+    let row_len = (c.hi[2] + 1).saturating_sub(c.lo[2]).max(1);
+    let mut rows: Vec<usize> = Vec::new();
+    let mut nodes: Vec<[f64; 9]> = Vec::new();
     for_each_in_box(c.lo, c.hi, |n| {
         let l = x.idx(n);
-        nodes.push((
-            l,
-            [
-                c.a_w.data[l],
-                c.a_e.data[l],
-                c.a_s.data[l],
-                c.a_n.data[l],
-                c.a_b.data[l],
-                c.a_f.data[l],
-                c.b.data[l],
-                c.a_p.data[l],
-                s.omega / c.a_p.data[l],
-            ],
-        ));
+        if n[2] == c.lo[2] {
+            rows.push(l);
+        }
+        nodes.push([
+            c.a_w.data[l],
+            c.a_e.data[l],
+            c.a_s.data[l],
+            c.a_n.data[l],
+            c.a_b.data[l],
+            c.a_f.data[l],
+            c.b.data[l],
+            c.a_p.data[l],
+            s.omega / c.a_p.data[l],
+        ]);
     });
     let mut r0 = 0.0;
     let mut r = 0.0;
     for it in 1..=s.max_iter {
         r = 0.0;
         let xd = &mut x.data;
-        for (l, k) in &nodes {
-            let l = *l;
-            let s_nb = k[0] * xd[l - strides[0]]
-                + k[1] * xd[l + strides[0]]
-                + k[2] * xd[l - strides[1]]
-                + k[3] * xd[l + strides[1]]
-                + k[4] * xd[l - strides[2]]
-                + k[5] * xd[l + strides[2]];
-            let res = s_nb + k[6] - k[7] * xd[l];
-            r += res.abs();
-            xd[l] += k[8] * res;
+        for (&l0, row) in rows.iter().zip(nodes.chunks_exact(row_len)) {
+            // The back neighbour `l − 1` is the node updated just before this one (or the
+            // row's boundary node): it is carried in `back` rather than read back from
+            // memory, and its term is added last, so that the chain from node to node is one
+            // product and one sum before the update instead of the whole sum.
+            let mut back = xd[l0 - strides[2]];
+            for (q, k) in row.iter().enumerate() {
+                let l = l0 + q;
+                let others = k[0] * xd[l - strides[0]]
+                    + k[1] * xd[l + strides[0]]
+                    + k[2] * xd[l - strides[1]]
+                    + k[3] * xd[l + strides[1]]
+                    + k[5] * xd[l + strides[2]]
+                    + k[6]
+                    - k[7] * xd[l];
+                let res = others + k[4] * back;
+                r += res.abs();
+                back = xd[l] + k[8] * res;
+                xd[l] = back;
+            }
         }
         if !r.is_finite() {
             let index = x.first_non_finite().unwrap_or(c.lo);
