@@ -156,14 +156,41 @@ fn the_map_equals_a_direct_count_of_every_pair() {
     let axis = Vec3::new(0.0, 1.0, 0.0);
     let mut map = RadialMap::new(r_max, n_r, n_t).unwrap();
     map.add_frame(&positions, axis, lo, hi).unwrap();
+    let direct = direct_count(&positions, axis, lo, hi, r_max, n_r, n_t);
+    assert_eq!(map.centres, direct.centres);
+    assert_eq!(map.counts, direct.by_edges);
+    assert_eq!(map.counts, direct.by_acos);
+    assert!(map.counts.iter().sum::<u64>() > 10_000);
+}
+
+/// Every ordered pair of `positions` counted directly into the sectors of a map out to
+/// `r_max` (see the test above): the centres, and the counts with the polar sector taken by
+/// `acos` and by the edges' cosines.
+struct DirectCount {
+    centres: u64,
+    by_acos: Vec<u64>,
+    by_edges: Vec<u64>,
+}
+
+fn direct_count(
+    positions: &[Vec3],
+    axis: Vec3,
+    lo: Vec3,
+    hi: Vec3,
+    r_max: f64,
+    n_r: usize,
+    n_t: usize,
+) -> DirectCount {
     let (dr, dt) = (r_max / n_r as f64, PI / n_t as f64);
     let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
-    let mut by_acos = vec![0u64; n_r * n_t];
-    let mut by_edges = vec![0u64; n_r * n_t];
-    let mut centres = 0;
+    let mut out = DirectCount {
+        centres: 0,
+        by_acos: vec![0; n_r * n_t],
+        by_edges: vec![0; n_r * n_t],
+    };
     for pi in positions.iter().filter(|p| inside(p)) {
-        centres += 1;
-        for pj in &positions {
+        out.centres += 1;
+        for pj in positions {
             let d = pj - pi;
             let r2 = d.norm_squared();
             if r2 == 0.0 || r2 >= r_max * r_max {
@@ -173,15 +200,44 @@ fn the_map_equals_a_direct_count_of_every_pair() {
             let cos_t = (d.dot(&axis) / r).clamp(-1.0, 1.0);
             let ir = ((r / dr) as usize).min(n_r - 1);
             let it = ((cos_t.acos() / dt) as usize).min(n_t - 1);
-            by_acos[ir * n_t + it] += 1;
+            out.by_acos[ir * n_t + it] += 1;
             let it = (1..n_t).filter(|&k| cos_t <= (k as f64 * dt).cos()).count();
-            by_edges[ir * n_t + it] += 1;
+            out.by_edges[ir * n_t + it] += 1;
         }
     }
-    assert_eq!(map.centres, centres);
-    assert_eq!(map.counts, by_edges);
-    assert_eq!(map.counts, by_acos);
-    assert!(map.counts.iter().sum::<u64>() > 10_000);
+    out
+}
+
+/// Beads far smaller than their box: r_max = 10⁻⁴ m in a box of 1 × 0.8 × 0.6 m, 200 beads in
+/// 40 clusters (runs of 5 along the field, 3·10⁻⁵ m apart). Cells of r_max/2 would number
+/// ≈ 4·10¹² (the former code clamped each axis to 1024 cells: 10⁹ cells, 8.6 GB of cell
+/// starts per frame, and 6·10¹⁰ cell pairs); the map's cells now follow the particle count
+/// (at most 2N + 64), and the counts still equal the direct count exactly.
+#[test]
+fn beads_much_smaller_than_the_box_cost_by_the_beads() {
+    let mut rng = XorShift(0x5851_f42d_4c95_7f2d);
+    let (lo, hi) = (Vec3::zeros(), Vec3::new(1.0, 0.8, 0.6));
+    let mut positions = Vec::new();
+    for _ in 0..40 {
+        let base = Vec3::new(
+            0.01 + 0.98 * rng.next(),
+            0.01 + 0.78 * rng.next(),
+            0.01 + 0.58 * rng.next(),
+        );
+        for k in 0..5 {
+            positions.push(base + Vec3::new(0.0, 3e-5 * k as f64, 0.0));
+        }
+    }
+    let (r_max, n_r, n_t) = (1e-4, 4, 6);
+    let axis = Vec3::new(0.0, 1.0, 0.0);
+    let mut map = RadialMap::new(r_max, n_r, n_t).unwrap();
+    map.add_frame(&positions, axis, lo, hi).unwrap();
+    let direct = direct_count(&positions, axis, lo, hi, r_max, n_r, n_t);
+    assert_eq!(map.centres, 200);
+    assert_eq!(map.counts, direct.by_edges);
+    assert_eq!(map.counts, direct.by_acos);
+    // Each run of 5 has 4 + 3 + 2 (distances below r_max) pairs, counted from both ends.
+    assert_eq!(map.counts.iter().sum::<u64>(), 40 * 2 * (4 + 3 + 2));
 }
 
 #[test]

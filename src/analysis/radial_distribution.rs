@@ -71,7 +71,9 @@ impl RadialMap {
     /// polar one found from cos θ against the sector edges' cosines (no arccosine).
     ///
     /// O(N k), k the neighbours within r_max: the particles are binned in cells of side
-    /// ≥ r_max/2, each cell is paired with itself and the 62 cells after it within two cells
+    /// ≥ r_max/2 (wider where that would give more than 2N + 64 cells, so that memory and time
+    /// follow the particles, not the box's volume in r_max³), each cell is paired with itself
+    /// and the 62 cells after it within two cells
     /// (half of the 5 × 5 × 5 around it), and each pair is evaluated once for both of its
     /// ends. The counts are integers, so any order of the pairs gives the same map
     /// (`tests/radial_distribution.rs` checks it against a direct count of every ordered
@@ -90,11 +92,15 @@ impl RadialMap {
             finite_vec(MODEL, "position", *p)?;
         }
         // Cells of side ≥ r_max/2 over the box (particles outside it in the edge cells): the
-        // neighbours of a centre lie in its own cell and the cells up to two away.
+        // neighbours of a centre lie in its own cell and the cells up to two away. Wider
+        // cells are as exact (more candidates, each checked by its distance), so the side
+        // grows where r_max/2 would give more than 2N + 64 cells: beads much smaller than the
+        // box would otherwise cost memory and time by the box's volume, not by the beads.
         let (r_max, r2_max) = (self.r_max, self.r_max * self.r_max);
-        let dims: [usize; 3] = std::array::from_fn(|k| {
-            ((extent[k] / (0.5 * r_max)).floor() as usize).clamp(1, 1 << 10)
-        });
+        let cap = (2 * positions.len() + 64) as f64;
+        let side = (0.5 * r_max).max((extent[0] * extent[1] * extent[2] / cap).cbrt());
+        let dims: [usize; 3] =
+            std::array::from_fn(|k| ((extent[k] / side).floor() as usize).clamp(1, 1 << 10));
         let cell_of = |p: &Vec3| -> [usize; 3] {
             std::array::from_fn(|k| {
                 let s = (p[k] - lo[k]) / extent[k] * dims[k] as f64;
