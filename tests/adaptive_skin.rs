@@ -79,14 +79,18 @@ fn gas(v: f64, seed: u64) -> Engine {
     e
 }
 
-/// Pairs closer than `2 r_p` and than the magnetic cutoff, all pairs tested.
+/// Pairs closer than `2 r_p` and than the magnetic cutoff, all pairs tested (on plain
+/// arrays: the test profile is unoptimised, and nalgebra's operators dominated its time).
 fn brute_counts(x: &[Vec3], r: f64, rc: f64) -> (usize, usize) {
+    let p: Vec<[f64; 3]> = x.iter().map(|v| [v.x, v.y, v.z]).collect();
+    let (c2, m2) = (4.0 * r * r, rc * rc);
     let (mut contact, mut magnetic) = (0, 0);
-    for i in 0..x.len() {
-        for j in i + 1..x.len() {
-            let d2 = (x[j] - x[i]).norm_squared();
-            contact += usize::from(d2 < 4.0 * r * r);
-            magnetic += usize::from(d2 < rc * rc);
+    for (i, a) in p.iter().enumerate() {
+        for b in &p[i + 1..] {
+            let (dx, dy, dz) = (b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+            let d2 = dx * dx + dy * dy + dz * dz;
+            contact += usize::from(d2 < c2);
+            magnetic += usize::from(d2 < m2);
         }
     }
     (contact, magnetic)
