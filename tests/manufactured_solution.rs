@@ -317,7 +317,7 @@ fn transient_on(cells: [usize; 3], n: usize) -> FluidSolver {
     s.config.max_passes = 200;
     s.config.tol_mass = 1e-19;
     for _ in 0..n {
-        let t_new = s.state.time + s.config.dt;
+        let t_new = s.next_time();
         set_sources(&mut s, t_new, true);
         let r = s.step().unwrap();
         assert!(r.converged, "outer passes did not converge");

@@ -106,8 +106,17 @@ impl FluidConfig {
 /// The fluid fields at one time.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct FluidState {
-    /// Time (s).
+    /// Time (s): `step_origin + steps · Δt_f`, a product of a count as the thesis's
+    /// `CURRTIME = ITER·ENDTIME/ENDITER` (App. B.2), not a running sum, so that it carries no
+    /// accumulated round-off (after 200 steps of 0.01 s it is 2, not 2.0000000000000013) and
+    /// a timeline event starting at a whole number of steps applies at exactly that step.
     pub time: f64,
+    /// The time from which [`FluidState::steps`] counts (s); 0 for a run from rest.
+    pub step_origin: f64,
+    /// Fluid steps taken since `step_origin`. Where `time` no longer equals
+    /// `step_origin + steps · Δt_f` bit for bit (the time or Δt_f was set from outside), the
+    /// next step counts afresh from the present time ([`FluidSolver::next_time`]).
+    pub steps: u64,
     /// Pressure P at cell centres (Pa).
     pub p: Field,
     /// Voidage ε at cell centres at the current time.
@@ -133,6 +142,8 @@ impl FluidState {
         apply_voidage_bc(grid, &mut e);
         FluidState {
             time: 0.0,
+            step_origin: 0.0,
+            steps: 0,
             p: Field::new(grid.cell_dims(), p),
             eps_old: e.clone(),
             eps: e,
@@ -286,7 +297,8 @@ impl FluidSolver {
         }
         let g = self.grid;
         let cfg = self.config;
-        let t_new = self.state.time + cfg.dt;
+        let (origin, steps) = self.step_count();
+        let t_new = origin + (steps + 1) as f64 * cfg.dt;
         apply_voidage_bc(&g, &mut self.state.eps);
         apply_voidage_bc(&g, &mut self.state.eps_old);
         let u_old = self.state.u.clone();
@@ -303,7 +315,28 @@ impl FluidSolver {
             }
         }
         self.state.time = t_new;
+        self.state.step_origin = origin;
+        self.state.steps = steps + 1;
         Ok(StepReport { passes, converged })
+    }
+
+    /// The time the next [`FluidSolver::step`] reaches (s): `step_origin + (steps + 1) · Δt_f`
+    /// (App. B.2's `CURRTIME = ITER·ENDTIME/ENDITER`, a count times the step). If the state's
+    /// `time` is not `step_origin + steps · Δt_f` bit for bit, because the time or `config.dt`
+    /// was changed from outside, the count starts afresh at the present time: `time + Δt_f`.
+    pub fn next_time(&self) -> f64 {
+        let (origin, steps) = self.step_count();
+        origin + (steps + 1) as f64 * self.config.dt
+    }
+
+    /// The origin and count the next step advances from (see [`FluidSolver::next_time`]).
+    fn step_count(&self) -> (f64, u64) {
+        let s = &self.state;
+        if s.time == s.step_origin + s.steps as f64 * self.config.dt {
+            (s.step_origin, s.steps)
+        } else {
+            (s.time, 0)
+        }
     }
 
     /// Checks the (public, mutable) grid, inlet and field arrays still fit together, so no

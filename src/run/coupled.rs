@@ -320,8 +320,11 @@ impl Coupled {
                 )));
             }
         }
-        if !f.time.is_finite() {
-            return Err(RunError::Setup(format!("snapshot: time {}", f.time)));
+        if !f.time.is_finite() || !f.step_origin.is_finite() {
+            return Err(RunError::Setup(format!(
+                "snapshot: time {} (counted as {} + {} fluid steps)",
+                f.time, f.step_origin, f.steps
+            )));
         }
         self.engine.restore(&snap.engine)?;
         self.fluid.state.clone_from(&snap.fluid);
