@@ -3,26 +3,16 @@
 //! output files).
 //!
 //! The case: the embedded default (reduced 8 LPM / 60 A) with 300 beads and 0.05 s of
-//! simulated time (5 fluid steps of 50 particle steps), so it runs in seconds in debug.
+//! simulated time (5 fluid steps of 50 particle steps), so it runs in seconds in debug
+//! (`common::small_case`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use magbed::case::Case;
 use magbed::run::{Quiet, run};
 
-fn small_case() -> Case {
-    let mut case = Case::default_case();
-    case.particles.count = 300;
-    case.control.end_time = 0.05;
-    case.output.frame_rate = 40.0;
-    case
-}
-
-fn out_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("magbed-run-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
+mod common;
+use common::{out_dir, small_case};
 
 #[test]
 fn a_short_run_writes_every_output() {

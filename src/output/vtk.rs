@@ -2,7 +2,8 @@
 //! `vtkio` crate.
 //!
 //! - Particles: an unstructured grid of `VERTEX` cells, one per particle, with point data
-//!   (e.g. `radius`, `velocity`, `force`, `dipole`, `re_p`; field names after App. C.2).
+//!   (e.g. `radius`, `velocity`, `force`, `dipole`, `reynolds`; a run's names and their
+//!   App. C.2 identifiers are listed in `crate::run::case_run`).
 //!   In ParaView, the *Point Gaussian* representation scaled by `radius` draws the spheres.
 //! - Grid: a rectilinear grid with cell data (e.g. `voidage`, `pressure`,
 //!   `fluid_velocity` at the cell centres). (A rectilinear rather than an image-data grid:

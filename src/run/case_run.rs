@@ -4,14 +4,36 @@
 //! the coupling; [`run`] advances it to the end time, writing into the output folder:
 //!
 //! - `particles_NNNNN.vtk`, `fluid_NNNNN.vtk` — frames at `output.frame_rate` per simulated
-//!   second (field names after App. C.2: `radius`, `velocity`, `force`, `dipole`; `voidage`,
-//!   `pressure`, `fluid_velocity`), atomically written;
+//!   second, atomically written, their fields named after App. C.2's identifiers:
+//!
+//!   | frame | field | App. C.2 | unit |
+//!   |---|---|---|---|
+//!   | particles | points | 1321–1323 `PARTICLE.X/Y/Z` | m |
+//!   | particles | `radius` | 1310 `PARTICLE.RADIUS` | m |
+//!   | particles | `velocity` | 1331–1333 `PARTICLE.VELOCITY.*` | m/s |
+//!   | particles | `angular_velocity` | 1361–1363 `PARTICLE.ANG.VEL.*` | rad/s |
+//!   | particles | `force` | 1381–1383 `PARTICLE.FORCE.*` (all forces of the last step) | N |
+//!   | particles | `torque` | 1391–1393 `PARTICLE.TORQUE.*` | N·m |
+//!   | particles | `dipole` | 1451–1453 `PARTICLE.DIPOLE.*` | A·m² |
+//!   | particles | `fluid_voidage` | 1701 `FLUID.2.PARTICLE.VOIDAGE` | — |
+//!   | particles | `fluid_velocity` | 1711–1713 `FLUID.2.PARTICLE.U*` (interstitial) | m/s |
+//!   | particles | `reynolds` | 1499 `PARTICLE.REYNOLDS` (Eq. 2.2-8) | — |
+//!   | particles | `reynolds_rotation` | 1498 `PARTICLE.REYNOLDS.ROTATION` (Eq. 2.2-17) | — |
+//!   | fluid (cells) | `voidage` | 1511 `FLUID.VOIDAGE` | — |
+//!   | fluid (cells) | `pressure` | 1530 `FLUID.PRESSURE` | Pa |
+//!   | fluid (cells) | `fluid_velocity` | 1520 `FLUID.U` (mean of the two faces) | m/s |
+//!   | fluid (cells) | `residual_mass` | 1670 `FLUID.RESIDUAL.MASS` (Eq. 4.2-19) | m³/s |
+//!
+//!   The interpolated fluid and the Reynolds numbers are those of the frame's fields
+//!   ([`Coupled::particle_fluid`]); the momentum residuals (1671–1673) are in the time series,
+//!   summed over the nodes (their matrices are not kept between steps);
 //! - `timeseries.csv` — one row per fluid step: time, inlet factor, bed height (95 % per
 //!   column, averaged), the voidage that height implies `1 − N V_p/(A H)`, the bed pressure
 //!   drop (centre-line pressure of the first row minus the top row), the voidage of the
 //!   virtual pressure probe (Eq. 5.1-2 on the centre line; under the thesis's formulation the
 //!   fluid's dynamic pressure gradient is `(1−ε)Δρg/ε`, so this reads low — K-3), p-p and p-w contacts,
-//!   the mass residual before and after correction, pressure-correction sweeps, lift skips;
+//!   the mass residual before and after correction, the three momentum residuals (App. C.2
+//!   `FLUID.RESIDUAL.UX/UY/UZ`), pressure-correction sweeps, lift skips;
 //! - `radial_map.csv` — App. E's radial distribution map of the bed (neighbours around
 //!   each bead by distance and angle from the field), accumulated at every frame from
 //!   `output.radial_start`;
@@ -217,6 +239,13 @@ pub struct SeriesRow {
     pub mass_residual: f64,
     /// Mass residual after the correction (last pass).
     pub mass_residual_after: f64,
+    /// x-momentum residual `Σ |Σ a_nb u_nb + b − a_P u_P|` of the last SOR sweep of the last
+    /// pass (N; App. C.2 `FLUID.RESIDUAL.UX`).
+    pub residual_ux: f64,
+    /// y-momentum residual, as `residual_ux` (N; `FLUID.RESIDUAL.UY`).
+    pub residual_uy: f64,
+    /// z-momentum residual, as `residual_ux` (N; `FLUID.RESIDUAL.UZ`).
+    pub residual_uz: f64,
     /// Pressure-correction SOR sweeps (last pass).
     pub pc_sweeps: usize,
     /// Particles whose lift was left out (Λ outside Mei's range), summed over sub-steps.
@@ -332,6 +361,9 @@ fn series_row(
         contacts_pw: counts.particle_wall,
         mass_residual: passes.first().map_or(0.0, |p| p.mass_residual),
         mass_residual_after: passes.last().map_or(0.0, |p| p.mass_residual_after),
+        residual_ux: passes.last().map_or(0.0, |p| p.sor[0].residual),
+        residual_uy: passes.last().map_or(0.0, |p| p.sor[1].residual),
+        residual_uz: passes.last().map_or(0.0, |p| p.sor[2].residual),
         pc_sweeps: passes.last().map_or(0, |p| p.sor[3].iter),
         lift_skipped: report.lift_skipped,
         torque_extrapolated: report.torque_extrapolated,
@@ -423,14 +455,24 @@ fn write_frames(run: &Coupled, out: &Path, label: &str) -> Result<(), RunError> 
     let st = run.engine.state();
     let title = format!("magbed t = {} s", run.fluid.state.time);
     let radius = vec![st.species().radius(); st.len()];
+    let at = run.particle_fluid()?;
     let particles = vtk::particles(
         &title,
         st.positions(),
         &[
             ("radius", vtk::Field::Scalar(&radius)),
             ("velocity", vtk::Field::Vector(st.velocities())),
+            ("angular_velocity", vtk::Field::Vector(st.spins())),
             ("force", vtk::Field::Vector(st.forces())),
+            ("torque", vtk::Field::Vector(st.torques())),
             ("dipole", vtk::Field::Vector(st.moments())),
+            ("fluid_voidage", vtk::Field::Scalar(&at.voidage)),
+            ("fluid_velocity", vtk::Field::Vector(&at.velocity)),
+            ("reynolds", vtk::Field::Scalar(&at.reynolds)),
+            (
+                "reynolds_rotation",
+                vtk::Field::Scalar(&at.reynolds_rotation),
+            ),
         ],
     )?;
     vtk::write(particles, &out.join(format!("particles_{label}.vtk")))?;
@@ -459,6 +501,25 @@ fn write_frames(run: &Coupled, out: &Path, label: &str) -> Result<(), RunError> 
             }
         }
     }
+    // FLUID.RESIDUAL.MASS (App. C.2): each cell's continuity imbalance (Eq. 4.2-19, m³/s)
+    // as the last correction left it; the outlet row, where P' = 0 (Table 4.4), is not part
+    // of the pressure-correction system, and the time series' `mass_residual_after` sums
+    // the magnitudes of the others.
+    let mut residual = Vec::with_capacity(g.cells[0] * g.cells[1] * g.cells[2]);
+    for k in 1..=g.cells[2] {
+        for j in 1..=g.cells[1] {
+            for i in 1..=g.cells[0] {
+                residual.push(crate::fluid::pressure::continuity(
+                    &g,
+                    &s.eps,
+                    &s.eps_old,
+                    [&s.u[0], &s.u[1], &s.u[2]],
+                    run.fluid.config.dt,
+                    [i, j, k],
+                ));
+            }
+        }
+    }
     let grid_frame = vtk::grid(
         &title,
         Vec3::zeros(),
@@ -468,6 +529,7 @@ fn write_frames(run: &Coupled, out: &Path, label: &str) -> Result<(), RunError> 
             ("voidage", vtk::Field::Scalar(&interior(&s.eps))),
             ("pressure", vtk::Field::Scalar(&interior(&s.p))),
             ("fluid_velocity", vtk::Field::Vector(&velocity)),
+            ("residual_mass", vtk::Field::Scalar(&residual)),
         ],
     )?;
     vtk::write(grid_frame, &out.join(format!("fluid_{label}.vtk")))?;

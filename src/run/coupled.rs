@@ -179,6 +179,19 @@ pub struct CoupledSnapshot {
     pub fluid: FluidState,
 }
 
+/// The fluid at each particle ([`Coupled::particle_fluid`]), in the engine's order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParticleFluid {
+    /// Voidage ε interpolated to the particle centre, in (0, 1].
+    pub voidage: Vec<f64>,
+    /// Interstitial fluid velocity u at the centre, m/s.
+    pub velocity: Vec<Vec3>,
+    /// Particle Reynolds number `Re_p` (Eq. 2.2-8), dimensionless.
+    pub reynolds: Vec<f64>,
+    /// Rotation Reynolds number `Re_ω` (Eq. 2.2-17), dimensionless.
+    pub reynolds_rotation: Vec<f64>,
+}
+
 /// Wall-clock time spent in each phase of [`Coupled::fluid_step`], summed over all steps
 /// (for the coupled benchmark, `src/bin/bench_coupled.rs`).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -329,6 +342,53 @@ impl Coupled {
         self.engine.restore(&snap.engine)?;
         self.fluid.state.clone_from(&snap.fluid);
         Ok(())
+    }
+
+    /// The fluid as each particle meets it now, for the particle frames (App. C.2's
+    /// `FLUID.2.PARTICLE.VOIDAGE`, `FLUID.2.PARTICLE.U*`, `PARTICLE.REYNOLDS` and
+    /// `PARTICLE.REYNOLDS.ROTATION`), interpolated from the present fields as a sub-step
+    /// interpolates them (trilinear from each staggered lattice, the voidage clamped to
+    /// (0, 1]); the vorticity is taken from the present velocities (Eq. 2.2-16).
+    ///
+    /// Per particle, in the engine's order: ε at the centre; the interstitial fluid velocity
+    /// u (m/s); `Re_p = ρf d_p |u − v| / μf` (Eq. 2.2-8); `Re_ω = ρf d_p² |ω − ½∇×u| / (4 μf)`
+    /// (Eqs. 2.2-16, 2.2-17). Errors: a non-finite interpolated value (the model functions'
+    /// [`ModelError`]).
+    pub fn particle_fluid(&self) -> Result<ParticleFluid, RunError> {
+        let g = &self.fluid.grid;
+        let s = &self.fluid.state;
+        let mut curl = [0, 1, 2].map(|_| Field::new(g.cell_dims(), 0.0));
+        crate::coupling::fluid_fields::vorticity(g, &s.u, &mut curl);
+        let fluid = self.fluid.config.fluid;
+        let d_p = 2.0 * self.radius;
+        let st = self.engine.state();
+        let n = st.len();
+        let mut out = ParticleFluid {
+            voidage: Vec::with_capacity(n),
+            velocity: Vec::with_capacity(n),
+            reynolds: Vec::with_capacity(n),
+            reynolds_rotation: Vec::with_capacity(n),
+        };
+        for ((x, v), omega) in st.positions().iter().zip(st.velocities()).zip(st.spins()) {
+            let at = self.lattices.stencils(*x);
+            let u = at.velocity(&s.u);
+            let w = Vec3::new(
+                at.centred(&curl[0]),
+                at.centred(&curl[1]),
+                at.centred(&curl[2]),
+            );
+            out.voidage
+                .push(at.centred(&s.eps).clamp(f64::MIN_POSITIVE, 1.0));
+            out.reynolds
+                .push(crate::drag::particle_reynolds(&fluid, d_p, (u - v).norm())?);
+            out.reynolds_rotation.push(crate::lift::rotation_reynolds(
+                &fluid,
+                d_p,
+                crate::lift::relative_spin(*omega, w),
+            )?);
+            out.velocity.push(u);
+        }
+        Ok(out)
     }
 
     /// Time spent per phase in all fluid steps so far.

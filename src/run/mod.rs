@@ -19,6 +19,6 @@ pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, 
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use coupled::{
     Coupled, CoupledConfig, CoupledReport, CoupledSnapshot, CoupledTimes, DragStiffness,
-    ExchangeStiffness, RunError,
+    ExchangeStiffness, ParticleFluid, RunError,
 };
 pub use invariants::InvariantViolation;

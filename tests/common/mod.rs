@@ -1,6 +1,28 @@
-//! Helpers shared by the run-folder tests (`checkpoint_restart`, `sigterm_restart`).
+//! Helpers shared by the run-folder tests (`checkpoint_restart`, `sigterm_restart`,
+//! `run_case`, `frame_fields`); each test crate uses some of them.
+#![allow(dead_code)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+use magbed::case::Case;
+
+/// The embedded default case (reduced 8 LPM / 60 A) with 300 beads and 0.05 s of simulated
+/// time (5 fluid steps of 50 particle steps) and 40 frames a second (frames at t = 0,
+/// 0.025 and the final 0.05 s), so that it runs in seconds in debug.
+pub fn small_case() -> Case {
+    let mut case = Case::default_case();
+    case.particles.count = 300;
+    case.control.end_time = 0.05;
+    case.output.frame_rate = 40.0;
+    case
+}
+
+/// A fresh, empty output folder for the test `tag` of this process.
+pub fn out_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("magbed-run-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
 
 /// Every output file of a run folder but `summary.json` (wall-clock figures), by name, with
 /// its bytes: what two runs that must be identical are compared on.

@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""Reads every frame of a magbed run folder with VTK's own legacy readers (the readers
+ParaView uses for .vtk files) and checks what they see.
+
+    pip install vtk            # VTK's Python wheel (9.x); not needed by cargo or CI
+    cargo run --release -- run --end-time 0.1 --out /tmp/magbed-vtk
+    python3 validation/vtk_readers.py /tmp/magbed-vtk
+
+For each particles_*.vtk (vtkUnstructuredGridReader) and fluid_*.vtk
+(vtkRectilinearGridReader): the reader reports no error and prints no warning; the point and
+cell counts are those of summary.json and the grid; every array named in EXPECTED is there
+with its component count and holds finite values only; the points lie inside the column.
+Prints one summary line and exits 1 on the first failure. VTK's logger writes the readers'
+warnings (a truncated binary block, say) to stderr, so a clean run prints nothing else.
+"""
+
+import json
+import math
+import pathlib
+import sys
+
+import vtk
+
+PARTICLE_ARRAYS = {
+    "radius": 1,
+    "velocity": 3,
+    "angular_velocity": 3,
+    "force": 3,
+    "torque": 3,
+    "dipole": 3,
+    "fluid_voidage": 1,
+    "fluid_velocity": 3,
+    "reynolds": 1,
+    "reynolds_rotation": 1,
+}
+FLUID_ARRAYS = {"voidage": 1, "pressure": 1, "fluid_velocity": 3, "residual_mass": 1}
+
+
+class Messages:
+    """Collects what VTK would print (errors and warnings) instead of printing it."""
+
+    def __init__(self):
+        self.window = vtk.vtkStringOutputWindow()
+        vtk.vtkOutputWindow.SetInstance(self.window)
+        self.read = 0
+
+    def take(self):
+        """What VTK said since the last call."""
+        text = self.window.GetOutput()
+        new, self.read = text[self.read:], len(text)
+        return new
+
+
+def fail(message):
+    print(f"FAIL: {message}")
+    sys.exit(1)
+
+
+def check_arrays(path, data, expected, count):
+    for name, components in expected.items():
+        array = data.GetArray(name)
+        if array is None:
+            fail(f"{path}: no array {name!r}")
+        if array.GetNumberOfComponents() != components:
+            fail(f"{path}: {name} has {array.GetNumberOfComponents()} components, not {components}")
+        if array.GetNumberOfTuples() != count:
+            fail(f"{path}: {name} has {array.GetNumberOfTuples()} tuples, not {count}")
+        for t in range(count):
+            for c in range(components):
+                if not math.isfinite(array.GetComponent(t, c)):
+                    fail(f"{path}: {name}[{t}][{c}] is not finite")
+
+
+def read(reader_type, path):
+    reader = reader_type()
+    reader.SetFileName(str(path))
+    reader.ReadAllScalarsOn()
+    reader.ReadAllVectorsOn()
+    reader.Update()
+    if reader.GetErrorCode() != 0:
+        fail(f"{path}: reader error code {reader.GetErrorCode()}")
+    return reader.GetOutput()
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        sys.exit(2)
+    out = pathlib.Path(sys.argv[1])
+    summary = json.loads((out / "summary.json").read_text())
+    beads = summary["particles"]
+    messages = Messages()
+    particles = sorted(out.glob("particles_*.vtk"))
+    fluids = sorted(out.glob("fluid_*.vtk"))
+    if not particles or len(particles) != len(fluids):
+        fail(f"{out}: {len(particles)} particle and {len(fluids)} fluid frames")
+    bounds = None
+    for path in fluids:
+        grid = read(vtk.vtkRectilinearGridReader, path)
+        cells = grid.GetNumberOfCells()
+        check_arrays(path, grid.GetCellData(), FLUID_ARRAYS, cells)
+        bounds = grid.GetBounds()
+        text = messages.take()
+        if text.strip():
+            fail(f"{path}: VTK said {text.strip()!r}")
+    for path in particles:
+        cloud = read(vtk.vtkUnstructuredGridReader, path)
+        if cloud.GetNumberOfPoints() != beads or cloud.GetNumberOfCells() != beads:
+            fail(f"{path}: {cloud.GetNumberOfPoints()} points, {cloud.GetNumberOfCells()} cells, summary says {beads}")
+        check_arrays(path, cloud.GetPointData(), PARTICLE_ARRAYS, beads)
+        b = cloud.GetBounds()
+        for a in range(3):
+            if b[2 * a] < bounds[2 * a] or b[2 * a + 1] > bounds[2 * a + 1]:
+                fail(f"{path}: points span {b}, the column {bounds}")
+        text = messages.take()
+        if text.strip():
+            fail(f"{path}: VTK said {text.strip()!r}")
+    print(f"VTK {vtk.vtkVersion.GetVTKVersion()}: {len(particles)} particle frames of {beads} points "
+          f"with {len(PARTICLE_ARRAYS)} arrays and {len(fluids)} fluid frames of {cells} cells with "
+          f"{len(FLUID_ARRAYS)} arrays read without an error or a warning; all values finite, "
+          f"all points inside the column {bounds}")
+
+
+if __name__ == "__main__":
+    main()
