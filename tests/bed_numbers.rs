@@ -137,6 +137,13 @@ fn dynamic_pressure_eq_5_1_1_removes_the_hydrostatic_part() {
         let p = p_h + rho * g * (h - y);
         let pd = bed::dynamic_pressure(p, p_h, rho, g, y, h).unwrap();
         assert!(pd.abs() < 1e-9, "P_d = {pd} at y = {y}");
+        // D-11: the form as printed, P − P_h − ρ g (y − h), leaves twice the hydrostatic
+        // part (2 ρ g (h − y) = 5868 Pa at the floor), so it cannot be read with y upward.
+        let printed = p - p_h - rho * g * (y - h);
+        assert!(
+            (printed - 2.0 * rho * g * (h - y)).abs() < 1e-9,
+            "printed form {printed}"
+        );
     }
 }
 

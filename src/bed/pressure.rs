@@ -26,8 +26,10 @@ pub fn probe_pressure(voltage: f64) -> Result<f64> {
 /// * `rho_f` — liquid density, kg/m³; `g` — gravity magnitude, m/s²
 /// * `y` — probe height, m; `h` — bed height, m
 ///
-/// With y measured upward the hydrostatic pressure grows downward, so the term is
-/// `+ρ g (h − y)` on P; the thesis's form `− ρ g (y − h)` is the same thing.
+/// With y measured upward (as the manometer formula's sign needs) the liquid's hydrostatic
+/// pressure is `P_h + ρ g (h − y)`, and magbed subtracts it: `P_d = P − P_h − ρ g (h − y)`,
+/// zero in a liquid at rest. The form as printed, `− ρ g (y − h)`, would give `2 ρ g (h − y)`
+/// there (D-11, docs/DEVIATIONS.md).
 pub fn dynamic_pressure(p: f64, p_h: f64, rho_f: f64, g: f64, y: f64, h: f64) -> Result<f64> {
     const MODEL: &str = "Eq. 5.1-1 dynamic pressure";
     for (q, v) in [("P", p), ("P_h", p_h), ("y", y), ("h", h)] {
