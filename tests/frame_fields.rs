@@ -18,7 +18,14 @@
 //!   cells (all but the outlet row) equals the time series' `mass_residual_after` of the same
 //!   time, within 2 n ε relative (the same terms summed in another order, n cells: the bound
 //!   for reordering a sum of n magnitudes; 5.3 ε measured);
-//! - the time series has the three momentum residuals, finite and ≥ 0.
+//! - the time series has the three momentum residuals, finite and ≥ 0;
+//! - the probe file of the last frame: its pressures are the fluid frame's centre-column
+//!   pressures bit for bit; its dynamic pressure is `P − P_h − ρf g (h − y)` (Eq. 5.1-1 as D-11
+//!   reads it) with h the series' bed height and P_h interpolated to h, recomputed here within
+//!   10⁻¹² of the largest |P| (a few roundings of numbers of that size); the least-squares
+//!   slope of its `in_window` rows equals the series' `probe_gradient` within 10⁻¹² relative
+//!   (the same fit of a profile shifted by a constant: the shift's round-off, ε |P| over the
+//!   slope's rise across the window, ≈ 10⁻¹⁴; 1.1·10⁻¹⁴ measured).
 
 use std::path::Path;
 
@@ -225,6 +232,70 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
     assert!(
         col("residual_uy") > 0.0,
         "the upflow's momentum residual is not zero"
+    );
+    // The probe: pressures from the fluid frame's centre column (cells are x fastest).
+    let pressure = &cells.iter().find(|(n, _, _)| n == "pressure").unwrap().2;
+    let (ic, kc) = (li.div_ceil(2), lk.div_ceil(2));
+    let probe = std::fs::read_to_string(out.join("probe_00002.csv")).unwrap();
+    let mut probe_lines = probe.lines();
+    assert_eq!(
+        probe_lines.next(),
+        Some("time,y,pressure,p_dynamic,in_window")
+    );
+    let rows: Vec<Vec<f64>> = probe_lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), lj);
+    let h = col("bed_height");
+    let dy = case.column.height / lj as f64;
+    let (rho_f, gmag) = (case.fluid.density, Vec3::from(case.gravity.g).norm());
+    let centre: Vec<(f64, f64)> = (0..lj)
+        .map(|j| {
+            (
+                (j as f64 + 0.5) * dy,
+                pressure[((kc - 1) * lj + j) * li + ic - 1],
+            )
+        })
+        .collect();
+    let above = centre.iter().position(|&(y, _)| y >= h).unwrap();
+    assert!(above > 0, "the bed is above the first row's centre");
+    let ((y0, p0), (y1, p1)) = (centre[above - 1], centre[above]);
+    let p_h = p0 + (p1 - p0) * (h - y0) / (y1 - y0);
+    let scale = centre.iter().map(|&(_, p)| p.abs()).fold(0.0, f64::max);
+    let [lo, hi] = case.output.probe_window;
+    let mut window = Vec::new();
+    for (row, &(y, p)) in rows.iter().zip(&centre) {
+        assert_eq!(row[0], 0.05);
+        assert!((row[1] - y).abs() <= 1e-15, "y {} vs {y}", row[1]);
+        assert_eq!(row[2], p, "pressure at y = {y}");
+        let want = p - p_h - rho_f * gmag * (h - y);
+        assert!(
+            (row[3] - want).abs() <= 1e-12 * scale,
+            "P_d {} vs {want} at y = {y}",
+            row[3]
+        );
+        assert_eq!(row[4] == 1.0, lo < y && y < hi, "in_window at y = {y}");
+        if row[4] == 1.0 {
+            window.push((row[1], row[3]));
+        }
+    }
+    let m = window.len() as f64;
+    let (sy, sp) = window
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(y, p)| (a + y, b + p));
+    let (my, mp) = (sy / m, sp / m);
+    let (num, den) = window.iter().fold((0.0, 0.0), |(a, b), &(y, p)| {
+        (a + (y - my) * (p - mp), b + (y - my) * (y - my))
+    });
+    let slope = num / den;
+    let gradient = col("probe_gradient");
+    eprintln!(
+        "probe slope {slope} Pa/m on {m} rows against probe_gradient {gradient}: {:.1e} relative",
+        rel(slope, gradient)
+    );
+    assert!(
+        rel(slope, gradient) <= 1e-12,
+        "the probe's slope {slope} against the series' probe_gradient {gradient}"
     );
     let _ = std::fs::remove_dir_all(out);
 }

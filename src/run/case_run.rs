@@ -34,6 +34,9 @@
 //!   fluid's dynamic pressure gradient is `(1−ε)Δρg/ε`, so this reads low — K-3), p-p and p-w contacts,
 //!   the mass residual before and after correction, the three momentum residuals (App. C.2
 //!   `FLUID.RESIDUAL.UX/UY/UZ`), pressure-correction sweeps, lift skips;
+//! - `probe_NNNNN.csv` — with every frame, the virtual pressure probe's profile along the
+//!   centre line: pressure and dynamic pressure (Eq. 5.1-1, D-11) per cell row, and which
+//!   rows the Eq. 5.1-2 slope is fitted on (the time series' `probe_gradient`);
 //! - `radial_map.csv` — App. E's radial distribution map of the bed (neighbours around
 //!   each bead by distance and angle from the field), accumulated at every frame from
 //!   `output.radial_start`;
@@ -329,7 +332,7 @@ fn series_row(
         1.0
     };
     let g = run.fluid.grid;
-    let (ic, kc) = (g.cells[0].div_ceil(2), g.cells[2].div_ceil(2));
+    let (ic, kc) = probe_column(&g);
     let p = &run.fluid.state.p;
     let drop = p.at([ic, 1, kc]) - p.at([ic, g.cells[1], kc]);
     let rho_f = case.fluid.density;
@@ -447,7 +450,7 @@ fn write_radial_map(map: &RadialMap, out: &Path) -> Result<(), RunError> {
 
 /// Writes `particles_{label}.vtk` and `fluid_{label}.vtk` (the label a zero-padded frame
 /// number, or `last_good`).
-fn write_frames(run: &Coupled, out: &Path, label: &str) -> Result<(), RunError> {
+fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(), RunError> {
     let label = match label.parse::<usize>() {
         Ok(frame) => format!("{frame:05}"),
         Err(_) => label.to_string(),
@@ -533,7 +536,51 @@ fn write_frames(run: &Coupled, out: &Path, label: &str) -> Result<(), RunError> 
         ],
     )?;
     vtk::write(grid_frame, &out.join(format!("fluid_{label}.vtk")))?;
+    let probe = probe_csv(run, case)?;
+    crate::output::write_atomically(&out.join(format!("probe_{label}.csv")), probe.as_bytes())?;
     Ok(())
+}
+
+/// The fluid cell `(i, k)` the virtual pressure probe reads along y: the centre column
+/// (for an even count, the cell just below the centre plane).
+fn probe_column(g: &crate::fluid::Grid) -> (usize, usize) {
+    (g.cells[0].div_ceil(2), g.cells[2].div_ceil(2))
+}
+
+/// The virtual pressure probe's profile of a frame, as CSV (`probe_NNNNN.csv`): per cell row
+/// of the centre column, bottom to top, `time` (s), `y` (the cell centre, m), `pressure`
+/// (P, Pa), `p_dynamic` (Eq. 5.1-1 as D-11 reads it: `P_d = P − P_h − ρf g (h − y)`, Pa, with
+/// h the bed height of the time series and P_h the centre-line pressure interpolated
+/// linearly to y = h, so P_d(h) = 0) and `in_window` (1 where `output.probe_window` holds y,
+/// the rows whose least-squares slope gives the time series' `probe_gradient` and, by
+/// Eq. 5.1-2, `probe_voidage`; 0 elsewhere). The profiles of Figs. 5.1–5.4 and D.1–D.56.
+fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> {
+    let g = run.fluid.grid;
+    let (ic, kc) = probe_column(&g);
+    let p = &run.fluid.state.p;
+    let rows: Vec<(f64, f64)> = (1..=g.cells[1])
+        .map(|j| (g.cell_centre(1, j), p.at([ic, j, kc])))
+        .collect();
+    let h = bed_height_of(run, case)?;
+    let p_h = match rows.iter().position(|&(y, _)| y >= h) {
+        Some(0) => rows[0].1,
+        None => rows[rows.len() - 1].1,
+        Some(n) => {
+            let ((y0, p0), (y1, p1)) = (rows[n - 1], rows[n]);
+            p0 + (p1 - p0) * (h - y0) / (y1 - y0)
+        }
+    };
+    let rho_f = case.fluid.density;
+    let gmag = Vec3::from(case.gravity.g).norm();
+    let [lo, hi] = case.output.probe_window;
+    let t = run.fluid.state.time;
+    let mut text = String::from("time,y,pressure,p_dynamic,in_window\n");
+    for (y, pressure) in rows {
+        let p_d = crate::bed::dynamic_pressure(pressure, p_h, rho_f, gmag, y, h)?;
+        let inside = u8::from(lo < y && y < hi);
+        text.push_str(&format!("{t},{y},{pressure},{p_d},{inside}\n"));
+    }
+    Ok(text)
 }
 
 /// How a run is driven besides its case (issue 7).
@@ -785,7 +832,7 @@ pub fn run_with(
     let mut stiffest_exchange: Option<(super::ExchangeStiffness, f64)> = None;
     while coupled.fluid.state.time < end - 0.5 * dt {
         if coupled.fluid.state.time >= c.next_frame - 1e-12 {
-            if let Err(e) = write_frames(&coupled, out, &c.frames.to_string())
+            if let Err(e) = write_frames(&coupled, case, out, &c.frames.to_string())
                 .and_then(|()| add_radial_frame(&coupled, case, &mut c))
             {
                 failure = Some((e, false));
@@ -879,7 +926,7 @@ pub fn run_with(
         None => {
             series.flush()?;
             let before_final_frame = c.clone();
-            write_frames(&coupled, out, &c.frames.to_string())?;
+            write_frames(&coupled, case, out, &c.frames.to_string())?;
             let mut with_last = c.clone();
             add_radial_frame(&coupled, case, &mut with_last)?;
             write_radial_map(&with_last.radial, out)?;
@@ -912,7 +959,7 @@ pub fn run_with(
                 message.push_str(&format!("; {}", exchange_note(&s, t)));
             }
             let _ = series.flush();
-            if back && let Err(w) = write_frames(&coupled, out, "last_good") {
+            if back && let Err(w) = write_frames(&coupled, case, out, "last_good") {
                 message.push_str(&format!("; the last good frames could not be written: {w}"));
             }
             match write_checkpoint(&coupled, case, &c, out) {
