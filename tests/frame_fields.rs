@@ -236,15 +236,10 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
     // The probe: pressures from the fluid frame's centre column (cells are x fastest).
     let pressure = &cells.iter().find(|(n, _, _)| n == "pressure").unwrap().2;
     let (ic, kc) = (li.div_ceil(2), lk.div_ceil(2));
-    let probe = std::fs::read_to_string(out.join("probe_00002.csv")).unwrap();
-    let mut probe_lines = probe.lines();
-    assert_eq!(
-        probe_lines.next(),
-        Some("time,y,pressure,p_dynamic,in_window")
+    let rows = common::numeric_csv(
+        &out.join("probe_00002.csv"),
+        "time,y,pressure,p_dynamic,in_window",
     );
-    let rows: Vec<Vec<f64>> = probe_lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
     assert_eq!(rows.len(), lj);
     let h = col("bed_height");
     let dy = case.column.height / lj as f64;

@@ -110,15 +110,10 @@ fn the_run_writes_app_e_radial_map_of_its_bed() {
     case.control.end_time = 0.01;
     case.output.frame_rate = 0.0;
     run(&case, Path::new("."), &out, &mut Quiet).unwrap();
-    let text = std::fs::read_to_string(out.join("radial_map.csv")).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(
-        lines.next(),
-        Some("r_lo_rp,r_hi_rp,theta_lo_deg,theta_hi_deg,mean_count,density")
+    let rows = common::numeric_csv(
+        &out.join("radial_map.csv"),
+        "r_lo_rp,r_hi_rp,theta_lo_deg,theta_hi_deg,mean_count,density",
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
     assert_eq!(rows.len(), 32 * 18, "r_p/4 × 10° sectors out to 8 r_p");
     let shell = |lo: f64, hi: f64| -> f64 {
         rows.iter()

@@ -51,3 +51,13 @@ pub fn assert_same_outputs(a: &Path, b: &Path) {
         assert!(x == y, "{name} differs between the runs");
     }
 }
+
+/// The rows of a numeric CSV file whose header must be `header`, each row parsed to numbers.
+pub fn numeric_csv(path: &Path, header: &str) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(header), "{}: header", path.display());
+    lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
