@@ -137,13 +137,17 @@ impl RadialMap {
             .map(|k| (k as f64 * dtheta).cos())
             .collect();
         let inside = |p: &Vec3| (0..3).all(|k| p[k] - lo[k] >= r_max && hi[k] - p[k] >= r_max);
-        let is_centre: Vec<bool> = positions.iter().map(inside).collect();
+        // The positions copied in cell order, so that each cell's particles are contiguous and
+        // the pair loops below read memory in sequence instead of through `items` (the
+        // counts are integers, so the order of the pairs does not change the map).
+        let sorted: Vec<Vec3> = items.iter().map(|&k| positions[k]).collect();
+        let is_centre: Vec<bool> = sorted.iter().map(inside).collect();
         self.centres += is_centre.iter().filter(|&&c| c).count() as u64;
         // Each pair once (`Frame::pair` counts both ends): within a cell the later particle of
         // the two, between cells the cell later in (z, y, x) order (the 62 offsets of
         // [−2, 2]³ after (0, 0, 0)).
         let mut frame = Frame {
-            positions,
+            positions: &sorted,
             is_centre: &is_centre,
             edges: &edges,
             axis: e,
@@ -161,9 +165,9 @@ impl RadialMap {
             for cy in 0..dims[1] {
                 for cx in 0..dims[0] {
                     let c = [cx, cy, cz];
-                    let own = &items[start[flat(c)]..start[flat(c) + 1]];
-                    for (a, &i) in own.iter().enumerate() {
-                        for &j in &own[a + 1..] {
+                    let own = start[flat(c)]..start[flat(c) + 1];
+                    for i in own.clone() {
+                        for j in i + 1..own.end {
                             frame.pair(i, j);
                         }
                     }
@@ -174,9 +178,9 @@ impl RadialMap {
                             continue;
                         };
                         let nb = [x, y, z];
-                        let other = &items[start[flat(nb)]..start[flat(nb) + 1]];
-                        for &i in own {
-                            for &j in other {
+                        let other = start[flat(nb)]..start[flat(nb) + 1];
+                        for i in own.clone() {
+                            for j in other.clone() {
                                 frame.pair(i, j);
                             }
                         }
