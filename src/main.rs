@@ -68,6 +68,11 @@ struct RunArgs {
     /// Override the case's end time, s.
     #[arg(long, value_name = "SECONDS")]
     end_time: Option<f64>,
+    /// Override the case's frame rate (output.frame_rate, App. B.4 BOLFPS), frames per
+    /// simulated second; 0 writes only the first and the last frame. A particle frame of the
+    /// thesis's 48 750 beads is ≈ 10 MB.
+    #[arg(long, value_name = "PER_SECOND")]
+    frame_rate: Option<f64>,
     /// Treat the particles' drag on the fluid implicitly (method.implicit_drag = true; not
     /// the thesis's explicit coupling, which diverges on the sample input: DEVIATIONS R-11).
     #[arg(long)]
@@ -282,6 +287,10 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
     if let Some(t) = args.end_time {
         case.control.end_time = t;
         case.validate("--end-time").map_err(|e| e.to_string())?;
+    }
+    if let Some(f) = args.frame_rate {
+        case.output.frame_rate = f;
+        case.validate("--frame-rate").map_err(|e| e.to_string())?;
     }
     if args.implicit_drag {
         case.method.implicit_drag = true;

@@ -153,3 +153,56 @@ fn run_executes_the_default_case() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("control.dt"));
 }
+
+#[test]
+fn run_frame_rate_overrides_the_case() {
+    // The default case with 300 beads, two fluid steps (0.02 s): at 100 frames per second a
+    // frame at t = 0, 0.01 and the final 0.02 s; at 0, the first and the last only. A
+    // negative rate is refused, naming the option and the key.
+    let dir = std::env::temp_dir().join(format!("magbed-cli-frames-{}", std::process::id()));
+    let case_file =
+        std::env::temp_dir().join(format!("magbed-cli-frames-{}.toml", std::process::id()));
+    let mut case = magbed::case::Case::default_case();
+    case.particles.count = 300;
+    case.control.end_time = 0.02;
+    std::fs::write(&case_file, toml::to_string(&case).unwrap()).unwrap();
+    let case_arg = case_file.to_str().unwrap();
+    for (rate, frames) in [("100", 3), ("0", 2)] {
+        let _ = std::fs::remove_dir_all(&dir);
+        let out = magbed(&[
+            "run",
+            case_arg,
+            "--frame-rate",
+            rate,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let written = std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.file_name().to_string_lossy().starts_with("particles_"))
+            .count();
+        assert_eq!(written, frames, "--frame-rate {rate}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = magbed(&[
+        "run",
+        case_arg,
+        "--frame-rate=-1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--frame-rate") && err.contains("output.frame_rate"),
+        "{err}"
+    );
+    assert!(!dir.exists(), "a refused case writes nothing");
+    let _ = std::fs::remove_file(&case_file);
+}
