@@ -331,19 +331,15 @@ fn series_row(
     } else {
         1.0
     };
-    let g = run.fluid.grid;
-    let (ic, kc) = probe_column(&g);
-    let p = &run.fluid.state.p;
-    let drop = p.at([ic, 1, kc]) - p.at([ic, g.cells[1], kc]);
+    let centre = probe_pressures(run);
+    let drop = centre[0].1 - centre[centre.len() - 1].1;
     let rho_f = case.fluid.density;
     let gmag = Vec3::from(case.gravity.g).norm();
-    let profile: Vec<(f64, f64)> = (1..=g.cells[1])
-        .map(|j| {
-            let y = g.cell_centre(1, j);
-            // P_d = P − P_h − ρf g (y − h) up to a constant (Eq. 5.1-1): the slope is all
-            // Eq. 5.1-2 needs.
-            (y, p.at([ic, j, kc]) + rho_f * gmag * y)
-        })
+    // P_d = P − P_h − ρf g (h − y) up to a constant (Eq. 5.1-1, D-11): the slope is all
+    // Eq. 5.1-2 needs.
+    let profile: Vec<(f64, f64)> = centre
+        .iter()
+        .map(|&(y, p)| (y, p + rho_f * gmag * y))
         .collect();
     let window = (case.output.probe_window[0], case.output.probe_window[1]);
     let probe_gradient = crate::bed::pressure::dynamic_pressure_slope(&profile, window).ok();
@@ -481,48 +477,25 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
     vtk::write(particles, &out.join(format!("particles_{label}.vtk")))?;
     let g = run.fluid.grid;
     let s = &run.fluid.state;
-    let interior = |f: &Field| -> Vec<f64> {
-        let mut v = Vec::with_capacity(g.cells[0] * g.cells[1] * g.cells[2]);
-        for k in 1..=g.cells[2] {
-            for j in 1..=g.cells[1] {
-                for i in 1..=g.cells[0] {
-                    v.push(f.at([i, j, k]));
-                }
-            }
-        }
-        v
-    };
-    let mut velocity = Vec::with_capacity(g.cells[0] * g.cells[1] * g.cells[2]);
-    for k in 1..=g.cells[2] {
-        for j in 1..=g.cells[1] {
-            for i in 1..=g.cells[0] {
-                let u = crate::fluid::interpolate::velocity_at_cell(
-                    [&s.u[0], &s.u[1], &s.u[2]],
-                    [i, j, k],
-                );
-                velocity.push(Vec3::new(u[0], u[1], u[2]));
-            }
-        }
-    }
+    let interior = |f: &Field| -> Vec<f64> { interior_cells(&g, |c| f.at(c)) };
+    let velocity = interior_cells(&g, |c| {
+        let u = crate::fluid::interpolate::velocity_at_cell([&s.u[0], &s.u[1], &s.u[2]], c);
+        Vec3::new(u[0], u[1], u[2])
+    });
     // FLUID.RESIDUAL.MASS (App. C.2): each cell's continuity imbalance (Eq. 4.2-19, m³/s)
     // as the last correction left it; the outlet row, where P' = 0 (Table 4.4), is not part
     // of the pressure-correction system, and the time series' `mass_residual_after` sums
     // the magnitudes of the others.
-    let mut residual = Vec::with_capacity(g.cells[0] * g.cells[1] * g.cells[2]);
-    for k in 1..=g.cells[2] {
-        for j in 1..=g.cells[1] {
-            for i in 1..=g.cells[0] {
-                residual.push(crate::fluid::pressure::continuity(
-                    &g,
-                    &s.eps,
-                    &s.eps_old,
-                    [&s.u[0], &s.u[1], &s.u[2]],
-                    run.fluid.config.dt,
-                    [i, j, k],
-                ));
-            }
-        }
-    }
+    let residual = interior_cells(&g, |c| {
+        crate::fluid::pressure::continuity(
+            &g,
+            &s.eps,
+            &s.eps_old,
+            [&s.u[0], &s.u[1], &s.u[2]],
+            run.fluid.config.dt,
+            c,
+        )
+    });
     let grid_frame = vtk::grid(
         &title,
         Vec3::zeros(),
@@ -541,10 +514,34 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
     Ok(())
 }
 
+/// `value` at every interior cell `[i, j, k]` of `g`, in VTK's order (i fastest, then j, k).
+fn interior_cells<T>(g: &crate::fluid::Grid, mut value: impl FnMut([usize; 3]) -> T) -> Vec<T> {
+    let mut v = Vec::with_capacity(g.cells[0] * g.cells[1] * g.cells[2]);
+    for k in 1..=g.cells[2] {
+        for j in 1..=g.cells[1] {
+            for i in 1..=g.cells[0] {
+                v.push(value([i, j, k]));
+            }
+        }
+    }
+    v
+}
+
 /// The fluid cell `(i, k)` the virtual pressure probe reads along y: the centre column
 /// (for an even count, the cell just below the centre plane).
 fn probe_column(g: &crate::fluid::Grid) -> (usize, usize) {
     (g.cells[0].div_ceil(2), g.cells[2].div_ceil(2))
+}
+
+/// What the virtual pressure probe reads: `(y, P)` at each cell row of the centre column
+/// ([`probe_column`]), bottom to top (m, Pa).
+fn probe_pressures(run: &Coupled) -> Vec<(f64, f64)> {
+    let g = run.fluid.grid;
+    let (ic, kc) = probe_column(&g);
+    let p = &run.fluid.state.p;
+    (1..=g.cells[1])
+        .map(|j| (g.cell_centre(1, j), p.at([ic, j, kc])))
+        .collect()
 }
 
 /// The virtual pressure probe's profile of a frame, as CSV (`probe_NNNNN.csv`): per cell row
@@ -555,12 +552,7 @@ fn probe_column(g: &crate::fluid::Grid) -> (usize, usize) {
 /// the rows whose least-squares slope gives the time series' `probe_gradient` and, by
 /// Eq. 5.1-2, `probe_voidage`; 0 elsewhere). The profiles of Figs. 5.1–5.4 and D.1–D.56.
 fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> {
-    let g = run.fluid.grid;
-    let (ic, kc) = probe_column(&g);
-    let p = &run.fluid.state.p;
-    let rows: Vec<(f64, f64)> = (1..=g.cells[1])
-        .map(|j| (g.cell_centre(1, j), p.at([ic, j, kc])))
-        .collect();
+    let rows = probe_pressures(run);
     let h = bed_height_of(run, case)?;
     let p_h = match rows.iter().position(|&(y, _)| y >= h) {
         Some(0) => rows[0].1,
