@@ -297,8 +297,7 @@ impl FluidSolver {
         }
         let g = self.grid;
         let cfg = self.config;
-        let (origin, steps) = self.step_count();
-        let t_new = origin + (steps + 1) as f64 * cfg.dt;
+        let (origin, count, t_new) = self.next_count();
         apply_voidage_bc(&g, &mut self.state.eps);
         apply_voidage_bc(&g, &mut self.state.eps_old);
         let u_old = self.state.u.clone();
@@ -316,7 +315,7 @@ impl FluidSolver {
         }
         self.state.time = t_new;
         self.state.step_origin = origin;
-        self.state.steps = steps + 1;
+        self.state.steps = count;
         Ok(StepReport { passes, converged })
     }
 
@@ -325,18 +324,23 @@ impl FluidSolver {
     /// `time` is not `step_origin + steps · Δt_f` bit for bit, because the time or `config.dt`
     /// was changed from outside, the count starts afresh at the present time: `time + Δt_f`.
     pub fn next_time(&self) -> f64 {
-        let (origin, steps) = self.step_count();
-        origin + (steps + 1) as f64 * self.config.dt
+        self.next_count().2
     }
 
-    /// The origin and count the next step advances from (see [`FluidSolver::next_time`]).
-    fn step_count(&self) -> (f64, u64) {
+    /// The origin, the count and the time after the next step (see
+    /// [`FluidSolver::next_time`]).
+    fn next_count(&self) -> (f64, u64, f64) {
         let s = &self.state;
-        if s.time == s.step_origin + s.steps as f64 * self.config.dt {
+        let (origin, steps) = if s.time == s.step_origin + s.steps as f64 * self.config.dt {
             (s.step_origin, s.steps)
         } else {
             (s.time, 0)
-        }
+        };
+        (
+            origin,
+            steps + 1,
+            origin + (steps + 1) as f64 * self.config.dt,
+        )
     }
 
     /// Checks the (public, mutable) grid, inlet and field arrays still fit together, so no
