@@ -8,6 +8,8 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+mod common;
+
 fn magbed(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_magbed"))
         .args(args)
@@ -156,14 +158,14 @@ fn run_executes_the_default_case() {
 
 #[test]
 fn run_frame_rate_overrides_the_case() {
-    // The default case with 300 beads, two fluid steps (0.02 s): at 100 frames per second a
-    // frame at t = 0, 0.01 and the final 0.02 s; at 0, the first and the last only. A
-    // negative rate is refused, naming the option and the key.
-    let dir = std::env::temp_dir().join(format!("magbed-cli-frames-{}", std::process::id()));
+    // The default case with 300 beads (`common::small_case`) over two fluid steps (0.02 s):
+    // at 100 frames per second a frame at t = 0, 0.01 and the final 0.02 s; at 0, the first
+    // and the last only (the case's own 40 per second is overridden either way). A negative
+    // rate is refused, naming the option and the key.
+    let dir = common::out_dir("cli-frames");
     let case_file =
         std::env::temp_dir().join(format!("magbed-cli-frames-{}.toml", std::process::id()));
-    let mut case = magbed::case::Case::default_case();
-    case.particles.count = 300;
+    let mut case = common::small_case();
     case.control.end_time = 0.02;
     std::fs::write(&case_file, toml::to_string(&case).unwrap()).unwrap();
     let case_arg = case_file.to_str().unwrap();
