@@ -151,3 +151,44 @@ fn vorticity_of_a_linear_field_is_exact() {
         }
     }
 }
+
+#[test]
+fn cell_ratio_two_leaves_an_empty_region_at_exactly_one() {
+    // The thesis's sample grid (20 × 90 × 10 cells of 5 mm, Table B.4) on 10 mm voidage cells,
+    // a layer of beads in the bottom 2 cm and nothing above. Every fine voidage is a convex
+    // combination of coarse voidages in (0, 1], so it lies in (0, 1]; above the beads every
+    // coarse value is exactly 1, so the fine value is 1 up to the rounding of the eight
+    // weights (8 ulp below; never above: the fluid solver refuses ε > 1 by any amount, and an
+    // interpolation of ones gave 1 + 2.2e-16 where its weights did not sum to 1).
+    let g = Grid::new([20, 90, 10], [0.005, 0.005, 0.005]).unwrap();
+    let mut map = VoidageMap::new(&g, 2).unwrap();
+    let r: f64 = 1.315e-3;
+    let mut centres = Vec::new();
+    for i in 0..30 {
+        for k in 0..15 {
+            for j in 0..5 {
+                centres.push(Vec3::new(
+                    0.002 + 0.0032 * i as f64,
+                    0.002 + 0.0032 * j as f64,
+                    0.002 + 0.0032 * k as f64,
+                ));
+            }
+        }
+    }
+    let mut eps = Field::new(g.cell_dims(), f64::NAN);
+    map.compute(&centres, r, &mut eps).unwrap();
+    for i in 1..=20 {
+        for j in 1..=90 {
+            for k in 1..=10 {
+                let e = eps.at([i, j, k]);
+                assert!(e > 0.0 && e <= 1.0, "ε = {e:e} at ({i}, {j}, {k})");
+                if j > 8 {
+                    assert!(
+                        1.0 - e <= 8.0 * f64::EPSILON,
+                        "empty cell ({i}, {j}, {k}): {e}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -741,11 +741,17 @@ impl VoidageMap {
             for j in 1..=l[1] {
                 for k in 1..=l[2] {
                     let p = self.grid.cell_position([i, j, k]);
-                    let value = self
+                    let mut value = self
                         .coarse
                         .stencil(Vec3::new(p[0], p[1], p[2]))
                         .interpolate(&self.coarse_eps);
-                    if value <= 0.0 || !value.is_finite() {
+                    // A convex combination of coarse voidages in (0, 1] lies in (0, 1]; the
+                    // weights' own rounding can put a combination of ones a few ulp above 1
+                    // (1 + 2.2e-16 above an empty region), which is 1.
+                    if value > 1.0 && value <= 1.0 + ROUNDING_ABOVE_ONE {
+                        value = 1.0;
+                    }
+                    if value <= 0.0 || value > 1.0 || !value.is_finite() {
                         return Err(crowded(value, [i, j, k]));
                     }
                     eps.set([i, j, k], value);
@@ -755,6 +761,10 @@ impl VoidageMap {
         Ok(total)
     }
 }
+
+/// How far above 1 the interpolation of coarse voidages may land by the rounding of its eight
+/// weights (each a product of three factors in [0, 1], summed): 8 ulp of 1.
+const ROUNDING_ABOVE_ONE: f64 = 8.0 * f64::EPSILON;
 
 /// The error for a fluid cell whose voidage is not in (0, 1]: node `n` (1-based interior).
 fn crowded(value: f64, n: [usize; 3]) -> ModelError {
