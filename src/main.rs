@@ -25,6 +25,11 @@ enum Command {
     /// Run the coupled CFD-DPM simulation: the embedded default case (a reduced 8 LPM / 60 A
     /// bed), a TOML case, or Particle-X input (--particlex, --timeline).
     Run(RunArgs),
+    /// Pour the case's beads at random into the liquid at rest and let them settle (the
+    /// case's own coupled model with the inlet closed); write the settled bed as a bed file
+    /// (x y z vx vy vz) for method.initial_positions = { kind = "file" }, or as Particle-X's
+    /// INPUTPARTLOC.TXT beside its input.
+    Settle(SettleArgs),
     /// The steady-bed model: the 56 conditions of Table 5.1, or one condition (--u0, --b0).
     Bed(BedArgs),
     /// The regressions of Tables 5.2–5.4 (Eqs. 5.2-1, 5.2-2, 5.2-3) from Table 5.1.
@@ -92,6 +97,31 @@ struct RunArgs {
 }
 
 #[derive(Args)]
+struct SettleArgs {
+    /// A TOML case file (or Particle-X input with --particlex); the embedded default if absent.
+    case: Option<PathBuf>,
+    /// Read CASE as Particle-X's INI-style input (App. B.4).
+    #[arg(long, requires = "case")]
+    particlex: bool,
+    /// The bed file to write [default: runs/<case file name>/settled_bed.txt].
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// At rest when the kinetic energy per bead stays below this many m g' d_p.
+    #[arg(long, default_value_t = 1e-6)]
+    tolerance: f64,
+    /// Fluid steps the energy must stay below the tolerance.
+    #[arg(long, default_value_t = 10)]
+    hold: usize,
+    /// Give up (an error) after this many simulated seconds.
+    #[arg(long, value_name = "SECONDS", default_value_t = 30.0)]
+    max_time: f64,
+    /// Pour from a random fill up to this height, m [default: the case's random-start
+    /// height, or the column's height].
+    #[arg(long, value_name = "METRES")]
+    fill_height: Option<f64>,
+}
+
+#[derive(Args)]
 struct BedArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -143,6 +173,7 @@ fn main() -> ExitCode {
                 return ExitCode::from(f.code);
             }
         },
+        Command::Settle(args) => settle(&args),
         Command::Bed(args) => bed(&args),
         Command::Regress { json } => regress(json),
         Command::Check {
@@ -178,10 +209,9 @@ fn read_case(
     particlex: bool,
     timeline: Option<&std::path::Path>,
 ) -> Result<magbed::case::Case, String> {
-    use magbed::case::{Case, Timeline, particlex::read_input};
-    let name = file.display().to_string();
+    use magbed::case::{Case, Timeline, particlex::read_input_file};
     if particlex {
-        let read = read_input(&read_text(file)?, &name).map_err(|e| e.to_string())?;
+        let read = read_input_file(file).map_err(|e| e.to_string())?;
         for note in &read.notes {
             eprintln!("note: {note}");
         }
@@ -195,6 +225,66 @@ fn read_case(
     } else {
         Case::from_toml_file(file).map_err(|e| e.to_string())
     }
+}
+
+fn settle(args: &SettleArgs) -> Result<(), String> {
+    use magbed::run::settle::{SettleOptions, settle, settled_header};
+    let (case, base, label) = match &args.case {
+        Some(file) => (
+            read_case(file, args.particlex, None)?,
+            file.parent().map(PathBuf::from).unwrap_or_default(),
+            file.file_stem()
+                .map_or("case".into(), |s| s.to_string_lossy().to_string()),
+        ),
+        None => (
+            magbed::case::Case::default_case(),
+            PathBuf::from("."),
+            "default".to_string(),
+        ),
+    };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(&label).join("settled_bed.txt"));
+    let options = SettleOptions {
+        tolerance: args.tolerance,
+        hold: args.hold,
+        max_time: args.max_time,
+        fill_height: args.fill_height,
+    };
+    eprintln!(
+        "magbed settle: {} beads poured into the liquid at rest, at rest below {:e} m g' d_p for {} fluid steps (at most {} s); the bed goes to {}",
+        case.particles.count,
+        options.tolerance,
+        options.hold,
+        options.max_time,
+        out.display()
+    );
+    let interval = case.output.progress_interval;
+    let mut last = std::time::Instant::now();
+    let mut progress = |s: &magbed::run::settle::SettleStep| {
+        if last.elapsed().as_secs_f64() >= interval {
+            eprintln!(
+                "t = {:.2} s: kinetic energy {:.3e} m g' d_p per bead, ε from height {:.4}",
+                s.time, s.kinetic, s.voidage_from_height
+            );
+            last = std::time::Instant::now();
+        }
+    };
+    let (run, report) =
+        settle(&case, &base, &options, &mut progress).map_err(|e| format!("settle: {e}"))?;
+    let st = run.engine.state();
+    let text = magbed::particles::state::format_bed(
+        st.positions(),
+        st.velocities(),
+        &settled_header(&case, &options, &report),
+    );
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    magbed::output::write_atomically(&out, text.as_bytes()).map_err(|e| e.to_string())?;
+    say(&serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+    Ok(())
 }
 
 /// Progress of a run: a bar with ETA on a terminal, a plain line every

@@ -143,7 +143,7 @@ fn a_run_warns_when_a_beads_explicit_drag_is_unstable() {
     let mut case = magbed::case::Case::default_case();
     case.particles.count = 40;
     case.particles.radius = 5e-5;
-    case.method.initial_positions = magbed::case::InitialPositions::Random;
+    case.method.initial_positions = magbed::case::InitialPositions::Random { height: None };
     case.magnetic_field.enabled = false;
     case.control.dt = 2e-3;
     case.control.dt_ratio = 5;

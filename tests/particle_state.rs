@@ -12,12 +12,16 @@
 //!   `Placement` error;
 //! - positions files: comments, blank lines, commas or spaces are accepted; a bad line names
 //!   the file and its 1-based line; a missing file is line 0;
+//! - bed files (`INPUTPARTLOC.TXT`, WRITEPARTLOC): `x y z` or `x y z vx vy vz` on every line
+//!   alike; a line with another count than the first is refused with its line; what
+//!   `format_bed` writes reads back bit for bit (shortest round-trip numbers), header
+//!   included as comments;
 //! - a new state is at rest; momentum and kinetic energy follow `Σ m v`, `Σ ½ m v² + ½ I ω²`
 //!   (by hand for two beads); a re-ordering that is not a permutation is refused.
 
 use magbed::Vec3;
 use magbed::particles::state::{
-    close_pack, parse_positions, random_without_overlap, read_positions,
+    close_pack, format_bed, parse_bed, parse_positions, random_without_overlap, read_positions,
 };
 use magbed::particles::{Domain, ParticleError, ParticleState, SplitMix64};
 use magbed::properties::Particle;
@@ -199,4 +203,49 @@ fn extreme_requests_are_errors_not_panics() {
         }
         other => panic!("expected Placement, got {other:?}"),
     }
+}
+
+#[test]
+fn bed_files_carry_velocities_and_read_back_bit_for_bit() {
+    let bed = parse_bed(
+        "# a bed\n0.01 0.02 0.03 1 -2 0.5\n0.04,0.05,0.06,0,0,0\n",
+        "b.txt",
+    )
+    .unwrap();
+    assert_eq!(
+        bed.positions,
+        vec![Vec3::new(0.01, 0.02, 0.03), Vec3::new(0.04, 0.05, 0.06)]
+    );
+    assert_eq!(
+        bed.velocities,
+        Some(vec![Vec3::new(1.0, -2.0, 0.5), Vec3::zeros()])
+    );
+    assert_eq!(parse_bed("0 0 0\n", "b.txt").unwrap().velocities, None);
+    // Mixed columns: the second bead line has 3 fields where the first had 6.
+    match parse_bed("# h\n0 0 0 1 1 1\n0 0 0\n", "b.txt") {
+        Err(ParticleError::PositionFile { line, reason, .. }) => {
+            assert_eq!(line, 3);
+            assert!(reason.contains("first bead line has 6"), "{reason}");
+        }
+        other => panic!("expected a PositionFile error, got {other:?}"),
+    }
+    // Values with no short decimal form survive the round trip.
+    let mut rng = SplitMix64::new(7);
+    let x: Vec<Vec3> = (0..50)
+        .map(|_| Vec3::new(rng.next_f64(), rng.next_f64() * 1e-3, -rng.next_f64() / 3.0))
+        .collect();
+    let v: Vec<Vec3> = (0..50)
+        .map(|_| {
+            Vec3::new(
+                rng.next_f64() * 1e-9,
+                0.1 + rng.next_f64(),
+                -1e300 * rng.next_f64(),
+            )
+        })
+        .collect();
+    let text = format_bed(&x, &v, "two lines\nof header");
+    assert!(text.starts_with("# two lines\n# of header\n# x y z (m) vx vy vz (m/s)"));
+    let back = parse_bed(&text, "b.txt").unwrap();
+    assert_eq!(back.positions, x);
+    assert_eq!(back.velocities, Some(v));
 }

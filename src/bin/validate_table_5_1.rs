@@ -255,7 +255,9 @@ fn simulate(
     }
     match setup.start {
         Start::Packed => {}
-        Start::Random => case.method.initial_positions = magbed::case::InitialPositions::Random,
+        Start::Random => {
+            case.method.initial_positions = magbed::case::InitialPositions::Random { height: None }
+        }
         Start::Steady => {
             let col = &case.column;
             let x = steady_lattice(

@@ -82,14 +82,21 @@ impl Default for Checks {
 }
 
 /// How particles are first placed (`CHOICEPARTICLEPOSITION`, App. B.2).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
 pub enum InitialPositions {
     /// 1: packed near the settled state (less fall time).
     #[default]
     ClosePack,
-    /// 2: random in the full bed volume.
-    Random,
+    /// 2 (`ATOTVOLMTHD`, "using full bed volume"): random, non-overlapping, seeded by
+    /// `method.seed`, over the column's cross-section up to `height`; the beads then fall.
+    Random {
+        /// Top of the region the beads are placed in, m (default: the column's height).
+        /// A lower region shortens the fall; random sequential addition jams near a solid
+        /// fraction of 0.38, so the region must hold the beads below that.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        height: Option<f64>,
+    },
     /// 3: read from a file (Particle-X's `INPUTPARTLOC.TXT`).
     File {
         /// Path of the positions file.
@@ -627,6 +634,24 @@ impl Case {
                 },
                 other => other,
             })?;
+        }
+        if let InitialPositions::Random {
+            height: Some(height),
+        } = self.method.initial_positions
+            && !(height.is_finite()
+                && height >= 2.0 * self.particles.radius
+                && height <= self.column.height)
+        {
+            return Err(CaseError::BadValue {
+                place: place.clone(),
+                key: "method.initial_positions.height".into(),
+                value: height.to_string(),
+                allowed: format!(
+                    "a height in m from one bead diameter ({} m) to the column's height ({} m)",
+                    2.0 * self.particles.radius,
+                    self.column.height
+                ),
+            });
         }
         if let InitialPositions::File { path } = &self.method.initial_positions
             && path.trim().is_empty()

@@ -319,6 +319,53 @@ pub struct ParticlexCase {
     pub case: Case,
     /// One line per accepted-but-unused key: `KEY = VALUE (why)`.
     pub notes: Vec<String>,
+    /// Whether the input set `CHOICEPARTICLEPOSITION = 3` (positions from
+    /// `INPUTPARTLOC.TXT`); [`read_input`] alone cannot look for that file and leaves the
+    /// close pack Particle-X falls back to, [`read_input_file`] takes the file when it is
+    /// there.
+    pub positions_from_file: bool,
+}
+
+/// The file `CHOICEPARTICLEPOSITION = 3` reads (App. B.2: `INQUIRE (FILE='INPUTPARTLOC.TXT')`),
+/// looked for beside the input file.
+pub const INPUTPARTLOC: &str = "INPUTPARTLOC.TXT";
+
+/// Reads Particle-X's input file at `path` ([`read_input`]) and, where it sets
+/// `CHOICEPARTICLEPOSITION = 3`, starts from `INPUTPARTLOC.TXT` beside it if that file exists
+/// (`method.initial_positions = { kind = "file", path = "INPUTPARTLOC.TXT" }`, relative to
+/// the input's folder), as Particle-X's `READPARTLOC` does; else the close pack it falls back
+/// to, with a note. A file that cannot be read is [`CaseError::Io`].
+pub fn read_input_file(path: &std::path::Path) -> Result<ParticlexCase, CaseError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
+        file: name.clone(),
+        reason: e.to_string(),
+    })?;
+    let mut read = read_input(&text, &name)?;
+    if read.positions_from_file {
+        let beside = path.parent().map_or_else(
+            || std::path::PathBuf::from(INPUTPARTLOC),
+            |d| d.join(INPUTPARTLOC),
+        );
+        read.notes
+            .retain(|n| !n.starts_with("CHOICEPARTICLEPOSITION"));
+        if beside.is_file() {
+            read.case.method.initial_positions = super::InitialPositions::File {
+                path: INPUTPARTLOC.into(),
+            };
+            read.notes.push(format!(
+                "CHOICEPARTICLEPOSITION = 3: positions from {} (READPARTLOC, App. B.2)",
+                beside.display()
+            ));
+        } else {
+            read.notes.push(format!(
+                "CHOICEPARTICLEPOSITION = 3: {} does not exist, so the beads start from the close pack (ACLOSEPACK), as Particle-X falls back to; `magbed settle --particlex {name} --out {}` writes a settled bed there",
+                beside.display(),
+                beside.display()
+            ));
+        }
+    }
+    Ok(read)
 }
 
 /// Reads Particle-X's input file text (App. B.4); `file` names it in errors. A timeline is
@@ -327,6 +374,7 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
     let mut table = Table::new();
     let mut notes = Vec::new();
     let mut seen: Vec<&'static str> = Vec::new();
+    let mut positions_from_file = false;
     // Where each case value came from (case key, Particle-X key, line): a range error of
     // the case validation is reported at the Particle-X key and line that set it.
     let mut origin: Vec<(&'static str, &'static str, Place)> = Vec::new();
@@ -415,6 +463,7 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
                         1 => "close-pack",
                         2 => "random",
                         3 => {
+                            positions_from_file = true;
                             notes.push(format!(
                                 "{canonical} = 3: positions from INPUTPARTLOC.TXT if it exists, else close pack (App. B.2); give method.initial_positions in a TOML case to read a file"
                             ));
@@ -515,7 +564,11 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
         },
         other => other,
     })?;
-    Ok(ParticlexCase { case, notes })
+    Ok(ParticlexCase {
+        case,
+        notes,
+        positions_from_file,
+    })
 }
 
 /// The error of a case table that does not convert: a field the schema needs and no

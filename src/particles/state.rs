@@ -547,12 +547,36 @@ pub fn random_without_overlap(region: &Domain, n: usize, d_p: f64, seed: u64) ->
     Ok(out)
 }
 
-/// Parses positions from text: one particle per line, `x y z` in m, separated by commas
-/// and/or white space; blank lines and lines starting with `#` are skipped. `file` is the name
-/// used in errors. Errors ([`ParticleError::PositionFile`], naming file and 1-based line): a
-/// line without exactly three fields, a field that is not a number, a non-finite number.
-pub fn parse_positions(text: &str, file: &str) -> Result<Vec<Vec3>> {
-    let mut out = Vec::new();
+/// A bed as a positions file holds it: the beads' centres and, where the file gives them,
+/// their velocities.
+///
+/// The file is Particle-X's `INPUTPARTLOC.TXT`, which `CHOICEPARTICLEPOSITION = 3` reads
+/// (`CALL READPARTLOC`) and `WRITEPARTLOC` writes (App. B.2). The thesis gives no layout; magbed
+/// reads and writes this one (docs/DEVIATIONS.md R-17):
+/// - one bead a line: `x y z` (m), optionally followed by `vx vy vz` (m/s), separated by
+///   commas and/or white space; every bead line of a file has the same number of fields;
+/// - blank lines and lines starting with `#` are skipped (magbed's header is such lines);
+/// - spins are not stored: a bed starts with ω = 0 (Ch. 4.3.2), and without velocities with
+///   v = 0.
+///
+/// Numbers are written in Rust's shortest round-trip form, so a bed written and read back
+/// has the same bits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BedFile {
+    /// Centres, m.
+    pub positions: Vec<Vec3>,
+    /// Velocities, m/s, when the file gives them.
+    pub velocities: Option<Vec<Vec3>>,
+}
+
+/// Parses a bed ([`BedFile`]) from text. `file` is the name used in errors. Errors
+/// ([`ParticleError::PositionFile`], naming file and 1-based line): a line with other than 3
+/// or 6 fields, or with another count than the file's first bead line, a field that is not
+/// a number, a non-finite number.
+pub fn parse_bed(text: &str, file: &str) -> Result<BedFile> {
+    let mut positions = Vec::new();
+    let mut velocities = Vec::new();
+    let mut width: Option<usize> = None;
     for (k, line) in text.lines().enumerate() {
         let t = line.trim();
         if t.is_empty() || t.starts_with('#') {
@@ -567,13 +591,23 @@ pub fn parse_positions(text: &str, file: &str) -> Result<Vec<Vec3>> {
             .split(|c: char| c == ',' || c.is_whitespace())
             .filter(|s| !s.is_empty())
             .collect();
-        if fields.len() != 3 {
+        if fields.len() != 3 && fields.len() != 6 {
             return Err(err(format!(
-                "expected 3 numbers `x y z`, found {} fields",
+                "expected 3 numbers `x y z` (m) or 6 `x y z vx vy vz` (m, m/s), found {} fields",
                 fields.len()
             )));
         }
-        let mut p = Vec3::zeros();
+        match width {
+            None => width = Some(fields.len()),
+            Some(w) if w != fields.len() => {
+                return Err(err(format!(
+                    "{} fields, but the file's first bead line has {w}: every line gives the same columns",
+                    fields.len()
+                )));
+            }
+            Some(_) => {}
+        }
+        let mut values = [0.0f64; 6];
         for (a, f) in fields.iter().enumerate() {
             let v: f64 = f
                 .parse()
@@ -581,21 +615,54 @@ pub fn parse_positions(text: &str, file: &str) -> Result<Vec<Vec3>> {
             if !v.is_finite() {
                 return Err(err(format!("`{f}` is not finite")));
             }
-            p[a] = v;
+            values[a] = v;
         }
-        out.push(p);
+        positions.push(Vec3::new(values[0], values[1], values[2]));
+        if fields.len() == 6 {
+            velocities.push(Vec3::new(values[3], values[4], values[5]));
+        }
     }
-    Ok(out)
+    let velocities = (width == Some(6)).then_some(velocities);
+    Ok(BedFile {
+        positions,
+        velocities,
+    })
 }
 
-/// Reads positions from a text file in the format of [`parse_positions`]. A file that cannot
-/// be read gives [`ParticleError::PositionFile`] with line 0.
-pub fn read_positions(path: &Path) -> Result<Vec<Vec3>> {
+/// Parses the positions (m) of a bed file ([`parse_bed`]); velocities, if given, are not
+/// returned.
+pub fn parse_positions(text: &str, file: &str) -> Result<Vec<Vec3>> {
+    Ok(parse_bed(text, file)?.positions)
+}
+
+/// Reads a bed file ([`parse_bed`]). A file that cannot be read gives
+/// [`ParticleError::PositionFile`] with line 0.
+pub fn read_bed(path: &Path) -> Result<BedFile> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| ParticleError::PositionFile {
         file: name.clone(),
         line: 0,
         reason: e.to_string(),
     })?;
-    parse_positions(&text, &name)
+    parse_bed(&text, &name)
+}
+
+/// The text of a bed file ([`BedFile`]) of centres `x` (m) and velocities `v` (m/s, the same
+/// count), after `header` (each of its lines written as a `#` comment).
+pub fn format_bed(x: &[Vec3], v: &[Vec3], header: &str) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::with_capacity(80 * x.len() + 256);
+    for line in header.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    out.push_str("# x y z (m) vx vy vz (m/s), one bead a line\n");
+    for (p, u) in x.iter().zip(v) {
+        let _ = writeln!(out, "{} {} {} {} {} {}", p.x, p.y, p.z, u.x, u.y, u.z);
+    }
+    out
+}
+
+/// Reads the positions (m) of a bed file ([`read_bed`]).
+pub fn read_positions(path: &Path) -> Result<Vec<Vec3>> {
+    Ok(read_bed(path)?.positions)
 }

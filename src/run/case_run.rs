@@ -40,6 +40,8 @@
 //! - `radial_map.csv` — App. E's radial distribution map of the bed (neighbours around
 //!   each bead by distance and angle from the field), accumulated at every frame from
 //!   `output.radial_start`;
+//! - `final_bed.txt` — the bed at the end (Particle-X's WRITEPARTLOC), a bed file that
+//!   `method.initial_positions = { kind = "file", path = ... }` starts another run from;
 //! - `summary.json` — the final figures and the throughput (particle-steps per second).
 
 use std::fs::File;
@@ -64,6 +66,7 @@ use crate::fluid::{
     Field, FluidConfig, FluidSolver, FluidState, Grid, Inlet, InletFactor, sor::SorSettings,
 };
 use crate::output::{OutputError, vtk};
+use crate::particles::state::BedFile;
 use crate::particles::{BedMagnetics, DipoleModel, Domain, Engine, EngineConfig, ParticleState};
 use crate::properties::{Fluid, Particle};
 
@@ -76,29 +79,107 @@ impl From<OutputError> for RunError {
 /// Builds the coupled bed of a case. `base` is the folder relative paths in the case (a
 /// positions file) are read from.
 pub fn build(case: &Case, base: &Path) -> Result<Coupled, RunError> {
-    assemble(case, initial_positions(case, base)?)
+    let bed = initial_bed(case, base)?;
+    let mut coupled = assemble(case, bed.positions)?;
+    if let Some(v) = bed.velocities {
+        let st = coupled.engine.state_mut();
+        if v.len() != st.len() {
+            return Err(RunError::Setup(format!(
+                "the bed file gives {} velocities for {} beads",
+                v.len(),
+                st.len()
+            )));
+        }
+        st.velocities_mut().copy_from_slice(&v);
+    }
+    Ok(coupled)
 }
 
-/// The initial positions of a case (`method.initial_positions`), m.
-fn initial_positions(case: &Case, base: &Path) -> Result<Vec<Vec3>, RunError> {
+/// Random close packing of equal spheres: solid fraction ≈ 0.64, voidage ≈ 0.36 (Scott and
+/// Kilgour 1969; the frictionless jamming point of Silbert 2010). A settled bed of frictional
+/// spheres is looser (ε 0.36–0.45 from μ → 0 to μ → ∞, Silbert 2010).
+pub const RANDOM_CLOSE_PACKING_VOIDAGE: f64 = 0.36;
+
+/// The initial bed of a case (`method.initial_positions`, App. B.2 `CHOICEPARTICLEPOSITION`):
+/// positions (m) and, from a file that gives them, velocities (m/s).
+pub fn initial_bed(case: &Case, base: &Path) -> Result<BedFile, RunError> {
     let p = &case.particles;
     let d_p = 2.0 * p.radius;
     let c = &case.column;
     let domain = Domain::new(Vec3::zeros(), Vec3::new(c.width, c.height, c.depth))?;
-    Ok(match &case.method.initial_positions {
+    let positions = match &case.method.initial_positions {
         InitialPositions::ClosePack => {
             crate::particles::state::close_pack(&domain, p.count, d_p, 0.01)?
         }
-        InitialPositions::Random => crate::particles::state::random_without_overlap(
-            &domain,
-            p.count,
-            d_p,
-            case.method.seed,
-        )?,
-        InitialPositions::File { path } => {
-            crate::particles::state::read_positions(&base.join(path))?
+        InitialPositions::Random { height } => {
+            let region = Domain::new(
+                Vec3::zeros(),
+                Vec3::new(c.width, height.unwrap_or(c.height), c.depth),
+            )?;
+            crate::particles::state::random_without_overlap(
+                &region,
+                p.count,
+                d_p,
+                case.method.seed,
+            )?
         }
+        InitialPositions::File { path } => {
+            return Ok(crate::particles::state::read_bed(&base.join(path))?);
+        }
+    };
+    Ok(BedFile {
+        positions,
+        velocities: None,
     })
+}
+
+/// The voidage of a bed from its height as the time series reads it (`1 − N V_p/(A H)`, H the
+/// 95 % bed height of [`bed_height`] over the case's columns of two cells).
+pub fn voidage_from_height(positions: &[Vec3], case: &Case) -> Result<f64, RunError> {
+    let c = &case.column;
+    if positions.is_empty() {
+        return Ok(1.0);
+    }
+    let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
+    let h = bed_height(positions, c.width, c.depth, columns, 0.95)?;
+    let v_p = 4.0 / 3.0 * std::f64::consts::PI * case.particles.radius.powi(3);
+    Ok(1.0 - positions.len() as f64 * v_p / (c.width * c.depth * h))
+}
+
+/// The voidage of a bed's interior: the box two diameters in from the side walls, the floor
+/// and the 95 % bed height ([`crate::run::settle::interior_box`]), solid volumes cut exactly
+/// ([`crate::analysis::packing::packing_figures`]); `None` for a bed too shallow or narrow
+/// to have one. A wall orders the beads beside it and loosens them, so in a narrow column the
+/// bulk voidage from the height reads above the interior's.
+pub fn interior_voidage(positions: &[Vec3], case: &Case) -> Result<Option<f64>, RunError> {
+    let c = &case.column;
+    if positions.is_empty() {
+        return Ok(None);
+    }
+    let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
+    let h = bed_height(positions, c.width, c.depth, columns, 0.95)?;
+    let r = case.particles.radius;
+    Ok(
+        match crate::run::settle::interior_box(r, c.width, c.depth, h) {
+            Some((lo, hi)) => {
+                Some(crate::analysis::packing::packing_figures(positions, r, lo, hi)?.voidage)
+            }
+            None => None,
+        },
+    )
+}
+
+/// The warning for a close-packed start denser than random close packing (a crystal: stiffer
+/// than any settled bed), or `None`; `voidage` is the start's interior voidage
+/// ([`interior_voidage`]), else its voidage from height ([`voidage_from_height`]).
+pub fn dense_start_warning(case: &Case, voidage: f64) -> Option<String> {
+    (matches!(case.method.initial_positions, InitialPositions::ClosePack)
+        && voidage < RANDOM_CLOSE_PACKING_VOIDAGE)
+        .then(|| {
+            format!(
+                "the close-packed start has a voidage of {voidage:.3}, below random close packing ({RANDOM_CLOSE_PACKING_VOIDAGE}): a crystal is denser and stiffer than any settled bed; `magbed settle` pours and settles the case's beads into a bed file for method.initial_positions = {{ kind = \"file\" }}"
+            )
+        })
 }
 
 /// The coupled bed of a case with the particles at `positions` (m), at rest.
@@ -276,6 +357,15 @@ pub struct Summary {
     pub bed_height: f64,
     /// Final voidage from the bed height.
     pub voidage_from_height: f64,
+    /// The voidage from the height of the bed the run started from (its initial bed, or the
+    /// checkpoint's), as [`voidage_from_height`] reads it.
+    pub start_voidage_from_height: f64,
+    /// The voidage of the start's interior ([`interior_voidage`]), if it has one.
+    pub start_voidage_interior: Option<f64>,
+    /// The bed the run ended with (its last good state on a failure), as a bed file
+    /// ([`BedFile`], Particle-X's WRITEPARTLOC) that `method.initial_positions = { kind =
+    /// "file" }` starts another run from.
+    pub final_bed: Option<String>,
     /// Drag factor Д applied.
     pub drag_factor: f64,
     /// Wall-clock seconds.
@@ -704,6 +794,28 @@ impl Series {
     }
 }
 
+/// Writes the run's present bed to `out/final_bed.txt` (Particle-X's WRITEPARTLOC at the
+/// end of a run, App. B.2) as a [`BedFile`] of positions and velocities; returns its path.
+fn write_final_bed(
+    coupled: &Coupled,
+    case: &Case,
+    status: &str,
+    out: &Path,
+) -> Result<PathBuf, RunError> {
+    let st = coupled.engine.state();
+    let path = out.join("final_bed.txt");
+    let header = format!(
+        "magbed bed file: {} beads of radius {} m at t = {} s ({status}) of case \"{}\"",
+        st.len(),
+        case.particles.radius,
+        coupled.fluid.state.time,
+        case.name
+    );
+    let text = crate::particles::state::format_bed(st.positions(), st.velocities(), &header);
+    crate::output::write_atomically(&path, text.as_bytes())?;
+    Ok(path)
+}
+
 /// Writes a checkpoint of the run's present state into `out/checkpoints/`; returns its path.
 fn write_checkpoint(
     coupled: &Coupled,
@@ -801,6 +913,16 @@ pub fn run_with(
         }
     };
     let mut series = Series::open(out, restart.map(|_| c.series_bytes))?;
+    // Warnings that arose during the run; the first unstable explicit drag is one.
+    let mut run_warnings: Vec<String> = Vec::new();
+    let start_voidage = voidage_from_height(coupled.engine.state().positions(), case)?;
+    let start_interior = interior_voidage(coupled.engine.state().positions(), case)?;
+    if restart.is_none()
+        && let Some(w) = dense_start_warning(case, start_interior.unwrap_or(start_voidage))
+    {
+        progress.warn(&w);
+        run_warnings.push(w);
+    }
     let started = Instant::now();
     let start_step = coupled.engine.step_count();
     let end = case.control.end_time;
@@ -816,8 +938,6 @@ pub fn run_with(
     // The error that stopped the loop, and whether the state must go back to the last good
     // one (the failed step left it partly advanced).
     let mut failure: Option<(RunError, bool)> = None;
-    // Warnings that arose during the run; the first unstable explicit drag is one.
-    let mut run_warnings: Vec<String> = Vec::new();
     let mut drag_warned = false;
     let drag_limit = super::DragStiffness::limit(case.method.integrator);
     // The stiffest explicit exchange so far and when, told with an error.
@@ -967,6 +1087,7 @@ pub fn run_with(
     };
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
+    let final_bed = write_final_bed(&coupled, case, status, out).ok();
     let particle_steps = coupled.engine.step_count();
     let n = coupled.engine.state().len();
     let last = c.last_row.as_ref();
@@ -978,6 +1099,9 @@ pub fn run_with(
         particle_steps,
         bed_height: last.map_or(0.0, |r| r.bed_height),
         voidage_from_height: last.map_or(1.0, |r| r.voidage_from_height),
+        start_voidage_from_height: start_voidage,
+        start_voidage_interior: start_interior,
+        final_bed: final_bed.map(|p| p.display().to_string()),
         drag_factor: coupled.config().forces.drag_factor,
         wall_seconds: wall,
         particle_steps_per_second: if wall > 0.0 {

@@ -7,6 +7,8 @@
 //! - [`case_run`]: a case file turned into a coupled bed, run to its end with VTK frames, a
 //!   CSV time series and a JSON summary, checkpoints and restarts.
 //! - [`checkpoint`]: the checkpoint file (complete state, format version, case hash).
+//! - [`settle`]: the case's beads poured into the liquid at rest and settled into a bed
+//!   file (`magbed settle`).
 //! - [`invariants`]: the run-time checks (solid volume, momentum exchange, containment,
 //!   finite fields).
 
@@ -14,6 +16,7 @@ pub mod case_run;
 pub mod checkpoint;
 pub mod coupled;
 pub mod invariants;
+pub mod settle;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
 pub use checkpoint::{Checkpoint, CheckpointError};

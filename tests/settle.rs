@@ -1,0 +1,188 @@
+//! `magbed settle`: the case's beads poured at random into the liquid at rest settle into a
+//! random packing of frictional spheres, and the bed file it writes starts a run.
+//!
+//! What a settled bed must show, from published random packings: at jamming, frictional
+//! spheres pack from a solid fraction ≈ 0.64 (μ = 0, random close packing) down to ≈ 0.55
+//! (μ → ∞, random loose packing), with coordination numbers from ≈ 6 down to ≈ 4 (Silbert,
+//! Soft Matter 6, 2918, 2010). The thesis's beads have μ = 0.3 (App. B.4), so the bed's
+//! interior — away from the walls' ordering and the loose surface — must lie inside those
+//! bounds: voidage in [0.36, 0.45], coordination in [4, 6]. The tolerance is the published
+//! range itself; the small bed's interior holds ≈ 200 beads, whose voidage scatters by ≈ 0.01.
+//! Its soft contacts (k_n 80 N/m) carry at most a few bead weights in a bed a few beads deep:
+//! overlaps stay below 1 % of d_p.
+//!
+//! The pour of 1000 beads takes 6 s in a release build and over 3 min unoptimised, so it is
+//! left out of the default suite: `cargo test --release --test settle -- --ignored` runs it.
+//! The default suite settles a bed of 200 beads for the mechanics (the rest criterion, the bed
+//! file, a run started from it).
+
+mod common;
+
+use magbed::analysis::packing::packing_figures;
+use magbed::case::{Case, InitialPositions};
+use magbed::particles::state::{format_bed, parse_bed};
+use magbed::run::settle::{SettleOptions, settle, settling_case};
+use magbed::{Vec3, run};
+
+/// 1000 of the thesis's beads in the default case's 0.03 × 0.12 × 0.03 m column, poured from
+/// the lowest 0.05 m (a solid fraction of 0.21 there), field off.
+fn pour_case() -> Case {
+    let mut case = Case::default_case();
+    case.particles.count = 1000;
+    case.magnetic_field.enabled = false;
+    case.method.initial_positions = InitialPositions::Random { height: Some(0.05) };
+    case
+}
+
+/// The figures a random packing of the thesis's frictional beads must show (module doc).
+fn assert_random_packing(f: &magbed::analysis::packing::PackingFigures, what: &str) {
+    assert!(f.beads >= 100, "{what}: an interior of {} beads", f.beads);
+    assert!(
+        (0.36..=0.45).contains(&f.voidage),
+        "{what}: interior voidage {}",
+        f.voidage
+    );
+    assert!(
+        (4.0..=6.0).contains(&f.coordination),
+        "{what}: coordination {}",
+        f.coordination
+    );
+    assert!(
+        f.max_overlap < 0.01,
+        "{what}: largest overlap {} d_p",
+        f.max_overlap
+    );
+}
+
+#[test]
+#[ignore = "3 min unoptimised; cargo test --release --test settle -- --ignored (6 s)"]
+fn a_poured_bed_settles_into_a_random_packing_of_frictional_spheres() {
+    let case = pour_case();
+    let options = SettleOptions::default();
+    let (run, report) = settle(&case, std::path::Path::new("."), &options, &mut |_| {}).unwrap();
+    eprintln!("{report:?}");
+    assert!(report.kinetic <= options.tolerance);
+    assert!(report.time < 5.0, "settled in {} s", report.time);
+    let interior = report.interior.expect("an interior");
+    assert_random_packing(&interior, "1000 beads poured");
+    // The figures are those of the beads the run holds (recomputed from its state).
+    let st = run.engine.state();
+    let [lo, hi] = report.interior_box.unwrap();
+    let again = packing_figures(
+        st.positions(),
+        case.particles.radius,
+        Vec3::from(lo),
+        Vec3::from(hi),
+    )
+    .unwrap();
+    assert_eq!(again, interior);
+}
+
+#[test]
+fn a_small_pour_comes_to_rest_and_starts_a_run_from_its_file() {
+    // 200 beads poured from the lowest 0.02 m: a bed two layers deep, for the mechanics.
+    let mut case = pour_case();
+    case.particles.count = 200;
+    case.method.initial_positions = InitialPositions::Random { height: Some(0.02) };
+    let options = SettleOptions::default();
+    let mut steps = 0;
+    let (run, report) = settle(&case, std::path::Path::new("."), &options, &mut |s| {
+        steps += 1;
+        assert!(s.kinetic.is_finite());
+    })
+    .unwrap();
+    assert_eq!(steps, report.fluid_steps);
+    assert!(report.kinetic <= options.tolerance);
+    assert!(report.fluid_steps >= options.hold);
+    assert_eq!(
+        report.interior, None,
+        "a bed two layers deep has no interior"
+    );
+    let st = run.engine.state();
+    // At rest: no bead faster than the rms speed of 10 × the tolerance (a few beads may move
+    // faster than the rms).
+    let g_reduced = 9.81 * (1.0 - 997.0 / 1181.0);
+    let v_rms = (2.0 * options.tolerance * g_reduced * 2.63e-3).sqrt();
+    let v_max = st.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(
+        v_max < 10.0 * v_rms * (200f64).sqrt(),
+        "fastest bead {v_max} m/s"
+    );
+    let top = st.positions().iter().map(|p| p.y).fold(0.0, f64::max);
+    assert!(top < 0.012, "all beads fell: the highest is at {top} m");
+
+    // The bed file of the settled bed reads back bit for bit and starts a run from it.
+    let text = format_bed(st.positions(), st.velocities(), "settled");
+    let bed = parse_bed(&text, "settled").unwrap();
+    assert_eq!(bed.positions, st.positions());
+    assert_eq!(bed.velocities.as_deref(), Some(st.velocities()));
+    let dir = common::out_dir("settle-start");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bed.txt"), &text).unwrap();
+    let mut from_file = case.clone();
+    from_file.method.initial_positions = InitialPositions::File {
+        path: "bed.txt".into(),
+    };
+    let started = run::build(&from_file, &dir).unwrap();
+    assert_eq!(started.engine.state().positions(), st.positions());
+    assert_eq!(started.engine.state().velocities(), st.velocities());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn settling_closes_the_inlet_and_pours_at_random() {
+    let mut case = Case::default_case();
+    assert!(case.column.u_inlet > 0.0 && !case.timeline.is_empty());
+    let s = settling_case(&case, None);
+    assert_eq!(s.column.u_inlet, 0.0);
+    assert!(s.timeline.is_empty());
+    assert_eq!(
+        s.method.initial_positions,
+        InitialPositions::Random { height: None }
+    );
+    // The pour height: the option, else the case's random start, else the column.
+    case.method.initial_positions = InitialPositions::Random { height: Some(0.07) };
+    let pour = |h| match settling_case(&case, h).method.initial_positions {
+        InitialPositions::Random { height } => height,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(pour(None), Some(0.07));
+    assert_eq!(pour(Some(0.05)), Some(0.05));
+}
+
+#[test]
+fn settle_refuses_options_out_of_range_and_reports_an_unsettled_bed() {
+    let case = pour_case();
+    let base = std::path::Path::new(".");
+    let error = |case: &Case, o: SettleOptions| match settle(case, base, &o, &mut |_| {}) {
+        Ok(_) => panic!("settled against {o:?}"),
+        Err(e) => e.to_string(),
+    };
+    let bad = |o: SettleOptions| error(&case, o);
+    let d = SettleOptions::default();
+    assert!(
+        bad(SettleOptions {
+            tolerance: 0.0,
+            ..d
+        })
+        .contains("tolerance 0")
+    );
+    assert!(bad(SettleOptions { hold: 0, ..d }).contains("hold"));
+    assert!(
+        bad(SettleOptions {
+            max_time: f64::NAN,
+            ..d
+        })
+        .contains("max time NaN")
+    );
+    // Two fluid steps are not enough for beads that start 0.05 m up to come to rest.
+    let e = bad(SettleOptions {
+        max_time: 0.02,
+        ..d
+    });
+    assert!(e.contains("not at rest after 0.02 s"), "{e}");
+    let mut floating = case.clone();
+    floating.particles.density = 990.0;
+    let e = error(&floating, d);
+    assert!(e.contains("do not settle"), "{e}");
+}
