@@ -359,6 +359,8 @@ fn the_checkpoint_layout_is_pinned_to_its_format_version() {
                 bed_height: 0.1,
                 voidage_from_height: 0.4,
                 pressure_drop: 3000.0,
+                weight_carried: 0.98,
+                dp_over_weight: 1.7,
                 probe_voidage: Some(0.45),
                 probe_gradient: Some(1700.0),
                 contacts_pp: 7,

@@ -621,3 +621,41 @@ fn oracle_drag_entries() {
     let e = eval_value(&json!({"fn": "drag.cd0", "args": {"model": "stokes", "re": 2.0}}));
     assert!(e["error"].as_str().unwrap().contains("Table 2.1 Stokes"));
 }
+
+#[test]
+fn the_drag_exponent_is_the_log_slope_of_di_felice_s_drag() {
+    // n = d ln|F_D| / d ln|u − v| against a centred difference of drag_force itself over a
+    // relative step h = 1e-4: the difference's error is O(h²) ≈ 1e-8 relative (n's second
+    // derivative is O(1)), its round-off ≈ 1e-16/h = 1e-12; 1e-6 allows both with room.
+    // Limits: n → 1 as Re_p → 0 (Dallavalle's 4.8 Re^-0.5 term dominates C_D0: a linear
+    // drag) and n → 2 as Re_p → ∞ (a constant C_D0; β's slope vanishes at both ends).
+    use magbed::drag::di_felice::drag_exponent;
+    let water = Fluid::water();
+    let d = 2.63e-3;
+    let speed_at = |re: f64| re * water.mu_f / (water.rho_f * d);
+    for &eps in &[0.3, 0.4, 0.6, 1.0] {
+        for &re in &[0.1, 1.0, 10.0, 31.6, 100.0, 1000.0] {
+            let w = speed_at(re);
+            let h = 1e-4;
+            let f = |s: f64| {
+                drag_force(&water, d, eps, Vec3::new(0.0, s, 0.0), Vec3::zeros(), 1.0)
+                    .unwrap()
+                    .force
+                    .y
+            };
+            let numeric =
+                (f(w * (1.0 + h)).ln() - f(w * (1.0 - h)).ln()) / ((1.0 + h).ln() - (1.0 - h).ln());
+            let n = drag_exponent(re, eps).unwrap();
+            assert!(
+                (n - numeric).abs() < 1e-6,
+                "ε {eps}, Re {re}: {n} against {numeric}"
+            );
+        }
+    }
+    // At Re_p = 100: 1.57 in open liquid, 1.68 at ε 0.4 (the linearised coefficient is that
+    // many times the secant |F|/|w|).
+    assert!((drag_exponent(100.0, 1.0).unwrap() - 1.5685).abs() < 1e-3);
+    assert!(drag_exponent(1e5, 1.0).unwrap() > 1.9);
+    assert!(drag_exponent(0.0, 0.5).is_err());
+    assert!(drag_exponent(10.0, 0.0).is_err());
+}

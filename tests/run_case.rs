@@ -31,11 +31,11 @@ fn a_short_run_writes_every_output() {
     let lines: Vec<&str> = series.lines().collect();
     assert_eq!(lines.len(), 6, "header + one row per fluid step");
     assert!(lines[0].starts_with(
-        "time,inlet_factor,bed_height,voidage_from_height,pressure_drop,probe_voidage,"
+        "time,inlet_factor,bed_height,voidage_from_height,pressure_drop,weight_carried,dp_over_weight,probe_voidage,"
     ));
     // The probe's voidage, where defined, is a voidage: an empty field otherwise, never NaN.
     for row in &lines[1..] {
-        let field = row.split(',').nth(5).unwrap();
+        let field = row.split(',').nth(7).unwrap();
         if !field.is_empty() {
             let eps: f64 = field.parse().unwrap();
             assert!(eps > 0.0 && eps <= 1.0, "{row}");

@@ -59,6 +59,39 @@ pub fn drag_coefficient(re_p: f64, eps: f64) -> Result<f64> {
     finite(MODEL, "C_D", cd0 * elementary::pow_positive(eps, -b))
 }
 
+/// How steeply Di Felice's drag grows with the slip: the exponent
+/// `n = d ln|F_D| / d ln|u−v|` of Eqs. 2.2-10..12, so that the linearised drag coefficient is
+/// `∂|F_D|/∂|u−v| = n |F_D|/|u−v|` (the secant coefficient `K = |F_D|/|u−v|` times n).
+///
+/// With `F_D ∝ C_D0(Re_p) ε^(−β(Re_p)) |u−v|²` and `Re_p ∝ |u−v|`:
+///
+/// `n = 2 + d ln C_D0/d ln Re_p − ln ε · dβ/d ln Re_p`, where for Dallavalle's
+/// `C_D0 = (0.632 + 4.8 Re_p^-0.5)²`: `d ln C_D0/d ln Re_p = −4.8 Re_p^-0.5 / (0.632 + 4.8 Re_p^-0.5)`,
+/// and for Eq. 2.2-12 with `x = 1.5 − log10 Re_p`: `dβ/d ln Re_p = −0.65 x exp(−x²/2) / ln 10`.
+///
+/// n runs from 1 (Stokes, Re_p → 0, where the drag is linear) to 2 (Newton) at ε = 1; at
+/// Re_p = 100 and ε = 0.4 it is 1.68. It is what an explicit update of the drag sees: the
+/// exchange `−K_lin (u − v)` of a small change of slip, not `−K (u − v)`.
+///
+/// `re_p`: particle Reynolds number (Eq. 2.2-8, interstitial velocity), `0 < Re_p < 2·10⁵`;
+/// `eps`: voidage ε, `0 < ε ≤ 1`. Errors: `NonFinite` or `OutOfRange`.
+///
+/// ```
+/// use magbed::drag::di_felice::drag_exponent;
+/// // Re_p = 100, ε = 0.4: 2 − 0.48/1.112 + 0.916 · 0.65 · 0.5 e^(−1/8) / ln 10 = 1.682.
+/// assert!((drag_exponent(100.0, 0.4).unwrap() - 1.682).abs() < 1e-3);
+/// ```
+pub fn drag_exponent(re_p: f64, eps: f64) -> Result<f64> {
+    const MODEL: &str = "Eqs. 2.2-10..12 Di Felice drag exponent";
+    voidage(MODEL, eps)?;
+    SingleSphere::Dallavalle.cd0(re_p)?;
+    let root = 4.8 / re_p.sqrt();
+    let d_cd0 = -root / (0.632 + root);
+    let x = 1.5 - elementary::log10(re_p);
+    let d_beta = -0.65 * x * elementary::exp(-0.5 * x * x) / std::f64::consts::LN_10;
+    finite(MODEL, "n", 2.0 + d_cd0 - elementary::ln(eps) * d_beta)
+}
+
 /// The drag on one particle and the numbers it came from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DragForce {

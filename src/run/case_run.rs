@@ -308,6 +308,17 @@ pub struct SeriesRow {
     pub voidage_from_height: f64,
     /// Pressure of the first cell row minus the top row on the centre line, Pa.
     pub pressure_drop: f64,
+    /// The beads' fluid force along the vertical (drag and lift, averaged over the fluid
+    /// step's sub-steps; the hydrostatic buoyancy is not in it) over their buoyant weight
+    /// `N (ρp − ρf) V_p |g|`: 1 where the fluid carries the whole bed, below 1 where the
+    /// floor carries part of it through contacts.
+    pub weight_carried: f64,
+    /// The dynamic pressure drop across the column, `pressure_drop − ρf |g| (y_top − y_1)`
+    /// between the centre line's first and top rows, times the cross-section, over the beads'
+    /// buoyant weight: the manometer's reading of the bed's weight. Under the consistent
+    /// formulation (K-3, model B) a bed the fluid carries reads 1; under the thesis's form
+    /// the dynamic gradient is `(1−ε)Δρg/ε`, so it reads about `1/ε` of the bed.
+    pub dp_over_weight: f64,
     /// Voidage read by the virtual pressure probe as the experiment was read (Eq. 5.1-2 on
     /// the centre line, slope fitted in `output.probe_window`); empty where the slope gives
     /// no voidage in [0, 1] (as under the thesis's K-3 form in a dense bed).
@@ -438,12 +449,27 @@ fn series_row(
     });
     let passes = &report.fluid.passes;
     let counts = run.engine.last_report().counts;
+    let buoyant_weight =
+        st.len() as f64 * (case.particles.density - rho_f) * st.species().volume() * gmag;
+    let up = -Vec3::from(case.gravity.g) / gmag;
+    let (y_first, y_top) = (centre[0].0, centre[centre.len() - 1].0);
+    let dynamic_drop = drop - rho_f * gmag * (y_top - y_first);
+    let (weight_carried, dp_over_weight) = if buoyant_weight > 0.0 {
+        (
+            -report.force_on_fluid.dot(&up) / buoyant_weight,
+            dynamic_drop * c.width * c.depth / buoyant_weight,
+        )
+    } else {
+        (0.0, 0.0)
+    };
     Ok(SeriesRow {
         time: run.fluid.state.time,
         inlet_factor: run.fluid.inlet.factor.at(run.fluid.state.time),
         bed_height: height,
         voidage_from_height: voidage,
         pressure_drop: drop,
+        weight_carried,
+        dp_over_weight,
         probe_voidage,
         probe_gradient,
         contacts_pp: counts.particle_particle,

@@ -116,20 +116,22 @@ pub struct CoupledReport {
     /// particles' drag is implicit, `method.implicit_drag` with forward Euler, R-15).
     pub explicit_drag: Option<DragStiffness>,
     /// With the explicit coupling of App. B.2 (no `method.implicit_drag`): the largest
-    /// `Δt_f β / (ρf ε V)` over the fluid cells, β the sub-step mean of the particles' drag
-    /// coefficients K given to the cell (kg/s), Δt_f the fluid step (s), V the cell's volume
-    /// (m³). The explicit exchange source changes the fluid's slip by `1 − Δt_f β/(ρf ε V)`
-    /// per fluid step when nothing else acts; the fluid's implicit terms and the pressure
-    /// correction damp it, so it is a measure of stiffness, not a stability limit (the
-    /// embedded default case runs stably at 2.3, the thesis's sample diverges after 10,
-    /// docs/DEVIATIONS.md R-11). None with the implicit coupling.
+    /// `Δt_f β / (ρf ε V)` over the fluid cells, β the sub-step mean of the particles'
+    /// linearised drag coefficients `∂|F_D|/∂|u − v| = n K` given to the cell (kg/s; K the
+    /// secant `|F_D|/|u − v|`, n from [`crate::drag::di_felice::drag_exponent`], 1.5–1.7 at
+    /// the bed's Re_p), Δt_f the fluid step (s), V the cell's volume (m³). An explicit
+    /// update of the exchange changes a small change of the fluid's slip by
+    /// `1 − Δt_f β/(ρf ε V)` per fluid step when nothing else acts — unstable beyond 2 for a
+    /// cell whose beads are held by contacts; the fluid's implicit terms, the pressure
+    /// correction and beads that follow the fluid damp it, so it is a measure of stiffness,
+    /// not a stability limit (docs/DEVIATIONS.md R-11). None with the implicit coupling.
     pub explicit_exchange: Option<ExchangeStiffness>,
 }
 
 /// The stiffest fluid cell of the explicit drag exchange ([`CoupledReport::explicit_exchange`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExchangeStiffness {
-    /// `Δt_f β / (ρf ε V)` (dimensionless).
+    /// `Δt_f β / (ρf ε V)` with β the linearised coefficients (dimensionless).
     pub value: f64,
     /// The cell (1-based interior indices i, j, k of the fluid grid).
     pub cell: [usize; 3],
@@ -226,8 +228,8 @@ pub struct Coupled {
     centred: CentredFields,
     /// The particles' reaction and (implicit drag) drag coefficients over the sub-steps.
     accumulated: Reactions,
-    /// With the explicit coupling: the particles' drag coefficients K (kg/s) given to the cell
-    /// centres over the sub-steps, for [`CoupledReport::explicit_exchange`].
+    /// With the explicit coupling: the particles' linearised drag coefficients n K (kg/s)
+    /// given to the cell centres over the sub-steps, for [`CoupledReport::explicit_exchange`].
     exchange: Field,
     vorticity: [Field; 3],
     radius: f64,
@@ -518,9 +520,10 @@ impl Coupled {
                     } else {
                         block_stencils.give_force_packed(l, reaction, &mut self.accumulated);
                         if slip > 0.0 {
+                            let n = crate::drag::di_felice::drag_exponent(f.re_p, inputs.eps[l])?;
                             block_stencils
                                 .stencil(3, l)
-                                .distribute(k, &mut self.exchange.data);
+                                .distribute(n * k, &mut self.exchange.data);
                         }
                     }
                     if implicit_particles {
