@@ -82,6 +82,11 @@ struct RunArgs {
     /// the thesis's explicit coupling, which diverges on the sample input: DEVIATIONS R-11).
     #[arg(long)]
     implicit_drag: bool,
+    /// Treat only the fluid's side of the drag exchange implicitly (method.implicit_drag =
+    /// true, method.implicit_drag_particles = false): the particles keep App. B.2's
+    /// explicit drag (DEVIATIONS R-11).
+    #[arg(long, conflicts_with = "implicit_drag")]
+    implicit_drag_fluid: bool,
     /// Write a checkpoint (the complete state) every this many simulated seconds into
     /// OUT/checkpoints/, and one at the end.
     #[arg(long, value_name = "SECONDS")]
@@ -384,6 +389,10 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
     }
     if args.implicit_drag {
         case.method.implicit_drag = true;
+    }
+    if args.implicit_drag_fluid {
+        case.method.implicit_drag = true;
+        case.method.implicit_drag_particles = false;
     }
     for w in case.warnings() {
         eprintln!("warning: {w}");

@@ -56,6 +56,7 @@ fn bed(implicit_drag: bool) -> Coupled {
             cell_ratio: 1,
             forces,
             implicit_drag,
+            implicit_particle_drag: true,
         },
     )
     .unwrap()
@@ -196,4 +197,39 @@ fn implicit_drag_settling_reaches_the_same_balance() {
         (slip / expected - 1.0).abs() < 0.02,
         "slip {slip} vs balance {expected}"
     );
+}
+
+/// `method.implicit_drag_particles = false` (magbed run --implicit-drag-fluid): the exchange
+/// is implicit on the fluid's side only. The fluid then reports no explicit exchange (its
+/// a_P carries the coefficient), while the particles keep App. B.2's explicit drag: the
+/// stiffest bead's `Δt K/m` is measured and the engine's implicit coefficients stay 0. Each
+/// side as the other option sets it: with both implicit the particles report nothing and the
+/// engine holds the coefficients; with neither, the fluid reports its stiffness.
+#[test]
+fn the_drag_can_be_implicit_on_the_fluid_side_alone() {
+    let step = |implicit: bool, particles: bool| {
+        let mut case = packed_bed(implicit);
+        case.method.implicit_drag_particles = particles;
+        let mut run = magbed::run::build(&case, std::path::Path::new(".")).unwrap();
+        let mut last = None;
+        for _ in 0..2 {
+            last = Some(run.fluid_step().unwrap());
+        }
+        let coefficients = run.engine.implicit_drag_mut().iter().any(|&k| k > 0.0);
+        let r = last.unwrap();
+        (
+            r.explicit_exchange.is_some(),
+            r.explicit_drag.is_some(),
+            coefficients,
+        )
+    };
+    assert_eq!(step(true, false), (false, true, false), "fluid side alone");
+    assert_eq!(step(true, true), (false, false, true), "both sides");
+    assert_eq!(
+        step(false, true),
+        (true, true, false),
+        "the explicit coupling"
+    );
+    // The key is only read with implicit_drag on: off, the particles' choice changes nothing.
+    assert_eq!(step(false, false), (true, true, false));
 }

@@ -104,6 +104,14 @@ pub enum InitialPositions {
     },
 }
 
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(b: &bool) -> bool {
+    *b
+}
+
 /// Method choices.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -125,6 +133,12 @@ pub struct Method {
     /// Treat the particles' drag on the fluid implicitly (off: the thesis's explicit
     /// coupling; docs/DEVIATIONS.md R-11).
     pub implicit_drag: bool,
+    /// With `implicit_drag`: the particles' drag implicit too (with forward Euler; the
+    /// default). `false` treats only the fluid's side of the exchange implicitly (the drag
+    /// coefficient in the fluid's a_P) and keeps App. B.2's explicit particle drag
+    /// (docs/DEVIATIONS.md ). Without `implicit_drag` it has no effect.
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub implicit_drag_particles: bool,
     /// Apply the Saffman–Mei and Magnus lift forces (Eqs. 2.2-13..19) in the coupled run.
     pub lift: bool,
     /// Optional distributor-plate profile file (`INPUTDISTPLATE`); uniform when absent.
@@ -141,6 +155,7 @@ impl Default for Method {
             interacting_dipoles: false,
             formulation: Formulation::Thesis,
             implicit_drag: false,
+            implicit_drag_particles: true,
             lift: true,
             distributor_plate: None,
         }

@@ -33,7 +33,9 @@
 //!   virtual pressure probe (Eq. 5.1-2 on the centre line; under the thesis's formulation the
 //!   fluid's dynamic pressure gradient is `(1−ε)Δρg/ε`, so this reads low — K-3), p-p and p-w contacts,
 //!   the mass residual before and after correction, the three momentum residuals (App. C.2
-//!   `FLUID.RESIDUAL.UX/UY/UZ`), pressure-correction sweeps, lift skips;
+//!   `FLUID.RESIDUAL.UX/UY/UZ`), pressure-correction sweeps, lift skips, the share of the
+//!   beads' weight the fluid carries (from the beads and from the pressure drop), and with
+//!   the explicit coupling how stiff its exchange and the beads' drag are;
 //! - `probe_NNNNN.csv` — with every frame, the virtual pressure probe's profile along the
 //!   centre line: pressure and dynamic pressure (Eq. 5.1-1, D-11) per cell row, and which
 //!   rows the Eq. 5.1-2 slope is fitted on (the time series' `probe_gradient`);
@@ -291,6 +293,7 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
             cell_ratio: c.cell_ratio,
             forces,
             implicit_drag: case.method.implicit_drag,
+            implicit_particle_drag: case.method.implicit_drag_particles,
         },
     )
 }
@@ -349,6 +352,16 @@ pub struct SeriesRow {
     pub torque_extrapolated: usize,
     /// Particle sub-steps of this fluid step that rebuilt the neighbour lists.
     pub list_rebuilds: usize,
+    /// With the explicit coupling: the stiffest cell's `Δt_f β/(ρf ε V)`, β its beads'
+    /// linearised drag coefficients ([`super::CoupledReport::explicit_exchange`], R-11);
+    /// empty with the implicit one.
+    pub exchange_stiffness: Option<f64>,
+    /// The voidage of that cell.
+    pub exchange_voidage: Option<f64>,
+    /// With the particles' drag explicit: the stiffest bead's `Δt K/m`
+    /// ([`super::DragStiffness`], R-15; unstable beyond 2 under forward Euler); empty when
+    /// it is implicit or no bead slips.
+    pub drag_stiffness: Option<f64>,
 }
 
 /// The final figures of a run (`summary.json`).
@@ -483,6 +496,9 @@ fn series_row(
         lift_skipped: report.lift_skipped,
         torque_extrapolated: report.torque_extrapolated,
         list_rebuilds: report.list_rebuilds,
+        exchange_stiffness: report.explicit_exchange.map(|e| e.value),
+        exchange_voidage: report.explicit_exchange.map(|e| e.voidage),
+        drag_stiffness: report.explicit_drag.map(|d| d.value),
     })
 }
 

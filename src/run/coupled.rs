@@ -81,6 +81,11 @@ pub struct CoupledConfig {
     /// The two phases' momenta then agree to `K (u_new − u_old)` and `K (v_new − v_old)`, not
     /// to round-off.
     pub implicit_drag: bool,
+    /// With `implicit_drag`: whether the particles' drag is implicit too (with forward
+    /// Euler). Off keeps App. B.2's explicit particle drag `K (u_old − v_old)` and treats
+    /// only the fluid's side of the exchange implicitly (its a_P): the smallest departure
+    /// from App. B.2 that lifts the fluid-side limit of R-11 (`method.implicit_drag_particles`).
+    pub implicit_particle_drag: bool,
 }
 
 /// What one coupled fluid step did.
@@ -440,7 +445,8 @@ impl Coupled {
         // The implicit drag acts on the particles too when they are integrated by forward
         // Euler; Adams–Bashforth 2 keeps its explicit drag.
         let euler = self.engine.config().integrator == crate::integrators::Integrator::Euler;
-        let implicit_particles = self.config.implicit_drag && euler;
+        let implicit_particles =
+            self.config.implicit_drag && self.config.implicit_particle_drag && euler;
         let mut explicit_drag: Option<DragStiffness> = None;
         let mut inputs = FluidForceInputs::default();
         let mut block_stencils = self.lattices.new_block();
@@ -514,7 +520,7 @@ impl Coupled {
                             k,
                             &mut self.accumulated,
                         );
-                        if euler {
+                        if implicit_particles {
                             k_particle = k;
                         }
                     } else {
