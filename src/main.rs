@@ -270,14 +270,19 @@ fn settle(args: &SettleArgs) -> Result<(), String> {
     let mut progress = |s: &magbed::run::settle::SettleStep| {
         if last.elapsed().as_secs_f64() >= interval {
             eprintln!(
-                "t = {:.2} s: kinetic energy {:.3e} m g' d_p per bead, ε from height {:.4}",
-                s.time, s.kinetic, s.voidage_from_height
+                "t = {:.2} s: kinetic energy {:.3e} m g' d_p per bead, ε from height {:.4}, fastest bead {:.2e} m/s at y = {:.4} m",
+                s.time, s.kinetic, s.voidage_from_height, s.fastest.0, s.fastest.1
             );
             last = std::time::Instant::now();
         }
     };
-    let (run, report) =
-        settle(&case, &base, &options, &mut progress).map_err(|e| format!("settle: {e}"))?;
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register_usize(signal, std::sync::Arc::clone(&stop), signal as usize)
+            .map_err(|e| format!("cannot handle signal {signal}: {e}"))?;
+    }
+    let (run, report) = settle(&case, &base, &options, Some(&stop), &mut progress)
+        .map_err(|e| format!("settle: {e}"))?;
     let st = run.engine.state();
     let text = magbed::particles::state::format_bed(
         st.positions(),
@@ -289,6 +294,14 @@ fn settle(args: &SettleArgs) -> Result<(), String> {
     }
     magbed::output::write_atomically(&out, text.as_bytes()).map_err(|e| e.to_string())?;
     say(&serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?);
+    if let magbed::run::settle::SettleStatus::Interrupted(signal) = report.status {
+        return Err(format!(
+            "settle: stopped by signal {signal} at t = {} s before the bed was at rest (kinetic energy {:.3e} m g' d_p per bead); the bed reached is in {}",
+            report.time,
+            report.kinetic,
+            out.display()
+        ));
+    }
     Ok(())
 }
 

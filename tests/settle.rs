@@ -59,7 +59,14 @@ fn assert_random_packing(f: &magbed::analysis::packing::PackingFigures, what: &s
 fn a_poured_bed_settles_into_a_random_packing_of_frictional_spheres() {
     let case = pour_case();
     let options = SettleOptions::default();
-    let (run, report) = settle(&case, std::path::Path::new("."), &options, &mut |_| {}).unwrap();
+    let (run, report) = settle(
+        &case,
+        std::path::Path::new("."),
+        &options,
+        None,
+        &mut |_| {},
+    )
+    .unwrap();
     eprintln!("{report:?}");
     assert!(report.kinetic <= options.tolerance);
     assert!(report.time < 5.0, "settled in {} s", report.time);
@@ -86,7 +93,7 @@ fn a_small_pour_comes_to_rest_and_starts_a_run_from_its_file() {
     case.method.initial_positions = InitialPositions::Random { height: Some(0.02) };
     let options = SettleOptions::default();
     let mut steps = 0;
-    let (run, report) = settle(&case, std::path::Path::new("."), &options, &mut |s| {
+    let (run, report) = settle(&case, std::path::Path::new("."), &options, None, &mut |s| {
         steps += 1;
         assert!(s.kinetic.is_finite());
     })
@@ -154,7 +161,7 @@ fn settling_closes_the_inlet_and_pours_at_random() {
 fn settle_refuses_options_out_of_range_and_reports_an_unsettled_bed() {
     let case = pour_case();
     let base = std::path::Path::new(".");
-    let error = |case: &Case, o: SettleOptions| match settle(case, base, &o, &mut |_| {}) {
+    let error = |case: &Case, o: SettleOptions| match settle(case, base, &o, None, &mut |_| {}) {
         Ok(_) => panic!("settled against {o:?}"),
         Err(e) => e.to_string(),
     };
@@ -185,4 +192,33 @@ fn settle_refuses_options_out_of_range_and_reports_an_unsettled_bed() {
     floating.particles.density = 990.0;
     let e = error(&floating, d);
     assert!(e.contains("do not settle"), "{e}");
+}
+
+#[test]
+fn a_signal_stops_the_settling_with_the_bed_reached() {
+    // A handler's flag already set (SIGTERM = 15): the settling ends after its first fluid
+    // step, says so, and hands back that bed, not an error.
+    let case = pour_case();
+    let stop = std::sync::atomic::AtomicUsize::new(15);
+    let options = SettleOptions::default();
+    let (run, report) = settle(
+        &case,
+        std::path::Path::new("."),
+        &options,
+        Some(&stop),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(
+        report.status,
+        magbed::run::settle::SettleStatus::Interrupted(15)
+    );
+    assert_eq!(report.fluid_steps, 1);
+    assert!(report.kinetic > options.tolerance, "{}", report.kinetic);
+    assert_eq!(run.engine.step_count(), 50);
+    let header = magbed::run::settle::settled_header(&case, &options, &report);
+    assert!(
+        header.contains("NOT yet at rest: stopped by signal 15"),
+        "{header}"
+    );
 }

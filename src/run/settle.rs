@@ -42,6 +42,16 @@ pub struct SettleOptions {
     pub fill_height: Option<f64>,
 }
 
+/// How a settling ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SettleStatus {
+    /// At rest by the criterion.
+    Settled,
+    /// Stopped by a signal (its number) before it was at rest: the bed is the one reached.
+    Interrupted(i32),
+}
+
 impl Default for SettleOptions {
     fn default() -> Self {
         SettleOptions {
@@ -62,11 +72,15 @@ pub struct SettleStep {
     pub kinetic: f64,
     /// The voidage from the bed's height ([`voidage_from_height`]).
     pub voidage_from_height: f64,
+    /// The fastest bead's speed, m/s, and its height, m.
+    pub fastest: (f64, f64),
 }
 
 /// What a settling reached ([`settle`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SettleReport {
+    /// At rest, or stopped before.
+    pub status: SettleStatus,
     /// Simulated time at which the bed was found at rest, s.
     pub time: f64,
     /// Fluid steps taken.
@@ -128,6 +142,10 @@ fn kinetic_ratio(run: &Coupled, case: &Case) -> f64 {
 /// ([`SettleOptions`]); returns the settled run and its report. `base` is the folder the
 /// case's relative paths are read from; `progress` is called after every fluid step.
 ///
+/// `stop`, when given, is read after every fluid step (a signal number set by a handler, 0
+/// to go on): a non-zero value ends the settling there with [`SettleStatus::Interrupted`]
+/// and the bed reached, so that a long settling can be stopped without losing it.
+///
 /// Errors: the options out of range, a case whose beads sink nowhere (gravity no heavier
 /// than the liquid), any error of the coupled run, and a bed not at rest by
 /// `max_time` ([`RunError::Setup`] with the energy it still had).
@@ -135,6 +153,7 @@ pub fn settle(
     case: &Case,
     base: &Path,
     options: &SettleOptions,
+    stop: Option<&std::sync::atomic::AtomicUsize>,
     progress: &mut dyn FnMut(&SettleStep),
 ) -> Result<(Coupled, SettleReport), RunError> {
     if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
@@ -169,17 +188,37 @@ pub fn settle(
     let mut below = 0usize;
     let mut steps = 0usize;
     let mut kinetic;
+    let mut status = SettleStatus::Settled;
     loop {
         run.fluid_step()?;
         steps += 1;
         kinetic = kinetic_ratio(&run, &settling);
         let time = run.fluid.state.time;
-        let voidage = voidage_from_height(run.engine.state().positions(), &settling)?;
+        let st = run.engine.state();
+        let voidage = voidage_from_height(st.positions(), &settling)?;
+        let fastest =
+            st.velocities()
+                .iter()
+                .zip(st.positions())
+                .fold((0.0f64, 0.0f64), |(v, y), (u, p)| {
+                    if u.norm() > v {
+                        (u.norm(), p.y)
+                    } else {
+                        (v, y)
+                    }
+                });
         progress(&SettleStep {
             time,
             kinetic,
             voidage_from_height: voidage,
+            fastest,
         });
+        if let Some(signal) = stop.map(|s| s.load(std::sync::atomic::Ordering::SeqCst))
+            && signal != 0
+        {
+            status = SettleStatus::Interrupted(signal as i32);
+            break;
+        }
         below = if kinetic <= options.tolerance {
             below + 1
         } else {
@@ -209,6 +248,7 @@ pub fn settle(
         None => None,
     };
     let report = SettleReport {
+        status,
         time: run.fluid.state.time,
         fluid_steps: steps,
         kinetic,
@@ -229,9 +269,15 @@ pub fn settled_header(case: &Case, options: &SettleOptions, report: &SettleRepor
         ),
         _ => "no interior two diameters from the walls, the floor and the surface".to_string(),
     };
+    let reached = match report.status {
+        SettleStatus::Settled => "at rest after".to_string(),
+        SettleStatus::Interrupted(signal) => {
+            format!("NOT yet at rest: stopped by signal {signal} after")
+        }
+    };
     format!(
         "magbed settle: {} beads of radius {} m of case \"{}\", poured at random (seed {}) into the liquid at rest\n\
-         at rest after {} s ({} fluid steps): kinetic energy per bead {:.3e} m g' d_p (tolerance {:e} for {} fluid steps)\n\
+         {reached} {} s ({} fluid steps): kinetic energy per bead {:.3e} m g' d_p (tolerance {:e} for {} fluid steps)\n\
          voidage from the 95 % height {:.4}; {interior}",
         case.particles.count,
         case.particles.radius,
