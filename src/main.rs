@@ -45,6 +45,13 @@ enum Command {
         #[arg(long, requires = "particlex")]
         timeline: Option<PathBuf>,
     },
+    /// Print an embedded case as commented TOML, to start a case of one's own from
+    /// (`magbed case default > my_case.toml`).
+    Case {
+        /// Which case.
+        #[arg(value_enum)]
+        which: EmbeddedCase,
+    },
     /// The model-function oracle for other implementations.
     Oracle {
         #[command(subcommand)]
@@ -53,6 +60,7 @@ enum Command {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct RunArgs {
     /// A TOML case file (or Particle-X input with --particlex); the embedded default if absent.
     case: Option<PathBuf>,
@@ -92,6 +100,7 @@ struct RunArgs {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct BedArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -125,6 +134,15 @@ struct BedArgs {
     plot: Option<PathBuf>,
 }
 
+/// The cases built into magbed.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum EmbeddedCase {
+    /// The embedded default case of `magbed run` (a reduced 8 LPM / 60 A bed).
+    Default,
+    /// The thesis's sample input (App. B.4 with the timeline of App. B.5).
+    ThesisSample,
+}
+
 #[derive(Subcommand)]
 enum OracleAction {
     /// Print (JSON) every function served: name, equation ids, inputs with units, outputs.
@@ -150,6 +168,14 @@ fn main() -> ExitCode {
             particlex,
             timeline,
         } => check(&file, particlex, timeline.as_deref()),
+        Command::Case { which } => {
+            say(match which {
+                EmbeddedCase::Default => magbed::case::DEFAULT_TOML,
+                EmbeddedCase::ThesisSample => magbed::case::THESIS_SAMPLE_TOML,
+            }
+            .trim_end());
+            Ok(())
+        }
         Command::Oracle { action } => match action {
             OracleAction::List => {
                 let text = serde_json::to_string_pretty(&magbed::oracle::list())
@@ -579,7 +605,23 @@ fn check(
     particlex: bool,
     timeline: Option<&std::path::Path>,
 ) -> Result<(), String> {
-    let case = read_case(file, particlex, timeline)?;
+    let case = if particlex {
+        read_case(file, particlex, timeline)?
+    } else {
+        let name = file.display().to_string();
+        match magbed::case::check::check_toml(&read_text(file)?, &name) {
+            Ok(case) => case,
+            Err(errors) => {
+                for e in &errors {
+                    eprintln!("error: {e}");
+                }
+                return Err(match errors.len() {
+                    1 => format!("{name}: 1 error"),
+                    n => format!("{name}: {n} errors"),
+                });
+            }
+        }
+    };
     for w in case.warnings() {
         eprintln!("warning: {w}");
     }

@@ -53,7 +53,7 @@ pub enum CaseError {
         allowed: String,
     },
     /// A value of the wrong type or outside its range.
-    #[error("{place}: {key} = {value}: {allowed}")]
+    #[error("{place}: {key} = {value} is not allowed; allowed: {allowed}")]
     BadValue {
         /// Where.
         place: Place,

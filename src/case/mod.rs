@@ -6,6 +6,7 @@
 //! `fixtures/cases/thesis_sample.toml` is the sample input of App. B.4 converted;
 //! `fixtures/particlex/` holds the sample input and timeline as the thesis prints them.
 
+pub mod check;
 pub mod error;
 pub mod particlex;
 pub mod timeline;
@@ -433,23 +434,44 @@ impl Case {
             .expect("the embedded default case is valid (tests/case_input.rs)")
     }
 
-    /// Checks every value against its allowed range.
+    /// Checks every value against its allowed range; the first value outside it is the error
+    /// ([`Case::validate_all`] lists every one).
     pub fn validate(&self, file: &str) -> Result<(), CaseError> {
+        match self.validate_all(file).into_iter().next() {
+            Some(first) => Err(first),
+            None => Ok(()),
+        }
+    }
+
+    /// Checks every value against its allowed range and returns every value outside it, in
+    /// the order of the case's sections (empty: the case is valid).
+    pub fn validate_all(&self, file: &str) -> Vec<CaseError> {
+        let found = std::cell::RefCell::new(Vec::new());
+        // Every check records what it finds and goes on: this never returns early.
+        let _ = self.check_ranges(file, &found);
+        found.into_inner()
+    }
+
+    /// The checks of [`Case::validate_all`]; each value outside its range goes into `found`.
+    fn check_ranges(
+        &self,
+        file: &str,
+        found: &std::cell::RefCell<Vec<CaseError>>,
+    ) -> Result<(), CaseError> {
         let place = Place {
             file: file.to_string(),
             line: None,
         };
         let check = |key: &str, value: f64, ok: bool, allowed: &str| -> Result<(), CaseError> {
-            if ok && value.is_finite() {
-                Ok(())
-            } else {
-                Err(CaseError::BadValue {
+            if !(ok && value.is_finite()) {
+                found.borrow_mut().push(CaseError::BadValue {
                     place: place.clone(),
                     key: key.to_string(),
                     value: value.to_string(),
                     allowed: allowed.to_string(),
-                })
+                });
             }
+            Ok(())
         };
         let c = &self.column;
         check("column.width", c.width, c.width > 0.0, "> 0 m")?;
@@ -609,7 +631,7 @@ impl Case {
         for (k, e) in self.timeline.iter().enumerate() {
             // The event's checks name Particle-X's fields; in a TOML case name the entry of
             // the `[[timeline]]` array and its keys.
-            e.validate(&place).map_err(|err| match err {
+            let checked = e.validate(&place).map_err(|err| match err {
                 CaseError::BadValue {
                     place,
                     key,
@@ -626,12 +648,15 @@ impl Case {
                     allowed,
                 },
                 other => other,
-            })?;
+            });
+            if let Err(err) = checked {
+                found.borrow_mut().push(err);
+            }
         }
         if let InitialPositions::File { path } = &self.method.initial_positions
             && path.trim().is_empty()
         {
-            return Err(CaseError::BadValue {
+            found.borrow_mut().push(CaseError::BadValue {
                 place: place.clone(),
                 key: "method.initial_positions.path".into(),
                 value: path.clone(),
