@@ -46,9 +46,9 @@ enum Command {
         timeline: Option<PathBuf>,
     },
     /// Print an embedded case as commented TOML, to start a case of one's own from
-    /// (`magbed case default > my_case.toml`).
+    /// (`magbed case default > my_case.toml`), or the reference of every case key.
     Case {
-        /// Which case.
+        /// Which case (or `reference`).
         #[arg(value_enum)]
         which: EmbeddedCase,
     },
@@ -141,6 +141,9 @@ enum EmbeddedCase {
     Default,
     /// The thesis's sample input (App. B.4 with the timeline of App. B.5).
     ThesisSample,
+    /// Not a case: the reference of every case key (unit, default, allowed values,
+    /// Particle-X key, meaning) as Markdown, docs/CASE.md.
+    Reference,
 }
 
 #[derive(Subcommand)]
@@ -170,8 +173,9 @@ fn main() -> ExitCode {
         } => check(&file, particlex, timeline.as_deref()),
         Command::Case { which } => {
             say(match which {
-                EmbeddedCase::Default => magbed::case::DEFAULT_TOML,
-                EmbeddedCase::ThesisSample => magbed::case::THESIS_SAMPLE_TOML,
+                EmbeddedCase::Default => magbed::case::DEFAULT_TOML.to_string(),
+                EmbeddedCase::ThesisSample => magbed::case::THESIS_SAMPLE_TOML.to_string(),
+                EmbeddedCase::Reference => magbed::case::reference::markdown(),
             }
             .trim_end());
             Ok(())

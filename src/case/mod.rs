@@ -9,6 +9,7 @@
 pub mod check;
 pub mod error;
 pub mod particlex;
+pub mod reference;
 pub mod timeline;
 
 use serde::{Deserialize, Serialize};
