@@ -146,6 +146,7 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
     assert_eq!(
         names,
         [
+            ("id", 1),
             ("radius", 1),
             ("velocity", 3),
             ("angular_velocity", 3),
@@ -213,8 +214,8 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
             .unwrap_or_else(|| panic!("no column {name}"));
         last[at].parse().unwrap()
     };
-    assert_eq!(col("time"), 0.05);
-    let after = col("mass_residual_after");
+    assert_eq!(col("time_s"), 0.05);
+    let after = col("mass_residual_after_m3_per_s");
     let cells_summed = (li * (lj - 1) * lk) as f64;
     eprintln!(
         "Σ|residual_mass| {sum:e} m³/s against mass_residual_after {after:e}: {:.2} ε relative",
@@ -225,12 +226,12 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
         "Σ|residual_mass| {sum} against mass_residual_after {after}"
     );
     assert!(after > 0.0);
-    for name in ["residual_ux", "residual_uy", "residual_uz"] {
+    for name in ["residual_ux_n", "residual_uy_n", "residual_uz_n"] {
         let r = col(name);
         assert!(r.is_finite() && r >= 0.0, "{name} = {r}");
     }
     assert!(
-        col("residual_uy") > 0.0,
+        col("residual_uy_n") > 0.0,
         "the upflow's momentum residual is not zero"
     );
     // The probe: pressures from the fluid frame's centre column (cells are x fastest).
@@ -238,10 +239,10 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
     let (ic, kc) = (li.div_ceil(2), lk.div_ceil(2));
     let rows = common::numeric_csv(
         &out.join("probe_00002.csv"),
-        "time,y,pressure,p_dynamic,in_window",
+        "time_s,y_m,pressure_pa,p_dynamic_pa,in_window",
     );
     assert_eq!(rows.len(), lj);
-    let h = col("bed_height");
+    let h = col("bed_height_m");
     let dy = case.column.height / lj as f64;
     let (rho_f, gmag) = (case.fluid.density, Vec3::from(case.gravity.g).norm());
     let centre: Vec<(f64, f64)> = (0..lj)
@@ -283,7 +284,7 @@ fn a_run_writes_the_app_c2_fields_and_residuals() {
         (a + (y - my) * (p - mp), b + (y - my) * (y - my))
     });
     let slope = num / den;
-    let gradient = col("probe_gradient");
+    let gradient = col("probe_gradient_pa_per_m");
     eprintln!(
         "probe slope {slope} Pa/m on {m} rows against probe_gradient {gradient}: {:.1e} relative",
         rel(slope, gradient)

@@ -31,7 +31,7 @@ fn a_short_run_writes_every_output() {
     let lines: Vec<&str> = series.lines().collect();
     assert_eq!(lines.len(), 6, "header + one row per fluid step");
     assert!(lines[0].starts_with(
-        "time,inlet_factor,bed_height,voidage_from_height,pressure_drop,probe_voidage,"
+        "time_s,inlet_factor,bed_height_m,voidage_from_height,pressure_drop_pa,probe_voidage,"
     ));
     // The probe's voidage, where defined, is a voidage: an empty field otherwise, never NaN.
     for row in &lines[1..] {

@@ -22,6 +22,7 @@ import sys
 import vtk
 
 PARTICLE_ARRAYS = {
+    "id": 1,
     "radius": 1,
     "velocity": 3,
     "angular_velocity": 3,

@@ -28,6 +28,8 @@ pub enum Field<'a> {
     Scalar(&'a [f64]),
     /// One 3-vector per point or cell.
     Vector(&'a [Vec3]),
+    /// One whole number per point or cell (a particle's id), written as `unsigned_int`.
+    Index(&'a [u32]),
 }
 
 impl Field<'_> {
@@ -35,6 +37,7 @@ impl Field<'_> {
         match self {
             Field::Scalar(s) => s.len(),
             Field::Vector(v) => v.len(),
+            Field::Index(i) => i.len(),
         }
     }
 
@@ -45,6 +48,7 @@ impl Field<'_> {
                 let flat: Vec<f64> = v.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
                 Attribute::vectors(name).with_data(flat)
             }
+            Field::Index(i) => Attribute::scalars(name, 1).with_data(i.to_vec()),
         }
     }
 }

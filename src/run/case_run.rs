@@ -9,6 +9,7 @@
 //!   | frame | field | App. C.2 | unit |
 //!   |---|---|---|---|
 //!   | particles | points | 1321–1323 `PARTICLE.X/Y/Z` | m |
+//!   | particles | `id` | — (the bead's index at the start; the engine re-sorts its beads) | — |
 //!   | particles | `radius` | 1310 `PARTICLE.RADIUS` | m |
 //!   | particles | `velocity` | 1331–1333 `PARTICLE.VELOCITY.*` | m/s |
 //!   | particles | `angular_velocity` | 1361–1363 `PARTICLE.ANG.VEL.*` | rad/s |
@@ -24,6 +25,9 @@
 //!   | fluid (cells) | `fluid_velocity` | 1520 `FLUID.U` (mean of the two faces) | m/s |
 //!   | fluid (cells) | `residual_mass` | 1670 `FLUID.RESIDUAL.MASS` (Eq. 4.2-19) | m³/s |
 //!
+//!   `particles.vtk.series` and `fluid.vtk.series` list every numbered frame with its time
+//!   ([`crate::output::series`]), which frames and CSV files show rounded to the decimals of
+//!   the fluid step ([`crate::output::series::frame_time`]).
 //!   The interpolated fluid and the Reynolds numbers are those of the frame's fields
 //!   ([`Coupled::particle_fluid`]); the momentum residuals (1671–1673) are in the time series,
 //!   summed over the nodes (their matrices are not kept between steps);
@@ -40,7 +44,12 @@
 //! - `radial_map.csv` — App. E's radial distribution map of the bed (neighbours around
 //!   each bead by distance and angle from the field), accumulated at every frame from
 //!   `output.radial_start`;
-//! - `summary.json` — the final figures and the throughput (particle-steps per second).
+//! - `summary.json` — the final figures and the throughput (particle-steps per second), the
+//!   folder written, the main inputs and the units of the dimensional figures.
+//!
+//! Every CSV column with a unit names it in its header (`time_s`, `bed_height_m`,
+//! `pressure_drop_pa`, `probe_gradient_pa_per_m`, `mass_residual_m3_per_s`,
+//! `residual_ux_n`, …); the others are pure numbers or counts.
 
 use std::fs::File;
 use std::io::{BufWriter, Seek, SeekFrom, Write};
@@ -218,14 +227,17 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRow {
     /// Simulated time, s.
+    #[serde(rename = "time_s")]
     pub time: f64,
     /// Inlet factor of the timeline.
     pub inlet_factor: f64,
     /// Bed height, m (95 % per column, averaged).
+    #[serde(rename = "bed_height_m")]
     pub bed_height: f64,
     /// `1 − N V_p / (A H)`.
     pub voidage_from_height: f64,
     /// Pressure of the first cell row minus the top row on the centre line, Pa.
+    #[serde(rename = "pressure_drop_pa")]
     pub pressure_drop: f64,
     /// Voidage read by the virtual pressure probe as the experiment was read (Eq. 5.1-2 on
     /// the centre line, slope fitted in `output.probe_window`); empty where the slope gives
@@ -233,25 +245,33 @@ pub struct SeriesRow {
     pub probe_voidage: Option<f64>,
     /// The probe's dynamic-pressure slope dP_d/dy, Pa/m; empty with fewer than two cells in
     /// the window.
+    #[serde(rename = "probe_gradient_pa_per_m")]
     pub probe_gradient: Option<f64>,
     /// Particle-particle contacts at the last sub-step.
     pub contacts_pp: usize,
     /// Particle-wall contacts at the last sub-step.
     pub contacts_pw: usize,
-    /// Mass residual before the correction (first pass).
+    /// Mass residual `Σ |b|` of the pressure correction before the correction (first
+    /// pass), m³/s.
+    #[serde(rename = "mass_residual_m3_per_s")]
     pub mass_residual: f64,
-    /// Mass residual after the correction (last pass).
+    /// Mass residual `Σ |continuity|` after the correction (last pass), m³/s.
+    #[serde(rename = "mass_residual_after_m3_per_s")]
     pub mass_residual_after: f64,
     /// x-momentum residual `Σ |Σ a_nb u_nb + b − a_P u_P|` of the last SOR sweep of the last
     /// pass (N; App. C.2 `FLUID.RESIDUAL.UX`).
+    #[serde(rename = "residual_ux_n")]
     pub residual_ux: f64,
     /// y-momentum residual, as `residual_ux` (N; `FLUID.RESIDUAL.UY`).
+    #[serde(rename = "residual_uy_n")]
     pub residual_uy: f64,
     /// z-momentum residual, as `residual_ux` (N; `FLUID.RESIDUAL.UZ`).
+    #[serde(rename = "residual_uz_n")]
     pub residual_uz: f64,
     /// Pressure-correction SOR sweeps (last pass).
     pub pc_sweeps: usize,
-    /// Particles whose lift was left out (Λ outside Mei's range), summed over sub-steps.
+    /// Particles whose lift was left out (Λ outside Mei's range of Eq. 2.2-15: slip or
+    /// shear too small for the correlation), summed over the sub-steps of the fluid step.
     pub lift_skipped: usize,
     /// Particles whose torque used Dennis's law beyond Re_ω = 1000, summed over sub-steps.
     pub torque_extrapolated: usize,
@@ -296,6 +316,94 @@ pub struct Summary {
     pub final_checkpoint: Option<String>,
     /// The checkpoint this run was restarted from, if any.
     pub restarted_from: Option<String>,
+    /// The folder the run wrote into.
+    pub output_folder: String,
+    /// The case's main inputs, repeated (the whole case is in every checkpoint).
+    pub inputs: SummaryInputs,
+    /// The unit of every dimensional figure of this summary, by key (`inputs.` for those of
+    /// `inputs`); the others are pure numbers or counts.
+    pub units: std::collections::BTreeMap<&'static str, &'static str>,
+}
+
+/// The inputs `summary.json` repeats from the case.
+#[derive(Debug, Clone, Serialize)]
+pub struct SummaryInputs {
+    /// Superficial inlet velocity u0, m/s (`column.u_inlet`, before the timeline's factor).
+    pub u0: f64,
+    /// The applied field's uniform part B0, T (zero when `magnetic_field.enabled` is off).
+    pub b0: [f64; 3],
+    /// Particles N.
+    pub particles: usize,
+    /// Particle radius, m.
+    pub radius: f64,
+    /// Column width, height and depth, m.
+    pub column: [f64; 3],
+    /// Fluid cells along x, y, z.
+    pub cells: [usize; 3],
+    /// Particle time step Δt, s.
+    pub dt: f64,
+    /// Particle steps per fluid step.
+    pub dt_ratio: usize,
+    /// End time, s.
+    pub end_time: f64,
+    /// `method.integrator`.
+    pub integrator: crate::integrators::Integrator,
+    /// `method.formulation`.
+    pub formulation: crate::fluid::Formulation,
+    /// `method.drag_correction`.
+    pub drag_correction: bool,
+    /// `method.implicit_drag`.
+    pub implicit_drag: bool,
+    /// `method.interacting_dipoles`.
+    pub interacting_dipoles: bool,
+    /// `method.lift`.
+    pub lift: bool,
+}
+
+impl SummaryInputs {
+    fn of(case: &Case) -> Self {
+        let m = &case.method;
+        let c = &case.column;
+        SummaryInputs {
+            u0: c.u_inlet,
+            b0: if case.magnetic_field.enabled {
+                case.magnetic_field.b0
+            } else {
+                [0.0; 3]
+            },
+            particles: case.particles.count,
+            radius: case.particles.radius,
+            column: [c.width, c.height, c.depth],
+            cells: c.cells,
+            dt: case.control.dt,
+            dt_ratio: case.control.dt_ratio,
+            end_time: case.control.end_time,
+            integrator: m.integrator,
+            formulation: m.formulation,
+            drag_correction: m.drag_correction,
+            implicit_drag: m.implicit_drag,
+            interacting_dipoles: m.interacting_dipoles,
+            lift: m.lift,
+        }
+    }
+}
+
+/// The units of `summary.json`'s dimensional figures ([`Summary::units`]).
+fn summary_units() -> std::collections::BTreeMap<&'static str, &'static str> {
+    [
+        ("time", "s"),
+        ("bed_height", "m"),
+        ("wall_seconds", "s"),
+        ("particle_steps_per_second", "1/s"),
+        ("inputs.u0", "m/s"),
+        ("inputs.b0", "T"),
+        ("inputs.radius", "m"),
+        ("inputs.column", "m"),
+        ("inputs.dt", "s"),
+        ("inputs.end_time", "s"),
+    ]
+    .into_iter()
+    .collect()
 }
 
 /// How progress is shown.
@@ -349,7 +457,8 @@ fn series_row(
     let passes = &report.fluid.passes;
     let counts = run.engine.last_report().counts;
     Ok(SeriesRow {
-        time: run.fluid.state.time,
+        // As the frames show it (the run's own time is unchanged).
+        time: crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt),
         inlet_factor: run.fluid.inlet.factor.at(run.fluid.state.time),
         bed_height: height,
         voidage_from_height: voidage,
@@ -452,13 +561,15 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
         Err(_) => label.to_string(),
     };
     let st = run.engine.state();
-    let title = format!("magbed t = {} s", run.fluid.state.time);
+    let time = crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt);
+    let title = format!("magbed t = {time} s");
     let radius = vec![st.species().radius(); st.len()];
     let at = run.particle_fluid()?;
     let particles = vtk::particles(
         &title,
         st.positions(),
         &[
+            ("id", vtk::Field::Index(st.ids())),
             ("radius", vtk::Field::Scalar(&radius)),
             ("velocity", vtk::Field::Vector(st.velocities())),
             ("angular_velocity", vtk::Field::Vector(st.spins())),
@@ -474,7 +585,8 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
             ),
         ],
     )?;
-    vtk::write(particles, &out.join(format!("particles_{label}.vtk")))?;
+    let particles_file = format!("particles_{label}.vtk");
+    vtk::write(particles, &out.join(&particles_file))?;
     let g = run.fluid.grid;
     let s = &run.fluid.state;
     let interior = |f: &Field| -> Vec<f64> { interior_cells(&g, |c| f.at(c)) };
@@ -508,9 +620,16 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
             ("residual_mass", vtk::Field::Scalar(&residual)),
         ],
     )?;
-    vtk::write(grid_frame, &out.join(format!("fluid_{label}.vtk")))?;
+    let fluid_file = format!("fluid_{label}.vtk");
+    vtk::write(grid_frame, &out.join(&fluid_file))?;
     let probe = probe_csv(run, case)?;
     crate::output::write_atomically(&out.join(format!("probe_{label}.csv")), probe.as_bytes())?;
+    // The numbered frames go into ParaView's time series; `last_good` is not one of them.
+    if label.parse::<usize>().is_ok() {
+        use crate::output::series::record;
+        record(out, "particles.vtk.series", &particles_file, time)?;
+        record(out, "fluid.vtk.series", &fluid_file, time)?;
+    }
     Ok(())
 }
 
@@ -565,8 +684,8 @@ fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> {
     let rho_f = case.fluid.density;
     let gmag = Vec3::from(case.gravity.g).norm();
     let [lo, hi] = case.output.probe_window;
-    let t = run.fluid.state.time;
-    let mut text = String::from("time,y,pressure,p_dynamic,in_window\n");
+    let t = crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt);
+    let mut text = String::from("time_s,y_m,pressure_pa,p_dynamic_pa,in_window\n");
     for (y, pressure) in rows {
         let p_d = crate::bed::dynamic_pressure(pressure, p_h, rho_f, gmag, y, h)?;
         let inside = u8::from(lo < y && y < hi);
@@ -991,9 +1110,13 @@ pub fn run_with(
         error,
         final_checkpoint: last_checkpoint.map(|p| p.display().to_string()),
         restarted_from,
+        output_folder: out.display().to_string(),
+        inputs: SummaryInputs::of(case),
+        units: summary_units(),
     };
-    let json =
+    let mut json =
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Setup(e.to_string()))?;
+    json.push('\n');
     crate::output::write_atomically(&out.join("summary.json"), json.as_bytes())?;
     outcome.map(|()| summary)
 }
