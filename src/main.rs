@@ -93,10 +93,15 @@ struct RunArgs {
     #[arg(long, value_name = "K", default_value_t = 3)]
     keep_checkpoints: usize,
     /// Continue a run from a checkpoint; the case is the one stored in it (a CASE given too
-    /// must be the same case; only the end time may change). OUT defaults to the run folder
-    /// that holds the checkpoints/ folder.
+    /// must be the same case; only the end time may change, and must lie after the
+    /// checkpoint's time). OUT defaults to the run folder that holds the checkpoints/ folder,
+    /// whose frames from the checkpoint on are written again.
     #[arg(long, value_name = "FILE")]
     restart: Option<PathBuf>,
+    /// Remove the outputs of an earlier run from the output folder before running (without
+    /// it, a folder holding another run's outputs is refused).
+    #[arg(long)]
+    overwrite: bool,
 }
 
 #[derive(Args)]
@@ -359,6 +364,34 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         case.control.end_time,
         out.display()
     );
+    match (&checkpoint, &args.restart) {
+        (Some(ck), Some(path)) => {
+            let dt_f = case.control.dt * case.control.dt_ratio as f64;
+            let at = ck.state.fluid.time;
+            if at >= case.control.end_time - 0.5 * dt_f {
+                return Err(format!(
+                    "{}: the checkpoint is at t = {at} s, and the end time is {} s: a restart needs an end time after the checkpoint's (--end-time)",
+                    path.display(),
+                    case.control.end_time
+                )
+                .into());
+            }
+            let own = path.parent().and_then(|d| d.parent());
+            let same = |a: &std::path::Path, b: &std::path::Path| {
+                a.canonicalize()
+                    .ok()
+                    .is_some_and(|a| b.canonicalize().ok() == Some(a))
+            };
+            if own.is_some_and(|own| same(own, &out)) {
+                magbed::run::folder::prepare_restart(&out, ck.counters.frames)
+                    .map_err(|e| e.to_string())?;
+            } else {
+                magbed::run::folder::prepare_new(&out, args.overwrite)
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        _ => magbed::run::folder::prepare_new(&out, args.overwrite).map_err(|e| e.to_string())?,
+    }
     let stop = Arc::new(AtomicUsize::new(0));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register_usize(signal, Arc::clone(&stop), signal as usize)
@@ -408,14 +441,48 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
             // before its loop gives none.
             let told = progress.failure.take().unwrap_or_else(|| e.to_string());
             Err(Failure {
-                message: format!(
-                    "{told}{earlier}\nthe last good state and summary.json are in {}",
-                    out.display()
-                ),
+                message: format!("{told}{earlier}\n{}", saved(&out)),
                 code,
             })
         }
     }
+}
+
+/// What a run that stopped early left in `out`, as found there: its summary and the
+/// checkpoint it names, with the command that continues from it.
+fn saved(out: &std::path::Path) -> String {
+    let summary_path = out.join("summary.json");
+    let summary: Option<serde_json::Value> = std::fs::read(&summary_path)
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok());
+    let checkpoint = summary
+        .as_ref()
+        .and_then(|s| s["final_checkpoint"].as_str().map(PathBuf::from))
+        .filter(|p| p.is_file());
+    let mut lines = Vec::new();
+    match &summary {
+        Some(s) => lines.push(format!(
+            "written: {} (status {})",
+            summary_path.display(),
+            s["status"].as_str().unwrap_or("?")
+        )),
+        None => lines.push(format!("{} could not be written", summary_path.display())),
+    }
+    match checkpoint {
+        Some(ck) => {
+            let at = summary
+                .as_ref()
+                .and_then(|s| s["time"].as_f64())
+                .map_or(String::new(), |t| format!(" (t = {t} s)"));
+            lines.push(format!("the last good state{at}: {}", ck.display()));
+            lines.push(format!(
+                "continue with: magbed run --restart {}",
+                ck.display()
+            ));
+        }
+        None => lines.push("no checkpoint was written".to_string()),
+    }
+    lines.join("\n")
 }
 
 fn properties(args: &BedArgs) -> BedProperties {

@@ -3,8 +3,8 @@
 ParaView uses for .vtk files) and checks what they see.
 
     pip install vtk            # VTK's Python wheel (9.x); not needed by cargo or CI
-    cargo run --release -- run --end-time 0.1 --out runs/vtk-check
-    python3 validation/vtk_readers.py runs/vtk-check
+    cargo run --release -- run --end-time 0.1 --out runs/vtk-short
+    python3 validation/vtk_readers.py runs/vtk-short
 
 For each particles_*.vtk (vtkUnstructuredGridReader) and fluid_*.vtk
 (vtkRectilinearGridReader): the reader reports no error and prints no warning; the point and

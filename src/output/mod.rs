@@ -32,7 +32,9 @@ pub enum OutputError {
     },
 }
 
-/// Writes `bytes` to `path` atomically: into `path.tmp` first, then renamed over `path`.
+/// Writes `bytes` to `path` atomically: into `path.tmp` first, then renamed over `path`. On
+/// a failure (a full disk, a read-only folder) the temporary file is removed and `path` is
+/// left as it was; the error names `path` and the operating system's reason.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let io = |e: std::io::Error| OutputError::Io {
         path: path.to_path_buf(),
@@ -41,6 +43,11 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = written {
+        // What is left of the temporary file is of no use; it may not exist at all.
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    Ok(())
 }

@@ -76,10 +76,12 @@ use crate::output::{OutputError, vtk};
 use crate::particles::{BedMagnetics, DipoleModel, Domain, Engine, EngineConfig, ParticleState};
 use crate::properties::{Fluid, Particle};
 
-impl From<OutputError> for RunError {
-    fn from(e: OutputError) -> Self {
-        RunError::Setup(e.to_string())
-    }
+/// An output file's I/O error as a [`RunError::Output`] naming the file.
+fn io_error(path: &Path, e: impl std::fmt::Display) -> RunError {
+    RunError::Output(OutputError::Io {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })
 }
 
 /// Builds the coupled bed of a case. `base` is the folder relative paths in the case (a
@@ -768,7 +770,7 @@ struct Series {
 
 impl Series {
     fn err(&self, e: impl std::fmt::Display) -> RunError {
-        RunError::Setup(format!("{}: {e}", self.path.display()))
+        io_error(&self.path, e)
     }
 
     /// A new `timeseries.csv`, or the one of a restarted run cut back to `bytes`. A restart
@@ -776,7 +778,7 @@ impl Series {
     /// one there, from the restart on.
     fn open(out: &Path, restart_bytes: Option<u64>) -> Result<Series, RunError> {
         let path = out.join("timeseries.csv");
-        let err = |e: std::io::Error| RunError::Setup(format!("{}: {e}", path.display()));
+        let err = |e: std::io::Error| io_error(&path, e);
         let restart_bytes = restart_bytes.filter(|_| path.exists());
         let (file, bytes) = match restart_bytes {
             None => (File::create(&path).map_err(err)?, 0),
@@ -831,8 +833,7 @@ fn write_checkpoint(
     out: &Path,
 ) -> Result<PathBuf, RunError> {
     let dir = out.join("checkpoints");
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| RunError::Setup(format!("{}: {e}", dir.display())))?;
+    std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     let path = dir.join(checkpoint::file_name(counters.fluid_steps));
     Checkpoint {
         magbed_version: checkpoint::MAGBED_VERSION.into(),
@@ -892,7 +893,7 @@ pub fn run_with(
             "checkpoint interval {every} s: must be a finite number of seconds > 0"
         )));
     }
-    std::fs::create_dir_all(out).map_err(|e| RunError::Setup(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
     let every = options.checkpoint_every.unwrap_or(f64::INFINITY);
     let (mut coupled, mut c, restarted_from) = match restart {
         None => (
@@ -1031,22 +1032,35 @@ pub fn run_with(
             }
         }
     }
+    // The end: the final frame, the radial map and the final checkpoint. A failure to write
+    // them is a failure of the run like any other (the state is good: nothing goes back).
+    if failure.is_none() {
+        let before_final_frame = c.clone();
+        let finished = series
+            .flush()
+            .and_then(|()| write_frames(&coupled, case, out, &c.frames.to_string()))
+            .and_then(|()| {
+                let mut with_last = c.clone();
+                add_radial_frame(&coupled, case, &mut with_last)?;
+                write_radial_map(&with_last.radial, out)
+            });
+        match finished {
+            Ok(()) => {
+                c.frames += 1;
+                if options.checkpoint_every.is_some() {
+                    match write_checkpoint(&coupled, case, &before_final_frame, out) {
+                        Ok(path) => last_checkpoint = Some(path),
+                        Err(e) => failure = Some((e, false)),
+                    }
+                }
+            }
+            Err(e) => failure = Some((e, false)),
+        }
+    }
     let mut status = "completed";
     let mut error = None;
     let outcome = match failure {
-        None => {
-            series.flush()?;
-            let before_final_frame = c.clone();
-            write_frames(&coupled, case, out, &c.frames.to_string())?;
-            let mut with_last = c.clone();
-            add_radial_frame(&coupled, case, &mut with_last)?;
-            write_radial_map(&with_last.radial, out)?;
-            c.frames += 1;
-            if options.checkpoint_every.is_some() {
-                last_checkpoint = Some(write_checkpoint(&coupled, case, &before_final_frame, out)?);
-            }
-            Ok(())
-        }
+        None => Ok(()),
         Some((e, back)) => {
             if back {
                 // The snapshot was taken of this very bed, so it always fits.
@@ -1065,11 +1079,23 @@ pub fn run_with(
                 ));
             }
             if let Some((s, t)) = stiffest_exchange
-                && !matches!(e, RunError::Interrupted { .. })
+                && !matches!(
+                    e,
+                    RunError::Interrupted { .. }
+                        | RunError::Output(_)
+                        | RunError::Checkpoint(_)
+                        | RunError::Setup(_)
+                )
             {
                 message.push_str(&format!("; {}", exchange_note(&s, t)));
             }
             let _ = series.flush();
+            // An interrupted run's radial map so far (a failed run's frames may not be).
+            if matches!(e, RunError::Interrupted { .. })
+                && let Err(w) = write_radial_map(&c.radial, out)
+            {
+                message.push_str(&format!("; the radial map could not be written: {w}"));
+            }
             if back && let Err(w) = write_frames(&coupled, case, out, "last_good") {
                 message.push_str(&format!("; the last good frames could not be written: {w}"));
             }
@@ -1117,6 +1143,10 @@ pub fn run_with(
     let mut json =
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Setup(e.to_string()))?;
     json.push('\n');
-    crate::output::write_atomically(&out.join("summary.json"), json.as_bytes())?;
-    outcome.map(|()| summary)
+    let written = crate::output::write_atomically(&out.join("summary.json"), json.as_bytes());
+    // A run that failed reports its own error (its summary may be what could not be written:
+    // the caller finds no summary.json); a completed one, that its summary was not written.
+    outcome?;
+    written?;
+    Ok(summary)
 }

@@ -42,9 +42,12 @@ pub enum RunError {
     /// A model function refused its input (e.g. a cell's voidage out of range).
     #[error("{0}")]
     Model(#[from] ModelError),
-    /// The parts do not fit together, or an output could not be written.
+    /// The parts do not fit together.
     #[error("setup: {0}")]
     Setup(String),
+    /// An output file could not be written (which file, the operating system's reason).
+    #[error("output: {0}")]
+    Output(#[from] crate::output::OutputError),
     /// A run-time invariant does not hold ([`crate::run::invariants`]).
     #[error("invariant: {0}")]
     Invariant(#[from] super::invariants::InvariantViolation),

@@ -7,12 +7,15 @@
 //! - [`case_run`]: a case file turned into a coupled bed, run to its end with VTK frames, a
 //!   CSV time series and a JSON summary, checkpoints and restarts.
 //! - [`checkpoint`]: the checkpoint file (complete state, format version, case hash).
+//! - [`folder`]: the output folder (another run's outputs refused or cleared, a restart's
+//!   later frames removed).
 //! - [`invariants`]: the run-time checks (solid volume, momentum exchange, containment,
 //!   finite fields).
 
 pub mod case_run;
 pub mod checkpoint;
 pub mod coupled;
+pub mod folder;
 pub mod invariants;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
