@@ -45,6 +45,13 @@ enum Command {
         #[arg(long, requires = "particlex")]
         timeline: Option<PathBuf>,
     },
+    /// Draw a run's pictures into RUN_DIR/plots/ (done at the end of every run): bed height,
+    /// voidage from the height and from the probe, pressure drop against time; the probe's
+    /// profile at the last frame; the radial map (App. E).
+    Plot {
+        /// The run folder (holding timeseries.csv).
+        run_dir: PathBuf,
+    },
     /// Print an embedded case as commented TOML, to start a case of one's own from
     /// (`magbed case default > my_case.toml`), or the reference of every case key.
     Case {
@@ -176,6 +183,7 @@ fn main() -> ExitCode {
             particlex,
             timeline,
         } => check(&file, particlex, timeline.as_deref()),
+        Command::Plot { run_dir } => plot_run(&run_dir),
         Command::Case { which } => {
             say(match which {
                 EmbeddedCase::Default => magbed::case::DEFAULT_TOML.to_string(),
@@ -419,9 +427,22 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         stop: Some(stop),
     };
     let restart = checkpoint.as_ref().zip(args.restart.as_deref());
-    match magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress) {
+    let result = magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress);
+    // The run's pictures, whatever its outcome, from what it wrote.
+    if out.join("timeseries.csv").is_file()
+        && let Err(e) = magbed::output::plots::write_all(&out)
+    {
+        eprintln!("warning: {e}");
+    }
+    match result {
         Ok(summary) => {
             say(&serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
+            eprintln!(
+                "magbed run: {} — outputs in {}, pictures in {}",
+                summary.status,
+                out.display(),
+                out.join("plots").display()
+            );
             Ok(())
         }
         Err(e) => {
@@ -446,6 +467,15 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
             })
         }
     }
+}
+
+/// Draws the pictures of the run folder `dir` and says where they went.
+fn plot_run(dir: &std::path::Path) -> Result<(), String> {
+    let written = magbed::output::plots::write_all(dir).map_err(|e| e.to_string())?;
+    for path in written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 /// What a run that stopped early left in `out`, as found there: its summary and the

@@ -27,9 +27,9 @@ pub struct PlotError {
     pub reason: String,
 }
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The bundled font is valid TrueType; were it not, text would be missing, not a crash.
@@ -38,14 +38,15 @@ fn register_font() {
 }
 
 /// The picture a plot is drawn on.
-type Canvas<'p> = DrawingArea<BitMapBackend<'p>, Shift>;
+pub(crate) type Canvas<'p> = DrawingArea<BitMapBackend<'p>, Shift>;
 /// A chart with two real axes.
-type Chart<'c, 'p> =
+pub(crate) type Chart<'c, 'p> =
     ChartContext<'c, BitMapBackend<'p>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 /// What drawing on the bitmap backend can fail with.
-type DrawError = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+pub(crate) type DrawError =
+    DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
 
-fn fail(path: &Path) -> impl Fn(DrawError) -> PlotError + '_ {
+pub(crate) fn fail(path: &Path) -> impl Fn(DrawError) -> PlotError + '_ {
     move |e| PlotError {
         path: path.to_path_buf(),
         reason: e.to_string(),
@@ -54,7 +55,7 @@ fn fail(path: &Path) -> impl Fn(DrawError) -> PlotError + '_ {
 
 /// A white canvas of `size` pixels that will be written to `path`, with the bundled font
 /// registered.
-fn canvas(path: &Path, size: (u32, u32)) -> Result<Canvas<'_>, DrawError> {
+pub(crate) fn canvas(path: &Path, size: (u32, u32)) -> Result<Canvas<'_>, DrawError> {
     register_font();
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE)?;
@@ -63,7 +64,7 @@ fn canvas(path: &Path, size: (u32, u32)) -> Result<Canvas<'_>, DrawError> {
 
 /// A chart on `root` in the layout every plot shares: the caption, 20 px margins, the label
 /// areas, and a mesh with the axis descriptions `x_desc` and `y_desc`.
-fn chart<'c, 'p>(
+pub(crate) fn chart<'c, 'p>(
     root: &'c Canvas<'p>,
     caption: &str,
     x: Range<f64>,
@@ -87,7 +88,7 @@ fn chart<'c, 'p>(
 }
 
 /// Draws the legend of `chart`'s labelled series, boxed, at `position`.
-fn legend<'c, 'p: 'c>(
+pub(crate) fn legend<'c, 'p: 'c>(
     chart: &mut Chart<'c, 'p>,
     position: SeriesLabelPosition,
 ) -> Result<(), DrawError> {

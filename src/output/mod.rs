@@ -3,9 +3,11 @@
 //! - [`vtk`]: particle frames (points with per-particle fields) and grid frames (cells with
 //!   per-cell fields) as legacy VTK files, written atomically (a temporary file renamed into
 //!   place), so an interrupted run never leaves a truncated frame.
+//! - [`plots`]: a run's pictures (time series, probe profile, radial map) from its files.
 //! - [`series`]: the index of a run's frames with their times (`*.vtk.series`) for
 //!   ParaView's time slider.
 
+pub mod plots;
 pub mod series;
 pub mod vtk;
 
