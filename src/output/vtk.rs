@@ -88,7 +88,7 @@ pub fn particles(
         vertices.push(i);
     }
     Ok(Vtk {
-        version: Version::new((4, 2)),
+        version: Version::new_legacy(4, 2),
         title: title.to_string(),
         byte_order: ByteOrder::BigEndian,
         file_path: None,
@@ -131,7 +131,7 @@ pub fn grid(
             .collect()
     };
     Ok(Vtk {
-        version: Version::new((4, 2)),
+        version: Version::new_legacy(4, 2),
         title: title.to_string(),
         byte_order: ByteOrder::BigEndian,
         file_path: None,
