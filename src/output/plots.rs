@@ -197,7 +197,7 @@ fn draw_series(t: &Table, csv: &Path, path: &Path) -> Result<(), PlotError> {
                 "from the probe's dynamic-pressure slope"
             })
             .legend(|(x, y)| Circle::new((x + 12, y), 3, RED.filled()));
-        legend(&mut c, SeriesLabelPosition::UpperRight)?;
+        legend(&mut c, SeriesLabelPosition::LowerRight)?;
 
         let dp = points(&time, &drop);
         let mut c = wide_chart(
@@ -287,7 +287,7 @@ fn draw_radial(t: &Table, csv: &Path, path: &Path) -> Result<(), PlotError> {
     let top = sectors.iter().map(|s| s[4]).fold(0.0, f64::max).max(1e-9);
     let draw = || -> Result<(), DrawError> {
         let root = canvas(path, (1000, 900))?;
-        let (map_area, bar_area) = root.split_horizontally(860);
+        let (map_area, bar_area) = root.split_horizontally(840);
         let lim = r_max * 1.08;
         let mut c = chart(
             &map_area,
@@ -341,7 +341,7 @@ fn draw_radial(t: &Table, csv: &Path, path: &Path) -> Result<(), PlotError> {
         )))?;
         legend(&mut c, SeriesLabelPosition::LowerRight)?;
         // The colour bar.
-        let bar = bar_area.margin(80, 80, 10, 70);
+        let bar = bar_area.margin(80, 80, 0, 60);
         let mut b = ChartBuilder::on(&bar)
             .y_label_area_size(50)
             .build_cartesian_2d(0.0..1.0, 0.0..top)?;
