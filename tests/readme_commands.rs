@@ -7,7 +7,8 @@
 //! `python3` and `pip` are `tests/readme_shim.sh` on a PATH of its own: `cargo run` runs the
 //! binary cargo would pick (the package's `default-run`, read from `Cargo.toml`, or `--bin`)
 //! from this test build instead of a nested cargo (which would wait on this build's lock), and
-//! what would run long is shortened (the shim's header says how). A command must exit 0; a
+//! what would run long is shortened (the shim's header says how; the first run command of each
+//! file runs one fluid step, the others stop at their first frame). A command must exit 0; a
 //! whole-line comment `# …` right after a command is its expected output (`...` stands for
 //! anything), which must appear in what it printed.
 
@@ -195,6 +196,10 @@ fn shows(text: &str, pattern: &str) -> bool {
 /// Runs every command in `dir` ([`project_copy`]), each line by bash as written.
 fn run_all(dir: &Path, commands: &[Documented]) {
     assert!(!commands.is_empty(), "no commands found");
+    let first_run = commands
+        .iter()
+        .find(|d| d.line.contains("-- run") || d.line.contains("magbed run"))
+        .map(|d| d.place.clone());
     let magbed = PathBuf::from(env!("CARGO_BIN_EXE_magbed"));
     let examples = magbed.parent().unwrap().join("examples");
     let path = format!(
@@ -203,13 +208,14 @@ fn run_all(dir: &Path, commands: &[Documented]) {
         std::env::var("PATH").unwrap_or_default()
     );
     for doc in commands {
-        // One fluid step (0.01 s) of a run; the thesis sample's 48 750 beads only to their
-        // first frame (an end time short of one step), which takes minutes otherwise in an
-        // unoptimised build.
-        let end_time = if doc.line.contains("--particlex") {
-            "1e-9"
-        } else {
+        // The first run command (the README's main run) for one fluid step (0.01 s), every
+        // other run only to its first frame (an end time short of one step: the case is read,
+        // the bed built, the first frame, the summary and the plots written), which keeps
+        // this test cheap in an unoptimised build.
+        let end_time = if Some(doc.place.as_str()) == first_run.as_deref() {
             "0.01"
+        } else {
+            "1e-9"
         };
         let out = Command::new("bash")
             .args(["-c", &format!("set -euo pipefail\n{}", doc.line)])
