@@ -50,6 +50,20 @@ enum Command {
         #[arg(long, requires = "particlex")]
         timeline: Option<PathBuf>,
     },
+    /// Draw a run's pictures into RUN_DIR/plots/ (done at the end of every run): bed height,
+    /// voidage from the height and from the probe, pressure drop against time; the probe's
+    /// profile at the last frame; the radial map (App. E).
+    Plot {
+        /// The run folder (holding timeseries.csv).
+        run_dir: PathBuf,
+    },
+    /// Print an embedded case as commented TOML, to start a case of one's own from
+    /// (`magbed case default > my_case.toml`), or the reference of every case key.
+    Case {
+        /// Which case (or `reference`).
+        #[arg(value_enum)]
+        which: EmbeddedCase,
+    },
     /// The model-function oracle for other implementations.
     Oracle {
         #[command(subcommand)]
@@ -58,6 +72,7 @@ enum Command {
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct RunArgs {
     /// A TOML case file (or Particle-X input with --particlex); the embedded default if absent.
     case: Option<PathBuf>,
@@ -95,13 +110,19 @@ struct RunArgs {
     #[arg(long, value_name = "K", default_value_t = 3)]
     keep_checkpoints: usize,
     /// Continue a run from a checkpoint; the case is the one stored in it (a CASE given too
-    /// must be the same case; only the end time may change). OUT defaults to the run folder
-    /// that holds the checkpoints/ folder.
+    /// must be the same case; only the end time may change, and must lie after the
+    /// checkpoint's time). OUT defaults to the run folder that holds the checkpoints/ folder,
+    /// whose frames from the checkpoint on are written again.
     #[arg(long, value_name = "FILE")]
     restart: Option<PathBuf>,
+    /// Remove the outputs of an earlier run from the output folder before running (without
+    /// it, a folder holding another run's outputs is refused).
+    #[arg(long)]
+    overwrite: bool,
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct SettleArgs {
     /// A TOML case file (or Particle-X input with --particlex); the embedded default if absent.
     case: Option<PathBuf>,
@@ -124,9 +145,14 @@ struct SettleArgs {
     /// height, or the column's height].
     #[arg(long, value_name = "METRES")]
     fill_height: Option<f64>,
+    /// Go on settling from a bed file (e.g. one a stopped settling wrote) instead of pouring
+    /// afresh; the fluid and the contacts' tangential springs start afresh.
+    #[arg(long, value_name = "FILE", conflicts_with = "fill_height")]
+    from: Option<PathBuf>,
 }
 
 #[derive(Args)]
+#[command(allow_negative_numbers = true)]
 struct BedArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -160,6 +186,18 @@ struct BedArgs {
     plot: Option<PathBuf>,
 }
 
+/// The cases built into magbed.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum EmbeddedCase {
+    /// The embedded default case of `magbed run` (a reduced 8 LPM / 60 A bed).
+    Default,
+    /// The thesis's sample input (App. B.4 with the timeline of App. B.5).
+    ThesisSample,
+    /// Not a case: the reference of every case key (unit, default, allowed values,
+    /// Particle-X key, meaning) as Markdown, docs/CASE.md.
+    Reference,
+}
+
 #[derive(Subcommand)]
 enum OracleAction {
     /// Print (JSON) every function served: name, equation ids, inputs with units, outputs.
@@ -186,6 +224,16 @@ fn main() -> ExitCode {
             particlex,
             timeline,
         } => check(&file, particlex, timeline.as_deref()),
+        Command::Plot { run_dir } => plot_run(&run_dir),
+        Command::Case { which } => {
+            say(match which {
+                EmbeddedCase::Default => magbed::case::DEFAULT_TOML.to_string(),
+                EmbeddedCase::ThesisSample => magbed::case::THESIS_SAMPLE_TOML.to_string(),
+                EmbeddedCase::Reference => magbed::case::reference::markdown(),
+            }
+            .trim_end());
+            Ok(())
+        }
         Command::Oracle { action } => match action {
             OracleAction::List => {
                 let text = serde_json::to_string_pretty(&magbed::oracle::list())
@@ -256,6 +304,12 @@ fn settle(args: &SettleArgs) -> Result<(), String> {
         hold: args.hold,
         max_time: args.max_time,
         fill_height: args.fill_height,
+        from: args.from.as_ref().map(|f| {
+            std::path::absolute(f)
+                .unwrap_or_else(|_| f.clone())
+                .display()
+                .to_string()
+        }),
     };
     eprintln!(
         "magbed settle: {} beads poured into the liquid at rest, at rest below {:e} m g' d_p for {} fluid steps (at most {} s); the bed goes to {}",
@@ -441,6 +495,34 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         case.control.end_time,
         out.display()
     );
+    match (&checkpoint, &args.restart) {
+        (Some(ck), Some(path)) => {
+            let dt_f = case.control.dt * case.control.dt_ratio as f64;
+            let at = ck.state.fluid.time;
+            if at >= case.control.end_time - 0.5 * dt_f {
+                return Err(format!(
+                    "{}: the checkpoint is at t = {at} s, and the end time is {} s: a restart needs an end time after the checkpoint's (--end-time)",
+                    path.display(),
+                    case.control.end_time
+                )
+                .into());
+            }
+            let own = path.parent().and_then(|d| d.parent());
+            let same = |a: &std::path::Path, b: &std::path::Path| {
+                a.canonicalize()
+                    .ok()
+                    .is_some_and(|a| b.canonicalize().ok() == Some(a))
+            };
+            if own.is_some_and(|own| same(own, &out)) {
+                magbed::run::folder::prepare_restart(&out, ck.counters.frames)
+                    .map_err(|e| e.to_string())?;
+            } else {
+                magbed::run::folder::prepare_new(&out, args.overwrite)
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        _ => magbed::run::folder::prepare_new(&out, args.overwrite).map_err(|e| e.to_string())?,
+    }
     let stop = Arc::new(AtomicUsize::new(0));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register_usize(signal, Arc::clone(&stop), signal as usize)
@@ -468,9 +550,22 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         stop: Some(stop),
     };
     let restart = checkpoint.as_ref().zip(args.restart.as_deref());
-    match magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress) {
+    let result = magbed::run::run_with(&case, &base, &out, &options, restart, &mut progress);
+    // The run's pictures, whatever its outcome, from what it wrote.
+    if out.join("timeseries.csv").is_file()
+        && let Err(e) = magbed::output::plots::write_all(&out)
+    {
+        eprintln!("warning: {e}");
+    }
+    match result {
         Ok(summary) => {
             say(&serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
+            eprintln!(
+                "magbed run: {} — outputs in {}, pictures in {}",
+                summary.status,
+                out.display(),
+                out.join("plots").display()
+            );
             Ok(())
         }
         Err(e) => {
@@ -490,14 +585,57 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
             // before its loop gives none.
             let told = progress.failure.take().unwrap_or_else(|| e.to_string());
             Err(Failure {
-                message: format!(
-                    "{told}{earlier}\nthe last good state and summary.json are in {}",
-                    out.display()
-                ),
+                message: format!("{told}{earlier}\n{}", saved(&out)),
                 code,
             })
         }
     }
+}
+
+/// Draws the pictures of the run folder `dir` and says where they went.
+fn plot_run(dir: &std::path::Path) -> Result<(), String> {
+    let written = magbed::output::plots::write_all(dir).map_err(|e| e.to_string())?;
+    for path in written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// What a run that stopped early left in `out`, as found there: its summary and the
+/// checkpoint it names, with the command that continues from it.
+fn saved(out: &std::path::Path) -> String {
+    let summary_path = out.join("summary.json");
+    let summary: Option<serde_json::Value> = std::fs::read(&summary_path)
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok());
+    let checkpoint = summary
+        .as_ref()
+        .and_then(|s| s["final_checkpoint"].as_str().map(PathBuf::from))
+        .filter(|p| p.is_file());
+    let mut lines = Vec::new();
+    match &summary {
+        Some(s) => lines.push(format!(
+            "written: {} (status {})",
+            summary_path.display(),
+            s["status"].as_str().unwrap_or("?")
+        )),
+        None => lines.push(format!("{} could not be written", summary_path.display())),
+    }
+    match checkpoint {
+        Some(ck) => {
+            let at = summary
+                .as_ref()
+                .and_then(|s| s["time"].as_f64())
+                .map_or(String::new(), |t| format!(" (t = {t} s)"));
+            lines.push(format!("the last good state{at}: {}", ck.display()));
+            lines.push(format!(
+                "continue with: magbed run --restart {}",
+                ck.display()
+            ));
+        }
+        None => lines.push("no checkpoint was written".to_string()),
+    }
+    lines.join("\n")
 }
 
 fn properties(args: &BedArgs) -> BedProperties {
@@ -691,7 +829,23 @@ fn check(
     particlex: bool,
     timeline: Option<&std::path::Path>,
 ) -> Result<(), String> {
-    let case = read_case(file, particlex, timeline)?;
+    let case = if particlex {
+        read_case(file, particlex, timeline)?
+    } else {
+        let name = file.display().to_string();
+        match magbed::case::check::check_toml(&read_text(file)?, &name) {
+            Ok(case) => case,
+            Err(errors) => {
+                for e in &errors {
+                    eprintln!("error: {e}");
+                }
+                return Err(match errors.len() {
+                    1 => format!("{name}: 1 error"),
+                    n => format!("{name}: {n} errors"),
+                });
+            }
+        }
+    };
     for w in case.warnings() {
         eprintln!("warning: {w}");
     }

@@ -659,3 +659,32 @@ fn the_drag_exponent_is_the_log_slope_of_di_felice_s_drag() {
     assert!(drag_exponent(0.0, 0.5).is_err());
     assert!(drag_exponent(10.0, 0.0).is_err());
 }
+
+#[test]
+fn the_explicit_exchange_step_limit_of_a_packed_bed() {
+    // Δt_max = 2 ρf ε V_p / ((1 − ε) n K) at ε 0.40, u0 0.0328 m/s (9 LPM), the thesis's
+    // beads (d_p 2.63 mm) in water, written out (every factor by hand, to 4 digits):
+    // u = u0/ε = 0.082 m/s; Re = 997 · 2.63e-3 · 0.082 / 8.94e-4 = 240.5;
+    // C_D0 = (0.632 + 4.8/√240.5)² = (0.632 + 0.3095)² = 0.8865;
+    // x = 1.5 − log10 240.5 = −0.8811, β = 3.7 − 0.65 e^(−x²/2) = 3.7 − 0.65 · 0.6782 = 3.2592;
+    // ε^−β = 0.4^−3.2592 = 19.80; A = π (2.63e-3)²/4 = 5.4325e-6 m²;
+    // F = 0.8865 · 19.80 · ½ · 997 · 0.082² · 5.4325e-6 = 3.192e-4 N, K = F/u = 3.893e-3 kg/s;
+    // n = 2 − 0.3095/0.9415 + 0.9163 · 0.65 · 0.8811 · 0.6782 / 2.3026 = 2 − 0.3287 + 0.1546
+    //   = 1.8259;
+    // V_p = π d³/6 = 9.5251e-9 m³: Δt_max = 2 · 997 · 0.4 · 9.5251e-9 / (0.6 · 1.8259 · 3.893e-3)
+    //   = 7.597e-6 / 4.2650e-3 = 1.781e-3 s.
+    // Tolerance 0.3 %: the hand values carry 4 digits.
+    use magbed::coupling::stability::explicit_exchange_step_limit;
+    use magbed::properties::Particle;
+    let water = Fluid::water();
+    let bead = Particle::thesis();
+    let dt = explicit_exchange_step_limit(&water, &bead, 0.40, 0.0328, 1.0).unwrap();
+    assert!((dt / 1.781e-3 - 1.0).abs() < 3e-3, "{dt}");
+    // Д scales K, so the limit by 1/Д; denser beds allow less.
+    let with = explicit_exchange_step_limit(&water, &bead, 0.40, 0.0328, 0.6).unwrap();
+    assert!((with * 0.6 / dt - 1.0).abs() < 1e-12);
+    let dense = explicit_exchange_step_limit(&water, &bead, 0.33, 0.0328, 1.0).unwrap();
+    assert!(dense < 0.5 * dt, "{dense}");
+    assert!(explicit_exchange_step_limit(&water, &bead, 1.0, 0.0328, 1.0).is_err());
+    assert!(explicit_exchange_step_limit(&water, &bead, 0.4, 0.0, 1.0).is_err());
+}

@@ -13,8 +13,9 @@
 //!
 //! The pour of 1000 beads takes 6 s in a release build and over 3 min unoptimised, so it is
 //! left out of the default suite: `cargo test --release --test settle -- --ignored` runs it.
-//! The default suite settles a bed of 200 beads for the mechanics (the rest criterion, the bed
-//! file, a run started from it).
+//! The default suite checks the same bounds on the sample's settled bed of 48 750 beads that
+//! `fixtures/particlex/INPUTPARTLOC.TXT` ships (made by `magbed settle`), and settles a bed of
+//! 200 beads for the mechanics (the rest criterion, the bed file, a run started from it).
 
 mod common;
 
@@ -83,6 +84,55 @@ fn a_poured_bed_settles_into_a_random_packing_of_frictional_spheres() {
     )
     .unwrap();
     assert_eq!(again, interior);
+}
+
+#[test]
+fn the_shipped_sample_bed_is_a_random_packing() {
+    // The thesis's sample (App. B.4): 48 750 beads of r_p 1.315 mm in 0.10 × 0.45 × 0.05 m,
+    // settled by `magbed settle --particlex fixtures/particlex/sample_input.txt
+    // --fill-height 0.30 --out fixtures/particlex/INPUTPARTLOC.TXT` (5.78 s simulated, 28 min).
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/fixtures/particlex/INPUTPARTLOC.TXT"
+    );
+    let bed = magbed::particles::state::read_bed(std::path::Path::new(path)).unwrap();
+    assert_eq!(bed.positions.len(), 48_750);
+    let r = 1.315e-3;
+    for p in &bed.positions {
+        assert!(
+            p.x >= r && p.x <= 0.1 - r && p.z >= r && p.z <= 0.05 - r && p.y >= r * 0.99,
+            "bead at {p:?} outside the column"
+        );
+    }
+    let v = bed.velocities.as_ref().expect("velocities");
+    let v_max = v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    // At rest: 1e-6 m g' d_p per bead is an rms speed of 0.09 mm/s.
+    assert!(v_max < 1e-3, "fastest bead {v_max} m/s");
+    let top = bed.positions.iter().map(|p| p.y).fold(0.0, f64::max);
+    let margin = 4.0 * r;
+    let f = packing_figures(
+        &bed.positions,
+        r,
+        Vec3::new(margin, margin, margin),
+        Vec3::new(0.1 - margin, top - 2.0 * margin, 0.05 - margin),
+    )
+    .unwrap();
+    // The bounds of a random packing, but for the overlaps: this bed is 57 beads deep, so a
+    // bottom contact carries tens of bead weights (57 W over about three contacts below a
+    // bead: 3e-4 N, 0.15 % of d_p at k_n 80 N/m), and a static packing's force network
+    // carries up to several times its mean force. Measured: 1.38 % d_p largest, 0.17 % mean.
+    assert!(
+        f.max_overlap < 0.02,
+        "largest overlap {} d_p",
+        f.max_overlap
+    );
+    assert_random_packing(
+        &magbed::analysis::packing::PackingFigures {
+            max_overlap: 0.0,
+            ..f
+        },
+        "the sample's settled bed",
+    );
 }
 
 #[test]
@@ -170,27 +220,33 @@ fn settle_refuses_options_out_of_range_and_reports_an_unsettled_bed() {
     assert!(
         bad(SettleOptions {
             tolerance: 0.0,
-            ..d
+            ..d.clone()
         })
         .contains("tolerance 0")
     );
-    assert!(bad(SettleOptions { hold: 0, ..d }).contains("hold"));
+    assert!(
+        bad(SettleOptions {
+            hold: 0,
+            ..d.clone()
+        })
+        .contains("hold")
+    );
     assert!(
         bad(SettleOptions {
             max_time: f64::NAN,
-            ..d
+            ..d.clone()
         })
         .contains("max time NaN")
     );
     // Two fluid steps are not enough for beads that start 0.05 m up to come to rest.
     let e = bad(SettleOptions {
         max_time: 0.02,
-        ..d
+        ..d.clone()
     });
     assert!(e.contains("not at rest after 0.02 s"), "{e}");
     let mut floating = case.clone();
     floating.particles.density = 990.0;
-    let e = error(&floating, d);
+    let e = error(&floating, d.clone());
     assert!(e.contains("do not settle"), "{e}");
 }
 
@@ -221,4 +277,55 @@ fn a_signal_stops_the_settling_with_the_bed_reached() {
         header.contains("NOT yet at rest: stopped by signal 15"),
         "{header}"
     );
+}
+
+#[test]
+fn a_stopped_settling_goes_on_from_its_bed_file() {
+    // Stopped after two fluid steps (a set flag), written, then settled on from that file:
+    // the second settling starts from the first one's positions and velocities and comes to
+    // rest by the same criterion.
+    let mut case = pour_case();
+    case.particles.count = 200;
+    case.method.initial_positions = InitialPositions::Random { height: Some(0.02) };
+    let base = std::path::Path::new(".");
+    let options = SettleOptions {
+        max_time: 0.02,
+        ..SettleOptions::default()
+    };
+    let stop = std::sync::atomic::AtomicUsize::new(0);
+    let mut steps = 0;
+    let (first, report) = settle(&case, base, &options, Some(&stop), &mut |_| {
+        steps += 1;
+        if steps == 2 {
+            stop.store(2, std::sync::atomic::Ordering::SeqCst);
+        }
+    })
+    .unwrap();
+    assert_eq!(report.fluid_steps, 2);
+    let st = first.engine.state();
+    let dir = common::out_dir("settle-from");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("stopped.txt");
+    std::fs::write(
+        &file,
+        format_bed(st.positions(), st.velocities(), "stopped"),
+    )
+    .unwrap();
+    let on = SettleOptions {
+        from: Some(file.display().to_string()),
+        ..SettleOptions::default()
+    };
+    let mut first_step = None;
+    let (_, done) = settle(&case, base, &on, None, &mut |s| {
+        first_step.get_or_insert(s.kinetic);
+    })
+    .unwrap();
+    assert_eq!(done.status, magbed::run::settle::SettleStatus::Settled);
+    assert!(done.kinetic <= on.tolerance);
+    // It went on from the moving beads (not from rest on the floor): energy in its first
+    // step of the order of the stopped bed's.
+    assert!(first_step.unwrap() > 1e-4, "{first_step:?}");
+    let header = magbed::run::settle::settled_header(&case, &on, &done);
+    assert!(header.contains("settled on from the bed file"), "{header}");
+    let _ = std::fs::remove_dir_all(dir);
 }

@@ -6,12 +6,15 @@
 //!   field from the particles (with `CELLRATIO`).
 //! - [`particle_forces`]: the fluid's drag, lift and torque on one particle and their
 //!   reaction on the fluid.
+//! - [`stability`]: the longest fluid step App. B.2's explicit exchange allows in a packed
+//!   bed.
 //! - [`trilinear`]: the stencil both directions share. Interpolation and distribution use the
 //!   same eight weights, so the force a particle gives the fluid is exactly the reaction the
 //!   interpolated fluid state produced, and the two phases exchange momentum to round-off.
 
 pub mod fluid_fields;
 pub mod particle_forces;
+pub mod stability;
 pub mod trilinear;
 
 pub use fluid_fields::{

@@ -9,6 +9,7 @@
 //!   | frame | field | App. C.2 | unit |
 //!   |---|---|---|---|
 //!   | particles | points | 1321–1323 `PARTICLE.X/Y/Z` | m |
+//!   | particles | `id` | — (the bead's index at the start; the engine re-sorts its beads) | — |
 //!   | particles | `radius` | 1310 `PARTICLE.RADIUS` | m |
 //!   | particles | `velocity` | 1331–1333 `PARTICLE.VELOCITY.*` | m/s |
 //!   | particles | `angular_velocity` | 1361–1363 `PARTICLE.ANG.VEL.*` | rad/s |
@@ -24,6 +25,9 @@
 //!   | fluid (cells) | `fluid_velocity` | 1520 `FLUID.U` (mean of the two faces) | m/s |
 //!   | fluid (cells) | `residual_mass` | 1670 `FLUID.RESIDUAL.MASS` (Eq. 4.2-19) | m³/s |
 //!
+//!   `particles.vtk.series` and `fluid.vtk.series` list every numbered frame with its time
+//!   ([`crate::output::series`]), which frames and CSV files show rounded to the decimals of
+//!   the fluid step ([`crate::output::series::frame_time`]).
 //!   The interpolated fluid and the Reynolds numbers are those of the frame's fields
 //!   ([`Coupled::particle_fluid`]); the momentum residuals (1671–1673) are in the time series,
 //!   summed over the nodes (their matrices are not kept between steps);
@@ -44,7 +48,12 @@
 //!   `output.radial_start`;
 //! - `final_bed.txt` — the bed at the end (Particle-X's WRITEPARTLOC), a bed file that
 //!   `method.initial_positions = { kind = "file", path = ... }` starts another run from;
-//! - `summary.json` — the final figures and the throughput (particle-steps per second).
+//! - `summary.json` — the final figures and the throughput (particle-steps per second), the
+//!   folder written, the main inputs and the units of the dimensional figures.
+//!
+//! Every CSV column with a unit names it in its header (`time_s`, `bed_height_m`,
+//! `pressure_drop_pa`, `probe_gradient_pa_per_m`, `mass_residual_m3_per_s`,
+//! `residual_ux_n`, …); the others are pure numbers or counts.
 
 use std::fs::File;
 use std::io::{BufWriter, Seek, SeekFrom, Write};
@@ -72,10 +81,12 @@ use crate::particles::state::BedFile;
 use crate::particles::{BedMagnetics, DipoleModel, Domain, Engine, EngineConfig, ParticleState};
 use crate::properties::{Fluid, Particle};
 
-impl From<OutputError> for RunError {
-    fn from(e: OutputError) -> Self {
-        RunError::Setup(e.to_string())
-    }
+/// An output file's I/O error as a [`RunError::Output`] naming the file.
+fn io_error(path: &Path, e: impl std::fmt::Display) -> RunError {
+    RunError::Output(OutputError::Io {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })
 }
 
 /// Builds the coupled bed of a case. `base` is the folder relative paths in the case (a
@@ -302,14 +313,17 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeriesRow {
     /// Simulated time, s.
+    #[serde(rename = "time_s")]
     pub time: f64,
     /// Inlet factor of the timeline.
     pub inlet_factor: f64,
     /// Bed height, m (95 % per column, averaged).
+    #[serde(rename = "bed_height_m")]
     pub bed_height: f64,
     /// `1 − N V_p / (A H)`.
     pub voidage_from_height: f64,
     /// Pressure of the first cell row minus the top row on the centre line, Pa.
+    #[serde(rename = "pressure_drop_pa")]
     pub pressure_drop: f64,
     /// The beads' fluid force along the vertical (drag and lift, averaged over the fluid
     /// step's sub-steps; the hydrostatic buoyancy is not in it) over their buoyant weight
@@ -328,25 +342,33 @@ pub struct SeriesRow {
     pub probe_voidage: Option<f64>,
     /// The probe's dynamic-pressure slope dP_d/dy, Pa/m; empty with fewer than two cells in
     /// the window.
+    #[serde(rename = "probe_gradient_pa_per_m")]
     pub probe_gradient: Option<f64>,
     /// Particle-particle contacts at the last sub-step.
     pub contacts_pp: usize,
     /// Particle-wall contacts at the last sub-step.
     pub contacts_pw: usize,
-    /// Mass residual before the correction (first pass).
+    /// Mass residual `Σ |b|` of the pressure correction before the correction (first
+    /// pass), m³/s.
+    #[serde(rename = "mass_residual_m3_per_s")]
     pub mass_residual: f64,
-    /// Mass residual after the correction (last pass).
+    /// Mass residual `Σ |continuity|` after the correction (last pass), m³/s.
+    #[serde(rename = "mass_residual_after_m3_per_s")]
     pub mass_residual_after: f64,
     /// x-momentum residual `Σ |Σ a_nb u_nb + b − a_P u_P|` of the last SOR sweep of the last
     /// pass (N; App. C.2 `FLUID.RESIDUAL.UX`).
+    #[serde(rename = "residual_ux_n")]
     pub residual_ux: f64,
     /// y-momentum residual, as `residual_ux` (N; `FLUID.RESIDUAL.UY`).
+    #[serde(rename = "residual_uy_n")]
     pub residual_uy: f64,
     /// z-momentum residual, as `residual_ux` (N; `FLUID.RESIDUAL.UZ`).
+    #[serde(rename = "residual_uz_n")]
     pub residual_uz: f64,
     /// Pressure-correction SOR sweeps (last pass).
     pub pc_sweeps: usize,
-    /// Particles whose lift was left out (Λ outside Mei's range), summed over sub-steps.
+    /// Particles whose lift was left out (Λ outside Mei's range of Eq. 2.2-15: slip or
+    /// shear too small for the correlation), summed over the sub-steps of the fluid step.
     pub lift_skipped: usize,
     /// Particles whose torque used Dennis's law beyond Re_ω = 1000, summed over sub-steps.
     pub torque_extrapolated: usize,
@@ -410,6 +432,94 @@ pub struct Summary {
     pub final_checkpoint: Option<String>,
     /// The checkpoint this run was restarted from, if any.
     pub restarted_from: Option<String>,
+    /// The folder the run wrote into.
+    pub output_folder: String,
+    /// The case's main inputs, repeated (the whole case is in every checkpoint).
+    pub inputs: SummaryInputs,
+    /// The unit of every dimensional figure of this summary, by key (`inputs.` for those of
+    /// `inputs`); the others are pure numbers or counts.
+    pub units: std::collections::BTreeMap<&'static str, &'static str>,
+}
+
+/// The inputs `summary.json` repeats from the case.
+#[derive(Debug, Clone, Serialize)]
+pub struct SummaryInputs {
+    /// Superficial inlet velocity u0, m/s (`column.u_inlet`, before the timeline's factor).
+    pub u0: f64,
+    /// The applied field's uniform part B0, T (zero when `magnetic_field.enabled` is off).
+    pub b0: [f64; 3],
+    /// Particles N.
+    pub particles: usize,
+    /// Particle radius, m.
+    pub radius: f64,
+    /// Column width, height and depth, m.
+    pub column: [f64; 3],
+    /// Fluid cells along x, y, z.
+    pub cells: [usize; 3],
+    /// Particle time step Δt, s.
+    pub dt: f64,
+    /// Particle steps per fluid step.
+    pub dt_ratio: usize,
+    /// End time, s.
+    pub end_time: f64,
+    /// `method.integrator`.
+    pub integrator: crate::integrators::Integrator,
+    /// `method.formulation`.
+    pub formulation: crate::fluid::Formulation,
+    /// `method.drag_correction`.
+    pub drag_correction: bool,
+    /// `method.implicit_drag`.
+    pub implicit_drag: bool,
+    /// `method.interacting_dipoles`.
+    pub interacting_dipoles: bool,
+    /// `method.lift`.
+    pub lift: bool,
+}
+
+impl SummaryInputs {
+    fn of(case: &Case) -> Self {
+        let m = &case.method;
+        let c = &case.column;
+        SummaryInputs {
+            u0: c.u_inlet,
+            b0: if case.magnetic_field.enabled {
+                case.magnetic_field.b0
+            } else {
+                [0.0; 3]
+            },
+            particles: case.particles.count,
+            radius: case.particles.radius,
+            column: [c.width, c.height, c.depth],
+            cells: c.cells,
+            dt: case.control.dt,
+            dt_ratio: case.control.dt_ratio,
+            end_time: case.control.end_time,
+            integrator: m.integrator,
+            formulation: m.formulation,
+            drag_correction: m.drag_correction,
+            implicit_drag: m.implicit_drag,
+            interacting_dipoles: m.interacting_dipoles,
+            lift: m.lift,
+        }
+    }
+}
+
+/// The units of `summary.json`'s dimensional figures ([`Summary::units`]).
+fn summary_units() -> std::collections::BTreeMap<&'static str, &'static str> {
+    [
+        ("time", "s"),
+        ("bed_height", "m"),
+        ("wall_seconds", "s"),
+        ("particle_steps_per_second", "1/s"),
+        ("inputs.u0", "m/s"),
+        ("inputs.b0", "T"),
+        ("inputs.radius", "m"),
+        ("inputs.column", "m"),
+        ("inputs.dt", "s"),
+        ("inputs.end_time", "s"),
+    ]
+    .into_iter()
+    .collect()
 }
 
 /// How progress is shown.
@@ -476,7 +586,8 @@ fn series_row(
         (0.0, 0.0)
     };
     Ok(SeriesRow {
-        time: run.fluid.state.time,
+        // As the frames show it (the run's own time is unchanged).
+        time: crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt),
         inlet_factor: run.fluid.inlet.factor.at(run.fluid.state.time),
         bed_height: height,
         voidage_from_height: voidage,
@@ -584,13 +695,15 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
         Err(_) => label.to_string(),
     };
     let st = run.engine.state();
-    let title = format!("magbed t = {} s", run.fluid.state.time);
+    let time = crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt);
+    let title = format!("magbed t = {time} s");
     let radius = vec![st.species().radius(); st.len()];
     let at = run.particle_fluid()?;
     let particles = vtk::particles(
         &title,
         st.positions(),
         &[
+            ("id", vtk::Field::Index(st.ids())),
             ("radius", vtk::Field::Scalar(&radius)),
             ("velocity", vtk::Field::Vector(st.velocities())),
             ("angular_velocity", vtk::Field::Vector(st.spins())),
@@ -606,7 +719,8 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
             ),
         ],
     )?;
-    vtk::write(particles, &out.join(format!("particles_{label}.vtk")))?;
+    let particles_file = format!("particles_{label}.vtk");
+    vtk::write(particles, &out.join(&particles_file))?;
     let g = run.fluid.grid;
     let s = &run.fluid.state;
     let interior = |f: &Field| -> Vec<f64> { interior_cells(&g, |c| f.at(c)) };
@@ -640,9 +754,16 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
             ("residual_mass", vtk::Field::Scalar(&residual)),
         ],
     )?;
-    vtk::write(grid_frame, &out.join(format!("fluid_{label}.vtk")))?;
+    let fluid_file = format!("fluid_{label}.vtk");
+    vtk::write(grid_frame, &out.join(&fluid_file))?;
     let probe = probe_csv(run, case)?;
     crate::output::write_atomically(&out.join(format!("probe_{label}.csv")), probe.as_bytes())?;
+    // The numbered frames go into ParaView's time series; `last_good` is not one of them.
+    if label.parse::<usize>().is_ok() {
+        use crate::output::series::record;
+        record(out, "particles.vtk.series", &particles_file, time)?;
+        record(out, "fluid.vtk.series", &fluid_file, time)?;
+    }
     Ok(())
 }
 
@@ -697,8 +818,8 @@ fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> {
     let rho_f = case.fluid.density;
     let gmag = Vec3::from(case.gravity.g).norm();
     let [lo, hi] = case.output.probe_window;
-    let t = run.fluid.state.time;
-    let mut text = String::from("time,y,pressure,p_dynamic,in_window\n");
+    let t = crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt);
+    let mut text = String::from("time_s,y_m,pressure_pa,p_dynamic_pa,in_window\n");
     for (y, pressure) in rows {
         let p_d = crate::bed::dynamic_pressure(pressure, p_h, rho_f, gmag, y, h)?;
         let inside = u8::from(lo < y && y < hi);
@@ -781,7 +902,7 @@ struct Series {
 
 impl Series {
     fn err(&self, e: impl std::fmt::Display) -> RunError {
-        RunError::Setup(format!("{}: {e}", self.path.display()))
+        io_error(&self.path, e)
     }
 
     /// A new `timeseries.csv`, or the one of a restarted run cut back to `bytes`. A restart
@@ -789,7 +910,7 @@ impl Series {
     /// one there, from the restart on.
     fn open(out: &Path, restart_bytes: Option<u64>) -> Result<Series, RunError> {
         let path = out.join("timeseries.csv");
-        let err = |e: std::io::Error| RunError::Setup(format!("{}: {e}", path.display()));
+        let err = |e: std::io::Error| io_error(&path, e);
         let restart_bytes = restart_bytes.filter(|_| path.exists());
         let (file, bytes) = match restart_bytes {
             None => (File::create(&path).map_err(err)?, 0),
@@ -866,8 +987,7 @@ fn write_checkpoint(
     out: &Path,
 ) -> Result<PathBuf, RunError> {
     let dir = out.join("checkpoints");
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| RunError::Setup(format!("{}: {e}", dir.display())))?;
+    std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     let path = dir.join(checkpoint::file_name(counters.fluid_steps));
     Checkpoint {
         magbed_version: checkpoint::MAGBED_VERSION.into(),
@@ -927,7 +1047,7 @@ pub fn run_with(
             "checkpoint interval {every} s: must be a finite number of seconds > 0"
         )));
     }
-    std::fs::create_dir_all(out).map_err(|e| RunError::Setup(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
     let every = options.checkpoint_every.unwrap_or(f64::INFINITY);
     let (mut coupled, mut c, restarted_from) = match restart {
         None => (
@@ -1074,22 +1194,35 @@ pub fn run_with(
             }
         }
     }
+    // The end: the final frame, the radial map and the final checkpoint. A failure to write
+    // them is a failure of the run like any other (the state is good: nothing goes back).
+    if failure.is_none() {
+        let before_final_frame = c.clone();
+        let finished = series
+            .flush()
+            .and_then(|()| write_frames(&coupled, case, out, &c.frames.to_string()))
+            .and_then(|()| {
+                let mut with_last = c.clone();
+                add_radial_frame(&coupled, case, &mut with_last)?;
+                write_radial_map(&with_last.radial, out)
+            });
+        match finished {
+            Ok(()) => {
+                c.frames += 1;
+                if options.checkpoint_every.is_some() {
+                    match write_checkpoint(&coupled, case, &before_final_frame, out) {
+                        Ok(path) => last_checkpoint = Some(path),
+                        Err(e) => failure = Some((e, false)),
+                    }
+                }
+            }
+            Err(e) => failure = Some((e, false)),
+        }
+    }
     let mut status = "completed";
     let mut error = None;
     let outcome = match failure {
-        None => {
-            series.flush()?;
-            let before_final_frame = c.clone();
-            write_frames(&coupled, case, out, &c.frames.to_string())?;
-            let mut with_last = c.clone();
-            add_radial_frame(&coupled, case, &mut with_last)?;
-            write_radial_map(&with_last.radial, out)?;
-            c.frames += 1;
-            if options.checkpoint_every.is_some() {
-                last_checkpoint = Some(write_checkpoint(&coupled, case, &before_final_frame, out)?);
-            }
-            Ok(())
-        }
+        None => Ok(()),
         Some((e, back)) => {
             if back {
                 // The snapshot was taken of this very bed, so it always fits.
@@ -1108,11 +1241,23 @@ pub fn run_with(
                 ));
             }
             if let Some((s, t)) = stiffest_exchange
-                && !matches!(e, RunError::Interrupted { .. })
+                && !matches!(
+                    e,
+                    RunError::Interrupted { .. }
+                        | RunError::Output(_)
+                        | RunError::Checkpoint(_)
+                        | RunError::Setup(_)
+                )
             {
                 message.push_str(&format!("; {}", exchange_note(&s, t)));
             }
             let _ = series.flush();
+            // An interrupted run's radial map so far (a failed run's frames may not be).
+            if matches!(e, RunError::Interrupted { .. })
+                && let Err(w) = write_radial_map(&c.radial, out)
+            {
+                message.push_str(&format!("; the radial map could not be written: {w}"));
+            }
             if back && let Err(w) = write_frames(&coupled, case, out, "last_good") {
                 message.push_str(&format!("; the last good frames could not be written: {w}"));
             }
@@ -1157,9 +1302,17 @@ pub fn run_with(
         error,
         final_checkpoint: last_checkpoint.map(|p| p.display().to_string()),
         restarted_from,
+        output_folder: out.display().to_string(),
+        inputs: SummaryInputs::of(case),
+        units: summary_units(),
     };
-    let json =
+    let mut json =
         serde_json::to_string_pretty(&summary).map_err(|e| RunError::Setup(e.to_string()))?;
-    crate::output::write_atomically(&out.join("summary.json"), json.as_bytes())?;
-    outcome.map(|()| summary)
+    json.push('\n');
+    let written = crate::output::write_atomically(&out.join("summary.json"), json.as_bytes());
+    // A run that failed reports its own error (its summary may be what could not be written:
+    // the caller finds no summary.json); a completed one, that its summary was not written.
+    outcome?;
+    written?;
+    Ok(summary)
 }

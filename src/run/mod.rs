@@ -9,12 +9,15 @@
 //! - [`checkpoint`]: the checkpoint file (complete state, format version, case hash).
 //! - [`settle`]: the case's beads poured into the liquid at rest and settled into a bed
 //!   file (`magbed settle`).
+//! - [`folder`]: the output folder (another run's outputs refused or cleared, a restart's
+//!   later frames removed).
 //! - [`invariants`]: the run-time checks (solid volume, momentum exchange, containment,
 //!   finite fields).
 
 pub mod case_run;
 pub mod checkpoint;
 pub mod coupled;
+pub mod folder;
 pub mod invariants;
 pub mod settle;
 

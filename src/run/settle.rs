@@ -27,7 +27,7 @@ use crate::analysis::packing::{PackingFigures, packing_figures};
 use crate::case::{Case, InitialPositions};
 
 /// How a bed is settled ([`settle`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SettleOptions {
     /// The kinetic energy per bead, over `m g' d_p`, below which the bed is at rest (> 0;
     /// default 1e-6: an rms speed of 1.4·10⁻³ √(g' d_p), 0.09 mm/s for the thesis's beads).
@@ -40,6 +40,11 @@ pub struct SettleOptions {
     /// Top of the region the beads are poured from, m; `None` takes the case's
     /// `method.initial_positions.height` if it is a random start, else the column's height.
     pub fill_height: Option<f64>,
+    /// Go on settling from this bed file (positions and velocities, as a stopped settling
+    /// wrote it; relative to the case's folder) instead of pouring afresh. The contacts'
+    /// tangential springs and the fluid start afresh from it: a settling stopped and resumed
+    /// is not the same bits as one run through.
+    pub from: Option<String>,
 }
 
 /// How a settling ended.
@@ -59,6 +64,7 @@ impl Default for SettleOptions {
             hold: 10,
             max_time: 30.0,
             fill_height: None,
+            from: None,
         }
     }
 }
@@ -178,7 +184,10 @@ pub fn settle(
             case.particles.density, case.fluid.density
         )));
     }
-    let settling = settling_case(case, options.fill_height);
+    let mut settling = settling_case(case, options.fill_height);
+    if let Some(path) = &options.from {
+        settling.method.initial_positions = InitialPositions::File { path: path.clone() };
+    }
     settling
         .validate("settle")
         .map_err(|e| RunError::Setup(e.to_string()))?;
@@ -275,14 +284,17 @@ pub fn settled_header(case: &Case, options: &SettleOptions, report: &SettleRepor
             format!("NOT yet at rest: stopped by signal {signal} after")
         }
     };
+    let start = match &options.from {
+        Some(file) => format!("settled on from the bed file {file}"),
+        None => format!("poured at random (seed {})", case.method.seed),
+    };
     format!(
-        "magbed settle: {} beads of radius {} m of case \"{}\", poured at random (seed {}) into the liquid at rest\n\
+        "magbed settle: {} beads of radius {} m of case \"{}\", {start} into the liquid at rest\n\
          {reached} {} s ({} fluid steps): kinetic energy per bead {:.3e} m g' d_p (tolerance {:e} for {} fluid steps)\n\
          voidage from the 95 % height {:.4}; {interior}",
         case.particles.count,
         case.particles.radius,
         case.name,
-        case.method.seed,
         report.time,
         report.fluid_steps,
         report.kinetic,
