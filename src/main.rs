@@ -109,6 +109,10 @@ struct RunArgs {
     /// it, a folder holding another run's outputs is refused).
     #[arg(long)]
     overwrite: bool,
+    /// The frames' format (output.vtk_format): legacy .vtk, or VTK XML (.vtu, .vtr; binary,
+    /// zlib-compressed).
+    #[arg(long, value_name = "FORMAT", value_parser = ["legacy", "xml"])]
+    vtk_format: Option<String>,
 }
 
 #[derive(Args)]
@@ -337,6 +341,12 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
     }
     if args.implicit_drag {
         case.method.implicit_drag = true;
+    }
+    if let Some(format) = &args.vtk_format {
+        case.output.vtk_format = match format.as_str() {
+            "xml" => magbed::output::vtk::VtkFormat::Xml,
+            _ => magbed::output::vtk::VtkFormat::Legacy,
+        };
     }
     for w in case.warnings() {
         eprintln!("warning: {w}");

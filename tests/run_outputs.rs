@@ -145,3 +145,53 @@ fn csv_headers_name_their_units_and_the_summary_repeats_inputs_and_units() {
     }
     let _ = std::fs::remove_dir_all(out);
 }
+
+#[test]
+fn xml_frames_hold_the_same_values_as_the_legacy_frames() {
+    // output.vtk_format = "xml": .vtu and .vtr frames (binary, zlib-compressed), listed in
+    // their own index; read back (vtkio's XML reader), every array equals the legacy
+    // frame's, bit for bit (both store doubles).
+    use vtkio::model::{Attribute, DataSet, Piece};
+    let arrays = |path: &Path| -> Vec<(String, Vec<f64>)> {
+        let vtk = vtkio::Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let data = match vtk.data {
+            DataSet::UnstructuredGrid { pieces, .. } => match pieces.into_iter().next() {
+                Some(Piece::Inline(p)) => p.data,
+                _ => panic!("inline piece"),
+            },
+            DataSet::RectilinearGrid { pieces, .. } => match pieces.into_iter().next() {
+                Some(Piece::Inline(p)) => p.data,
+                _ => panic!("inline piece"),
+            },
+            other => panic!("{other:?}"),
+        };
+        data.point
+            .into_iter()
+            .chain(data.cell)
+            .map(|a| match a {
+                Attribute::DataArray(a) => (a.name, a.data.cast_into::<f64>().unwrap()),
+                Attribute::Field { .. } => panic!("a field attribute"),
+            })
+            .collect()
+    };
+    let (legacy, xml) = (out_dir("legacy"), out_dir("xml"));
+    run(&small_case(), Path::new("."), &legacy, &mut Quiet).unwrap();
+    let mut case = small_case();
+    case.output.vtk_format = magbed::output::vtk::VtkFormat::Xml;
+    run(&case, Path::new("."), &xml, &mut Quiet).unwrap();
+    for (l, x) in [
+        ("particles_00002.vtk", "particles_00002.vtu"),
+        ("fluid_00002.vtk", "fluid_00002.vtr"),
+    ] {
+        let (a, b) = (arrays(&legacy.join(l)), arrays(&xml.join(x)));
+        assert!(!a.is_empty());
+        assert_eq!(a, b, "{l} against {x}");
+    }
+    let index: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(xml.join("particles.vtu.series")).unwrap()).unwrap();
+    assert_eq!(index["files"][2]["name"], "particles_00002.vtu");
+    assert!(xml.join("fluid.vtr.series").is_file());
+    assert!(!xml.join("particles_00000.vtk").exists());
+    let _ = std::fs::remove_dir_all(legacy);
+    let _ = std::fs::remove_dir_all(xml);
+}

@@ -75,8 +75,9 @@ def check_arrays(path, data, expected, count):
 def read(reader_type, path):
     reader = reader_type()
     reader.SetFileName(str(path))
-    reader.ReadAllScalarsOn()
-    reader.ReadAllVectorsOn()
+    if hasattr(reader, "ReadAllScalarsOn"):  # the legacy readers read only what they are told
+        reader.ReadAllScalarsOn()
+        reader.ReadAllVectorsOn()
     reader.Update()
     if reader.GetErrorCode() != 0:
         fail(f"{path}: reader error code {reader.GetErrorCode()}")
@@ -91,13 +92,27 @@ def main():
     summary = json.loads((out / "summary.json").read_text())
     beads = summary["particles"]
     messages = Messages()
-    particles = sorted(out.glob("particles_*.vtk"))
-    fluids = sorted(out.glob("fluid_*.vtk"))
+    # Legacy frames (.vtk), or XML ones (.vtu, .vtr) from output.vtk_format = "xml".
+    formats = [("vtk", "vtk", vtk.vtkUnstructuredGridReader, vtk.vtkRectilinearGridReader),
+               ("vtu", "vtr", vtk.vtkXMLUnstructuredGridReader, vtk.vtkXMLRectilinearGridReader)]
+    for p_ext, g_ext, particle_reader, grid_reader in formats:
+        particles = sorted(p for p in out.glob(f"particles_*.{p_ext}") if "last_good" not in p.name)
+        fluids = sorted(p for p in out.glob(f"fluid_*.{g_ext}") if "last_good" not in p.name)
+        if particles:
+            break
     if not particles or len(particles) != len(fluids):
         fail(f"{out}: {len(particles)} particle and {len(fluids)} fluid frames")
+    # ParaView's file-series index lists every frame, in order, with rising times.
+    for index, frames in [(f"particles.{p_ext}.series", particles), (f"fluid.{g_ext}.series", fluids)]:
+        listed = json.loads((out / index).read_text())["files"]
+        if [f["name"] for f in listed] != [p.name for p in frames]:
+            fail(f"{out / index}: lists {[f['name'] for f in listed]}, the folder holds {[p.name for p in frames]}")
+        times = [f["time"] for f in listed]
+        if any(b <= a for a, b in zip(times, times[1:])):
+            fail(f"{out / index}: times not rising: {times}")
     bounds = None
     for path in fluids:
-        grid = read(vtk.vtkRectilinearGridReader, path)
+        grid = read(grid_reader, path)
         cells = grid.GetNumberOfCells()
         check_arrays(path, grid.GetCellData(), FLUID_ARRAYS, cells)
         bounds = grid.GetBounds()
@@ -105,7 +120,7 @@ def main():
         if text.strip():
             fail(f"{path}: VTK said {text.strip()!r}")
     for path in particles:
-        cloud = read(vtk.vtkUnstructuredGridReader, path)
+        cloud = read(particle_reader, path)
         if cloud.GetNumberOfPoints() != beads or cloud.GetNumberOfCells() != beads:
             fail(f"{path}: {cloud.GetNumberOfPoints()} points, {cloud.GetNumberOfCells()} cells, summary says {beads}")
         check_arrays(path, cloud.GetPointData(), PARTICLE_ARRAYS, beads)
@@ -116,7 +131,7 @@ def main():
         text = messages.take()
         if text.strip():
             fail(f"{path}: VTK said {text.strip()!r}")
-    print(f"VTK {vtk.vtkVersion.GetVTKVersion()}: {len(particles)} particle frames of {beads} points "
+    print(f"VTK {vtk.vtkVersion.GetVTKVersion()}: {len(particles)} particle frames (.{p_ext}) of {beads} points "
           f"with {len(PARTICLE_ARRAYS)} arrays and {len(fluids)} fluid frames of {cells} cells with "
           f"{len(FLUID_ARRAYS)} arrays read without an error or a warning; all values finite, "
           f"all points inside the column {bounds}")

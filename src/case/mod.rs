@@ -291,6 +291,10 @@ pub struct Output {
     /// Simulated time (s) from which each frame also goes into the run's radial
     /// distribution map (App. E, `radial_map.csv`); beyond the end time, no map.
     pub radial_start: f64,
+    /// The frames' file format: `legacy` (`.vtk`; when absent) or `xml` (`.vtu` and
+    /// `.vtr`, binary, zlib-compressed).
+    #[serde(skip_serializing_if = "crate::output::vtk::VtkFormat::is_legacy")]
+    pub vtk_format: crate::output::vtk::VtkFormat,
 }
 
 impl Default for Output {
@@ -300,6 +304,7 @@ impl Default for Output {
             progress_interval: 7.0,
             probe_window: [0.05, 0.25],
             radial_start: 0.0,
+            vtk_format: crate::output::vtk::VtkFormat::Legacy,
         }
     }
 }

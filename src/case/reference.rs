@@ -132,7 +132,7 @@ fn read(table: Table) -> Result<Case, String> {
 }
 
 /// The default of `key`: the value read back with the key left out, or *required*.
-fn default_of(key: &str) -> String {
+fn default_of(key: &str, ty: &str) -> String {
     let mut t = sample();
     let Some((table, last)) = get_mut(&mut t, key) else {
         return "—".into();
@@ -145,7 +145,10 @@ fn default_of(key: &str) -> String {
             let mut back = Table::try_from(&case).expect("a case serialises");
             match get_mut(&mut back, key).and_then(|(t, l)| t.get(&l).cloned()) {
                 Some(v) => format!("`{}`", v.to_string().replace('|', "\\|")),
-                None => "none".into(),
+                // An optional key, or one a case does not write at its default (its meaning
+                // names the default).
+                None if ty.starts_with("Option<") => "none".into(),
+                None => "as *meaning* says".into(),
             }
         }
     }
@@ -169,6 +172,12 @@ fn allowed_of(key: &str, ty: &str) -> String {
     let Some((table, last)) = get_mut(&mut t, key) else {
         return "—".into();
     };
+    // A key the sample does not write (left at its default) is probed all the same.
+    if let Some(p) = &probe
+        && !table.contains_key(&last)
+    {
+        table.insert(last.clone(), p.clone());
+    }
     let slot = table.get_mut(&last);
     match (probe, slot) {
         (Some(p), Some(Value::Table(inner))) => {
@@ -272,7 +281,7 @@ fn rows() -> Vec<Row> {
             let allowed = allowed_of(&key, &ty);
             Row {
                 unit: unit_of(&allowed),
-                default: default_of(&key),
+                default: default_of(&key, &ty),
                 particlex: particlex_of(&key, &doc),
                 meaning: doc.replace('|', "\\|"),
                 allowed: allowed.replace('|', "\\|"),

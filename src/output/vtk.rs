@@ -1,5 +1,6 @@
-//! Legacy VTK frames (readable by ParaView, VisIt and VTK's own readers), written with the
-//! `vtkio` crate.
+//! VTK frames (readable by ParaView, VisIt and VTK's own readers), written with the `vtkio`
+//! crate: legacy `.vtk` files ([`write`], the default) or VTK XML `.vtu` / `.vtr` files
+//! ([`write_xml`], `output.vtk_format = "xml"`), which hold the same values.
 //!
 //! - Particles: an unstructured grid of `VERTEX` cells, one per particle, with point data
 //!   (e.g. `radius`, `velocity`, `force`, `dipole`, `reynolds`; a run's names and their
@@ -9,7 +10,11 @@
 //!   `fluid_velocity` at the cell centres). (A rectilinear rather than an image-data grid:
 //!   vtkio 0.6 writes image data with a `CELL_DATA 0` header, which readers reject.)
 //!
-//! Values are written in double precision, big-endian binary (the legacy format's byte order).
+//! Values are written in double precision: big-endian binary in the legacy format (its byte
+//! order); little-endian, zlib-compressed and base64-encoded inline in the XML format. The
+//! compression gains little on doubles that vary: a 48 750-bead particle frame of the
+//! thesis sample at 0.02 s is 10.53 MB legacy and 10.60 MB XML, a bed at rest compresses
+//! tenfold.
 
 use std::path::Path;
 
@@ -20,6 +25,38 @@ use vtkio::model::{
 
 use super::{OutputError, write_atomically};
 use crate::Vec3;
+
+/// The file format of a run's frames (`output.vtk_format`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VtkFormat {
+    /// Legacy VTK (`.vtk`), binary, uncompressed, big-endian: what every VTK reader opens.
+    #[default]
+    Legacy,
+    /// VTK XML (`.vtu` for the beads, `.vtr` for the cells), binary, zlib-compressed.
+    Xml,
+}
+
+impl VtkFormat {
+    /// Whether this is the default, legacy format (not written out in a case).
+    pub fn is_legacy(&self) -> bool {
+        *self == VtkFormat::Legacy
+    }
+    /// The file extension of a particle frame and of a grid frame.
+    pub fn extensions(self) -> (&'static str, &'static str) {
+        match self {
+            VtkFormat::Legacy => ("vtk", "vtk"),
+            VtkFormat::Xml => ("vtu", "vtr"),
+        }
+    }
+    /// Writes `vtk` to `path` in this format ([`write`] or [`write_xml`]).
+    pub fn write(self, vtk: Vtk, path: &Path) -> Result<(), OutputError> {
+        match self {
+            VtkFormat::Legacy => write(vtk, path),
+            VtkFormat::Xml => write_xml(vtk, path),
+        }
+    }
+}
 
 /// One named field of a frame.
 #[derive(Debug, Clone, Copy)]
@@ -152,6 +189,42 @@ pub fn grid(
             }))],
         },
     })
+}
+
+/// Writes a VTK data model to `path` as a VTK XML file (`.vtu` for particles, `.vtr` for the
+/// grid, by the data set), atomically: binary data, zlib-compressed (level 6), little-endian,
+/// base64 inline as VTK's XML readers (ParaView's) read them.
+pub fn write_xml(mut vtk: Vtk, path: &Path) -> Result<(), OutputError> {
+    let err = |e: vtkio::Error| OutputError::Io {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    };
+    vtk.byte_order = ByteOrder::LittleEndian;
+    vtk.version = Version::new_xml(1, 0);
+    // XML extents are inclusive point index ranges (0..=cells); the legacy dimensions are
+    // point counts, which vtkio 0.7 would carry over as 0..=points, one too many.
+    if let DataSet::RectilinearGrid { extent, pieces, .. } = &mut vtk.data {
+        let ranges = |e: &Extent| match e {
+            Extent::Dims([x, y, z]) => Extent::Ranges([
+                0..=(*x as i32 - 1),
+                0..=(*y as i32 - 1),
+                0..=(*z as i32 - 1),
+            ]),
+            other => other.clone(),
+        };
+        *extent = ranges(extent);
+        for piece in pieces.iter_mut() {
+            if let Piece::Inline(p) = piece {
+                p.extent = ranges(&p.extent);
+            }
+        }
+    }
+    let file = vtk
+        .try_into_xml_format(vtkio::xml::Compressor::ZLib, 6)
+        .map_err(|e| err(e.into()))?;
+    let mut bytes = Vec::new();
+    file.write(&mut bytes).map_err(|e| err(e.into()))?;
+    write_atomically(path, &bytes)
 }
 
 /// Writes a VTK data model to `path` (binary legacy format), atomically.

@@ -587,8 +587,10 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
             ),
         ],
     )?;
-    let particles_file = format!("particles_{label}.vtk");
-    vtk::write(particles, &out.join(&particles_file))?;
+    let format = case.output.vtk_format;
+    let (p_ext, g_ext) = format.extensions();
+    let particles_file = format!("particles_{label}.{p_ext}");
+    format.write(particles, &out.join(&particles_file))?;
     let g = run.fluid.grid;
     let s = &run.fluid.state;
     let interior = |f: &Field| -> Vec<f64> { interior_cells(&g, |c| f.at(c)) };
@@ -622,15 +624,20 @@ fn write_frames(run: &Coupled, case: &Case, out: &Path, label: &str) -> Result<(
             ("residual_mass", vtk::Field::Scalar(&residual)),
         ],
     )?;
-    let fluid_file = format!("fluid_{label}.vtk");
-    vtk::write(grid_frame, &out.join(&fluid_file))?;
+    let fluid_file = format!("fluid_{label}.{g_ext}");
+    format.write(grid_frame, &out.join(&fluid_file))?;
     let probe = probe_csv(run, case)?;
     crate::output::write_atomically(&out.join(format!("probe_{label}.csv")), probe.as_bytes())?;
     // The numbered frames go into ParaView's time series; `last_good` is not one of them.
     if label.parse::<usize>().is_ok() {
         use crate::output::series::record;
-        record(out, "particles.vtk.series", &particles_file, time)?;
-        record(out, "fluid.vtk.series", &fluid_file, time)?;
+        record(
+            out,
+            &format!("particles.{p_ext}.series"),
+            &particles_file,
+            time,
+        )?;
+        record(out, &format!("fluid.{g_ext}.series"), &fluid_file, time)?;
     }
     Ok(())
 }

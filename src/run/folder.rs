@@ -17,10 +17,17 @@ fn is_output(name: &str) -> bool {
     };
     matches!(
         name,
-        "summary.json" | "timeseries.csv" | "radial_map.csv" | "particles.vtk.series"
-    ) || name == "fluid.vtk.series"
-        || numbered("particles_", ".vtk")
+        "summary.json"
+            | "timeseries.csv"
+            | "radial_map.csv"
+            | "particles.vtk.series"
+            | "fluid.vtk.series"
+            | "particles.vtu.series"
+            | "fluid.vtr.series"
+    ) || numbered("particles_", ".vtk")
+        || numbered("particles_", ".vtu")
         || numbered("fluid_", ".vtk")
+        || numbered("fluid_", ".vtr")
         || numbered("probe_", ".csv")
 }
 
