@@ -228,7 +228,11 @@ impl Checkpoint {
             reason,
         };
         let bytes = self.to_bytes().map_err(io)?;
-        crate::output::write_atomically(path, &bytes).map_err(|e| io(e.to_string()))
+        crate::output::write_atomically(path, &bytes).map_err(|e| match e {
+            // The file is named once, by this error.
+            crate::output::OutputError::Io { reason, .. } => io(format!("cannot write: {reason}")),
+            other => io(other.to_string()),
+        })
     }
 
     /// The case stored in the checkpoint; `path` names the file in errors.
