@@ -119,6 +119,10 @@ struct RunArgs {
     /// it, a folder holding another run's outputs is refused).
     #[arg(long)]
     overwrite: bool,
+    /// The frames' format (output.vtk_format): legacy .vtk, or VTK XML (.vtu, .vtr; binary,
+    /// zlib-compressed).
+    #[arg(long, value_name = "FORMAT", value_parser = ["legacy", "xml"])]
+    vtk_format: Option<String>,
 }
 
 #[derive(Args)]
@@ -460,6 +464,12 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
     if args.implicit_drag_fluid {
         case.method.implicit_drag = true;
         case.method.implicit_drag_particles = false;
+    }
+    if let Some(format) = &args.vtk_format {
+        case.output.vtk_format = match format.as_str() {
+            "xml" => magbed::output::vtk::VtkFormat::Xml,
+            _ => magbed::output::vtk::VtkFormat::Legacy,
+        };
     }
     for w in case.warnings() {
         eprintln!("warning: {w}");
