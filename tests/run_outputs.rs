@@ -111,10 +111,12 @@ fn csv_headers_name_their_units_and_the_summary_repeats_inputs_and_units() {
     };
     assert_eq!(
         header("timeseries.csv"),
-        "time_s,inlet_factor,bed_height_m,voidage_from_height,pressure_drop_pa,probe_voidage,\
+        "time_s,inlet_factor,bed_height_m,voidage_from_height,pressure_drop_pa,weight_carried,\
+         dp_over_weight,probe_voidage,\
          probe_gradient_pa_per_m,contacts_pp,contacts_pw,mass_residual_m3_per_s,\
          mass_residual_after_m3_per_s,residual_ux_n,residual_uy_n,residual_uz_n,pc_sweeps,\
-         lift_skipped,torque_extrapolated,list_rebuilds"
+         lift_skipped,torque_extrapolated,list_rebuilds,exchange_stiffness,exchange_voidage,\
+         drag_stiffness"
     );
     assert_eq!(
         header("probe_00000.csv"),

@@ -98,16 +98,30 @@ fn the_shipped_sample_bed_is_a_random_packing() {
     let bed = magbed::particles::state::read_bed(std::path::Path::new(path)).unwrap();
     assert_eq!(bed.positions.len(), 48_750);
     let r = 1.315e-3;
+    // Inside the column, up to the wall overlap the contacts allow (the 2 % of d_p bound of
+    // the pair overlaps below: the floor carries the bed's whole weight).
+    let reach = r - 0.02 * 2.0 * r;
     for p in &bed.positions {
         assert!(
-            p.x >= r && p.x <= 0.1 - r && p.z >= r && p.z <= 0.05 - r && p.y >= r * 0.99,
+            p.x >= reach
+                && p.x <= 0.1 - reach
+                && p.z >= reach
+                && p.z <= 0.05 - reach
+                && p.y >= reach,
             "bead at {p:?} outside the column"
         );
     }
+    // At rest by settle's criterion: the kinetic energy per bead below 1e-6 m g' d_p, i.e. an
+    // rms speed below √(2 · 1e-6 · g' d_p) = 8.97e-5 m/s (g' = 9.81 (1 − 997/1181)); a few
+    // beads of the surface may move faster than the rms.
     let v = bed.velocities.as_ref().expect("velocities");
-    let v_max = v.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    // At rest: 1e-6 m g' d_p per bead is an rms speed of 0.09 mm/s.
-    assert!(v_max < 1e-3, "fastest bead {v_max} m/s");
+    let v2: f64 = v.iter().map(|v| v.norm_squared()).sum();
+    let rms = (v2 / v.len() as f64).sqrt();
+    let g_reduced = 9.81 * (1.0 - 997.0 / 1181.0);
+    assert!(
+        rms <= (2.0 * 1e-6 * g_reduced * 2.0 * r).sqrt(),
+        "rms speed {rms} m/s"
+    );
     let top = bed.positions.iter().map(|p| p.y).fold(0.0, f64::max);
     let margin = 4.0 * r;
     let f = packing_figures(
