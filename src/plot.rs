@@ -69,13 +69,25 @@ pub(crate) fn chart<'c, 'p>(
     caption: &str,
     x: Range<f64>,
     y: Range<f64>,
+    descs: (&str, &str),
+) -> Result<Chart<'c, 'p>, DrawError> {
+    chart_with_labels(root, caption, x, y, descs, 70)
+}
+
+/// [`chart`] with a y label area `y_labels` px wide (room for long tick labels).
+pub(crate) fn chart_with_labels<'c, 'p>(
+    root: &'c Canvas<'p>,
+    caption: &str,
+    x: Range<f64>,
+    y: Range<f64>,
     (x_desc, y_desc): (&str, &str),
+    y_labels: u32,
 ) -> Result<Chart<'c, 'p>, DrawError> {
     let mut chart = ChartBuilder::on(root)
         .caption(caption, (FONT, 26))
         .margin(20)
         .x_label_area_size(60)
-        .y_label_area_size(70)
+        .y_label_area_size(y_labels)
         .build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()

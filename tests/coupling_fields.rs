@@ -19,6 +19,20 @@ fn grid() -> Grid {
     Grid::new([4, 6, 2], [0.005, 0.005, 0.005]).unwrap()
 }
 
+/// Centres `first + spacing · (i, j, k)` (m) for `i, j, k` below `n`.
+fn cubic_lattice(n: [usize; 3], first: f64, spacing: f64) -> Vec<Vec3> {
+    let at = |m: usize| first + spacing * m as f64;
+    let mut centres = Vec::new();
+    for i in 0..n[0] {
+        for j in 0..n[1] {
+            for k in 0..n[2] {
+                centres.push(Vec3::new(at(i), at(j), at(k)));
+            }
+        }
+    }
+    centres
+}
+
 fn linear(p: [f64; 3], d: usize) -> f64 {
     [0.01, 0.02, -0.03][d] + 0.5 * p[0] - 0.25 * p[1] + 0.75 * p[2] * (d as f64 + 1.0)
 }
@@ -112,18 +126,7 @@ fn cell_ratio_two_keeps_a_uniform_voidage_uniform() {
     let mut map = VoidageMap::new(&g, 2).unwrap();
     // One bead at the centre of each coarse (10 mm) cell: every coarse cell has the same ε,
     // so the interpolated fine voidage is that value everywhere.
-    let mut centres = Vec::new();
-    for i in 0..2 {
-        for j in 0..2 {
-            for k in 0..2 {
-                centres.push(Vec3::new(
-                    0.005 + 0.01 * i as f64,
-                    0.005 + 0.01 * j as f64,
-                    0.005 + 0.01 * k as f64,
-                ));
-            }
-        }
-    }
+    let centres = cubic_lattice([2, 2, 2], 0.005, 0.01);
     let r: f64 = 1.315e-3;
     let mut eps = Field::new(g.cell_dims(), 1.0);
     map.compute(&centres, r, &mut eps).unwrap();
@@ -163,18 +166,7 @@ fn cell_ratio_two_leaves_an_empty_region_at_exactly_one() {
     let g = Grid::new([20, 90, 10], [0.005, 0.005, 0.005]).unwrap();
     let mut map = VoidageMap::new(&g, 2).unwrap();
     let r: f64 = 1.315e-3;
-    let mut centres = Vec::new();
-    for i in 0..30 {
-        for k in 0..15 {
-            for j in 0..5 {
-                centres.push(Vec3::new(
-                    0.002 + 0.0032 * i as f64,
-                    0.002 + 0.0032 * j as f64,
-                    0.002 + 0.0032 * k as f64,
-                ));
-            }
-        }
-    }
+    let centres = cubic_lattice([30, 5, 15], 0.002, 0.0032);
     let mut eps = Field::new(g.cell_dims(), f64::NAN);
     map.compute(&centres, r, &mut eps).unwrap();
     for i in 1..=20 {

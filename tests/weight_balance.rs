@@ -41,18 +41,24 @@ fn still_liquid(count: usize) -> Case {
     case
 }
 
-#[test]
-fn a_bead_at_its_terminal_velocity_is_carried_whole() {
+/// A lone bead at `position` (m) in liquid at rest for `end_time` s: the run folder.
+fn one_bead(tag: &str, position: &str, end_time: f64) -> (std::path::PathBuf, std::path::PathBuf) {
     let mut case = still_liquid(1);
-    let dir = common::out_dir("terminal-bed");
+    let dir = common::out_dir(tag);
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("bead.txt"), "0.015 0.11 0.015\n").unwrap();
+    std::fs::write(dir.join("bead.txt"), format!("{position}\n")).unwrap();
     case.method.initial_positions = InitialPositions::File {
         path: "bead.txt".into(),
     };
-    case.control.end_time = 0.4;
+    case.control.end_time = end_time;
     let out = dir.join("run");
     magbed::run::run(&case, &dir, &out, &mut magbed::run::Quiet).unwrap();
+    (dir, out)
+}
+
+#[test]
+fn a_bead_at_its_terminal_velocity_is_carried_whole() {
+    let (dir, out) = one_bead("terminal-bed", "0.015 0.11 0.015", 0.4);
     let carried = last_row(&out, "weight_carried");
     let dp = last_row(&out, "dp_over_weight");
     assert!((carried - 1.0).abs() < 0.02, "weight_carried {carried}");
@@ -62,16 +68,7 @@ fn a_bead_at_its_terminal_velocity_is_carried_whole() {
 
 #[test]
 fn a_bead_resting_on_the_floor_is_not_carried() {
-    let mut case = still_liquid(1);
-    let dir = common::out_dir("resting-bead");
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("bead.txt"), "0.015 0.001315 0.015\n").unwrap();
-    case.method.initial_positions = InitialPositions::File {
-        path: "bead.txt".into(),
-    };
-    case.control.end_time = 0.1;
-    let out = dir.join("run");
-    magbed::run::run(&case, &dir, &out, &mut magbed::run::Quiet).unwrap();
+    let (dir, out) = one_bead("resting-bead", "0.015 0.001315 0.015", 0.1);
     let carried = last_row(&out, "weight_carried");
     assert!(carried.abs() < 1e-3, "weight_carried {carried}");
     let _ = std::fs::remove_dir_all(dir);

@@ -25,22 +25,9 @@ fn wide_chart<'c, 'p>(
     caption: &str,
     x: std::ops::Range<f64>,
     y: std::ops::Range<f64>,
-    (x_desc, y_desc): (&str, &str),
+    descs: (&str, &str),
 ) -> Result<Chart<'c, 'p>, DrawError> {
-    let mut chart = ChartBuilder::on(root)
-        .caption(caption, (FONT, 26))
-        .margin(20)
-        .x_label_area_size(60)
-        .y_label_area_size(110)
-        .build_cartesian_2d(x, y)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style((FONT, 18))
-        .axis_desc_style((FONT, 22))
-        .draw()?;
-    Ok(chart)
+    crate::plot::chart_with_labels(root, caption, x, y, descs, 110)
 }
 
 /// A CSV file of a run, by column name.
