@@ -57,6 +57,7 @@ fn bed(implicit_drag: bool) -> Coupled {
             forces,
             implicit_drag,
             implicit_particle_drag: true,
+            particle_boundary: Default::default(),
         },
     )
     .unwrap()

@@ -96,8 +96,14 @@ fn mean(s: (usize, f64)) -> f64 {
     s.1 / s.0.max(1) as f64
 }
 
-#[test]
-fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
+/// The lattice bed of `a_bed_at_the_steady_voidage_is_carried_by_the_drag` (288 beads on a
+/// simple cubic lattice whose voidage cells are exactly the steady ε, 4 × 8 × 4 cells, the
+/// inlet at u0 from the start) run for [`STEPS`] fluid steps with the beads read through
+/// `boundary`; the per-row forces of the second half, the run, the cell width, the column
+/// width and the number of bed rows.
+fn lattice_bed(
+    boundary: magbed::coupling::ParticleBoundary,
+) -> (Vec<RowForce>, Coupled, f64, f64, usize) {
     let eps = steady_voidage();
     let bead = magbed::properties::Particle::thesis();
     // Simple cubic spacing a with V_p / a³ = 1 − ε; voidage cells of 2a hold 8 whole beads
@@ -116,7 +122,10 @@ fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
             }
         }
     }
-    let dir = std::env::temp_dir().join(format!("magbed-fluidized-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!(
+        "magbed-fluidized-{boundary:?}-{}",
+        std::process::id()
+    ));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("lattice.txt"), positions).unwrap();
     let mut case = no_field_case();
@@ -127,6 +136,7 @@ fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
     case.column.height = ny as f64 * cell;
     case.column.cells = [nx, ny, nx];
     case.column.cell_ratio = 1;
+    case.method.particle_boundary = boundary;
     case.method.initial_positions = InitialPositions::File {
         path: "lattice.txt".into(),
     };
@@ -146,6 +156,14 @@ fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
             add_force_per_row(&mut run, cell, width, weight, &mut rows);
         }
     }
+    (rows, run, cell, width, ny_bed)
+}
+
+#[test]
+fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
+    let (rows, run, _cell, _width, ny_bed) =
+        lattice_bed(magbed::coupling::ParticleBoundary::Mirror);
+    let nx = 4;
     // Continuity: the superficial velocity ε u_y through the interior faces of the bed
     // (faces 1..3, ε on a face the mean of its two cells), averaged over the cross-section,
     // is u0. Tolerance 6 %: the bed is still expanding after its start (the flux falls
@@ -273,4 +291,39 @@ fn a_packed_bed_expands_to_the_steady_voidage() {
             avg.interior
         );
     }
+}
+
+/// R-14's first two causes under `method.particle_boundary = "zero-gradient"`: the beads
+/// beside the side walls read the fluid as the first cell centres do, and the bottom row the
+/// interstitial inlet velocity and its own voidage. On the same lattice bed (every cell at
+/// the steady voidage, so every bead's drag should equal its weight), the wall ring now
+/// carries what the inner beads carry (ring/inner within 2 %; measured 0.997–1.001 in rows
+/// 1–3, where the mirror gives 0.32–0.58), and the bottom row's inner beads their weight
+/// within 5 % (measured 1.0005, the mirror 0.60; the interior rows still move by up to 13 %
+/// 0.05–0.1 s after the start as the flow redistributes, which the 5 % leaves room for).
+#[test]
+fn a_zero_gradient_reading_carries_the_wall_and_bottom_beads() {
+    let (rows, _run, _cell, _width, _ny) =
+        lattice_bed(magbed::coupling::ParticleBoundary::ZeroGradient);
+    for (j, r) in rows.iter().enumerate() {
+        eprintln!(
+            "cell row {}: inner F/W {:.4}; wall ring F/W {:.4}",
+            j + 1,
+            mean(r.inner),
+            mean(r.ring)
+        );
+    }
+    for (j, row) in rows.iter().enumerate().take(3) {
+        let ratio = mean(row.ring) / mean(row.inner);
+        assert!(
+            (ratio - 1.0).abs() < 0.02,
+            "row {}: ring/inner = {ratio}",
+            j + 1
+        );
+    }
+    assert!(
+        (mean(rows[0].inner) - 1.0).abs() < 0.05,
+        "bottom row: {}",
+        mean(rows[0].inner)
+    );
 }

@@ -634,6 +634,18 @@ impl CentredFields {
         }
     }
 
+    /// Sets ε in the inlet ghost row (j = 0) to the first row's (zero gradient,
+    /// [`ParticleBoundary::ZeroGradient`]) in slot 0, in place of the fluid's ε = 1.
+    pub fn set_inlet_voidage_zero_gradient(&mut self, grid: &Grid) {
+        let d = grid.cell_dims();
+        let idx = |i: usize, j: usize, k: usize| (i * d[1] + j) * d[2] + k;
+        for i in 0..d[0] {
+            for k in 0..d[2] {
+                self.values[idx(i, 0, k)][0] = self.values[idx(i, 1, k)][0];
+            }
+        }
+    }
+
     /// Copies ε (a cell-centred field of this grid) into slot 0.
     pub fn set_voidage(&mut self, eps: &Field) {
         for (v, e) in self.values.iter_mut().zip(&eps.data) {
@@ -823,6 +835,112 @@ pub fn vorticity(grid: &Grid, u: &[Field; 3], out: &mut [Field; 3]) {
                     if inner != [i, j, k] {
                         let v = field.at(inner);
                         field.set([i, j, k], v);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// How the fluid fields are read beyond the column's faces when they are interpolated to the
+/// beads (the thesis does not say, R-14).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParticleBoundary {
+    /// The fluid solver's own ghosts: a tangential velocity mirrored at a wall (no slip,
+    /// `u_G = −u_P`, so a bead beside a wall meets about u/2), the superficial inlet velocity
+    /// on the inlet face, ε = 1 in the inlet ghost; the reactions given to ghost nodes are
+    /// not in the fluid's equations.
+    #[default]
+    Mirror,
+    /// Zero gradient: a ghost reads as its interior neighbour for the tangential velocities
+    /// and for ε (the thesis's Ch. 4.2.3: "in practice the boundary condition ε = 1 is
+    /// usually replaced by ∂ε/∂n = 0 … justified by the finite size of the computational
+    /// cell being larger than the particle size"), and the inlet face gives the interstitial
+    /// `u_y/ε` of the first cell row, as the first interior face does; a bead between the
+    /// last node and the wall meets the last node's fluid, as a cell-value reading (no
+    /// interpolation) would give it. The reactions given to ghost nodes and to the inlet face
+    /// are added to the interior node they read (the adjoint), so the fluid receives all of
+    /// them. The fluid solver's own boundary conditions are unchanged.
+    ZeroGradient,
+}
+
+/// The velocity fields as [`ParticleBoundary::ZeroGradient`] reads them at the beads: `u` with
+/// its tangential ghosts set to their interior neighbours and the inlet face of `u_y`
+/// divided by the first cell row's voidage `eps` (written into `view`, which has `u`'s
+/// shapes).
+pub fn particle_view_velocity(grid: &Grid, u: &[Field; 3], eps: &Field, view: &mut [Field; 3]) {
+    let l = grid.cells;
+    for d in 0..3 {
+        view[d].data.clone_from(&u[d].data);
+        let dims = u[d].dims;
+        for a in (0..3).filter(|&a| a != d) {
+            crate::fluid::grid::for_each_in_box(
+                [0, 0, 0],
+                [dims[0] - 1, dims[1] - 1, dims[2] - 1],
+                |n| {
+                    let mut m = n;
+                    if n[a] == 0 {
+                        m[a] = 1;
+                    } else if n[a] == l[a] + 1 {
+                        m[a] = l[a];
+                    } else {
+                        return;
+                    }
+                    let v = view[d].at(m);
+                    view[d].set(n, v);
+                },
+            );
+        }
+    }
+    for i in 0..l[0] + 2 {
+        for k in 0..l[2] + 2 {
+            let e = eps.at([i.clamp(1, l[0]), 1, k.clamp(1, l[2])]);
+            let v = view[1].at([i, 0, k]) / e;
+            view[1].set([i, 0, k], v);
+        }
+    }
+}
+
+/// The adjoint of [`particle_view_velocity`] for the reactions on the staggered nodes: what
+/// was given to a tangential ghost node goes to the interior node it reads, and what was
+/// given to the inlet face of `u_y` to the first interior face (`force` in N, or drag
+/// coefficients in kg/s; the ghosts and the inlet face are left at 0).
+pub fn fold_particle_ghosts(grid: &Grid, force: &mut [Field; 3]) {
+    let l = grid.cells;
+    for (d, field) in force.iter_mut().enumerate() {
+        let dims = field.dims;
+        // Axis by axis, edges and corners passing on what they hold to the next axis's fold.
+        for a in (0..3).filter(|&a| a != d) {
+            crate::fluid::grid::for_each_in_box(
+                [0, 0, 0],
+                [dims[0] - 1, dims[1] - 1, dims[2] - 1],
+                |n| {
+                    let mut m = n;
+                    if n[a] == 0 {
+                        m[a] = 1;
+                    } else if n[a] == l[a] + 1 {
+                        m[a] = l[a];
+                    } else {
+                        return;
+                    }
+                    let g = field.at(n);
+                    if g != 0.0 {
+                        let v = field.at(m) + g;
+                        field.set(m, v);
+                        field.set(n, 0.0);
+                    }
+                },
+            );
+        }
+        if d == 1 {
+            for i in 1..=l[0] {
+                for k in 1..=l[2] {
+                    let g = field.at([i, 0, k]);
+                    if g != 0.0 {
+                        let v = field.at([i, 1, k]) + g;
+                        field.set([i, 1, k], v);
+                        field.set([i, 0, k], 0.0);
                     }
                 }
             }

@@ -18,8 +18,8 @@ pub mod stability;
 pub mod trilinear;
 
 pub use fluid_fields::{
-    CentredFields, FluidLattices, FluidStencils, Reactions, SharedStencils, StencilBlock,
-    VoidageMap,
+    CentredFields, FluidLattices, FluidStencils, ParticleBoundary, Reactions, SharedStencils,
+    StencilBlock, VoidageMap,
 };
 pub use particle_forces::{FluidForce, FluidForceModel, drag_factor_for_field, fluid_force};
 pub use trilinear::{Lattice, Stencil};

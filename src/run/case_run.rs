@@ -305,6 +305,7 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
             forces,
             implicit_drag: case.method.implicit_drag,
             implicit_particle_drag: case.method.implicit_drag_particles,
+            particle_boundary: case.method.particle_boundary,
         },
     )
 }

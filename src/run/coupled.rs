@@ -89,6 +89,9 @@ pub struct CoupledConfig {
     /// only the fluid's side of the exchange implicitly (its a_P): the smallest departure
     /// from App. B.2 that lifts the fluid-side limit of R-11 (`method.implicit_drag_particles`).
     pub implicit_particle_drag: bool,
+    /// How the fluid is read beyond the column's faces at the beads, and where the reactions
+    /// given there go (R-14; `method.particle_boundary`).
+    pub particle_boundary: crate::coupling::ParticleBoundary,
 }
 
 /// What one coupled fluid step did.
@@ -240,6 +243,9 @@ pub struct Coupled {
     /// given to the cell centres over the sub-steps, for [`CoupledReport::explicit_exchange`].
     exchange: Field,
     vorticity: [Field; 3],
+    /// With [`crate::coupling::ParticleBoundary::ZeroGradient`]: the velocities as the beads
+    /// read them this fluid step.
+    u_view: [Field; 3],
     radius: f64,
     times: CoupledTimes,
 }
@@ -279,6 +285,7 @@ impl Coupled {
         let accumulated = Reactions::new(&g);
         let vorticity = [0, 1, 2].map(|_| Field::new(g.cell_dims(), 0.0));
         let exchange = Field::new(g.cell_dims(), 0.0);
+        let u_view = [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
         let lattices = SharedStencils::new(&FluidLattices::new(&g)).ok_or_else(|| {
             RunError::Setup("the staggered lattices do not share their 1-D bases".into())
         })?;
@@ -292,6 +299,7 @@ impl Coupled {
             accumulated,
             exchange,
             vorticity,
+            u_view,
             radius,
             times: CoupledTimes::default(),
         };
@@ -379,16 +387,38 @@ impl Coupled {
             reynolds: Vec::with_capacity(n),
             reynolds_rotation: Vec::with_capacity(n),
         };
+        // The fields as the beads read them (R-14, `particle_boundary`).
+        let zero_gradient =
+            self.config.particle_boundary == crate::coupling::ParticleBoundary::ZeroGradient;
+        let mut view = None;
+        let mut eps_read = None;
+        if zero_gradient {
+            let mut u = [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
+            crate::coupling::fluid_fields::particle_view_velocity(g, &s.u, &s.eps, &mut u);
+            view = Some(u);
+            let mut e = s.eps.clone();
+            for i in 0..e.dims[0] {
+                for k in 0..e.dims[2] {
+                    let v = e.at([i, 1, k]);
+                    e.set([i, 0, k], v);
+                }
+            }
+            eps_read = Some(e);
+        }
+        let (u_read, e_read) = (
+            view.as_ref().unwrap_or(&s.u),
+            eps_read.as_ref().unwrap_or(&s.eps),
+        );
         for ((x, v), omega) in st.positions().iter().zip(st.velocities()).zip(st.spins()) {
             let at = self.lattices.stencils(*x);
-            let u = at.velocity(&s.u);
+            let u = at.velocity(u_read);
             let w = Vec3::new(
                 at.centred(&curl[0]),
                 at.centred(&curl[1]),
                 at.centred(&curl[2]),
             );
             out.voidage
-                .push(at.centred(&s.eps).clamp(f64::MIN_POSITIVE, 1.0));
+                .push(at.centred(e_read).clamp(f64::MIN_POSITIVE, 1.0));
             out.reynolds
                 .push(crate::drag::particle_reynolds(&fluid, d_p, (u - v).norm())?);
             out.reynolds_rotation.push(crate::lift::rotation_reynolds(
@@ -437,6 +467,16 @@ impl Coupled {
             &mut self.vorticity,
         );
         self.centred.set_vorticity(&self.vorticity);
+        let zero_gradient =
+            self.config.particle_boundary == crate::coupling::ParticleBoundary::ZeroGradient;
+        if zero_gradient {
+            crate::coupling::fluid_fields::particle_view_velocity(
+                &self.fluid.grid,
+                &self.fluid.state.u,
+                &self.fluid.state.eps,
+                &mut self.u_view,
+            );
+        }
         let fluid = self.fluid.config.fluid;
         let d_p = 2.0 * self.radius;
         let mut lift_skipped = 0;
@@ -461,6 +501,10 @@ impl Coupled {
             solid = self.update_voidage()?;
             self.times.voidage += lap(&mut clock);
             self.centred.set_voidage(&self.fluid.state.eps);
+            if zero_gradient {
+                self.centred
+                    .set_inlet_voidage_zero_gradient(&self.fluid.grid);
+            }
             let n = self.engine.state().len();
             let dt_over_m = self.engine.config().dt / self.engine.state().species().mass();
             // The beads in blocks of `LANES`: the fluid state interpolated to each bead of
@@ -472,7 +516,12 @@ impl Coupled {
                 let st = self.engine.state();
                 self.lattices
                     .fill_block(&st.positions()[start..start + m], &mut block_stencils);
-                block_stencils.velocity(&self.fluid.state.u, &mut inputs.u);
+                let u_read = if zero_gradient {
+                    &self.u_view
+                } else {
+                    &self.fluid.state.u
+                };
+                block_stencils.velocity(u_read, &mut inputs.u);
                 // ε and ∇×u from one read of the packed centre nodes.
                 block_stencils.centred4(self.centred.values(), &mut centred);
                 for (l, i) in (start..start + m).enumerate() {
@@ -583,6 +632,20 @@ impl Coupled {
                 .zip(self.accumulated.coefficient(d))
             {
                 *dst = src * k;
+            }
+        }
+        if zero_gradient {
+            let g = self.fluid.grid;
+            let s = &mut self.fluid.state;
+            crate::coupling::fluid_fields::fold_particle_ghosts(&g, &mut s.force);
+            crate::coupling::fluid_fields::fold_particle_ghosts(&g, &mut s.drag);
+            // What the fluid's equations now receive, from the folded nodes.
+            for d in 0..3 {
+                let b: f64 = s.force[d].data.iter().sum();
+                let ku: f64 = (s.drag[d].data.iter().zip(&s.u[d].data))
+                    .map(|(kd, u)| kd * u)
+                    .sum();
+                given[d] = (b - ku) * self.config.dt_ratio as f64;
             }
         }
         let explicit_exchange = if explicit_fluid {
