@@ -875,22 +875,10 @@ pub fn particle_view_velocity(grid: &Grid, u: &[Field; 3], eps: &Field, view: &m
         view[d].data.clone_from(&u[d].data);
         let dims = u[d].dims;
         for a in (0..3).filter(|&a| a != d) {
-            crate::fluid::grid::for_each_in_box(
-                [0, 0, 0],
-                [dims[0] - 1, dims[1] - 1, dims[2] - 1],
-                |n| {
-                    let mut m = n;
-                    if n[a] == 0 {
-                        m[a] = 1;
-                    } else if n[a] == l[a] + 1 {
-                        m[a] = l[a];
-                    } else {
-                        return;
-                    }
-                    let v = view[d].at(m);
-                    view[d].set(n, v);
-                },
-            );
+            for_each_ghost(dims, a, l[a], |n, m| {
+                let v = view[d].at(m);
+                view[d].set(n, v);
+            });
         }
     }
     for i in 0..l[0] + 2 {
@@ -900,6 +888,28 @@ pub fn particle_view_velocity(grid: &Grid, u: &[Field; 3], eps: &Field, view: &m
             view[1].set([i, 0, k], v);
         }
     }
+}
+
+/// Calls `f(ghost, interior)` for every node of an array of `dims` on the two ghost planes
+/// across axis `a` (index 0 and `cells + 1`), with the interior node next to it (1 and
+/// `cells`).
+fn for_each_ghost(
+    dims: [usize; 3],
+    a: usize,
+    cells: usize,
+    mut f: impl FnMut([usize; 3], [usize; 3]),
+) {
+    crate::fluid::grid::for_each_in_box([0, 0, 0], [dims[0] - 1, dims[1] - 1, dims[2] - 1], |n| {
+        let mut m = n;
+        if n[a] == 0 {
+            m[a] = 1;
+        } else if n[a] == cells + 1 {
+            m[a] = cells;
+        } else {
+            return;
+        }
+        f(n, m);
+    });
 }
 
 /// The adjoint of [`particle_view_velocity`] for the reactions on the staggered nodes: what
@@ -912,26 +922,14 @@ pub fn fold_particle_ghosts(grid: &Grid, force: &mut [Field; 3]) {
         let dims = field.dims;
         // Axis by axis, edges and corners passing on what they hold to the next axis's fold.
         for a in (0..3).filter(|&a| a != d) {
-            crate::fluid::grid::for_each_in_box(
-                [0, 0, 0],
-                [dims[0] - 1, dims[1] - 1, dims[2] - 1],
-                |n| {
-                    let mut m = n;
-                    if n[a] == 0 {
-                        m[a] = 1;
-                    } else if n[a] == l[a] + 1 {
-                        m[a] = l[a];
-                    } else {
-                        return;
-                    }
-                    let g = field.at(n);
-                    if g != 0.0 {
-                        let v = field.at(m) + g;
-                        field.set(m, v);
-                        field.set(n, 0.0);
-                    }
-                },
-            );
+            for_each_ghost(dims, a, l[a], |n, m| {
+                let g = field.at(n);
+                if g != 0.0 {
+                    let v = field.at(m) + g;
+                    field.set(m, v);
+                    field.set(n, 0.0);
+                }
+            });
         }
         if d == 1 {
             for i in 1..=l[0] {
