@@ -1,4 +1,4 @@
-//! Coupled benchmark (issue 6, item 9): particle-steps per second of the coupled CFD-DPM step
+//! Coupled benchmark: particle-steps per second of the coupled CFD-DPM step
 //! (Fig. 4.1) on the thesis's geometry, and the share of each phase.
 //!
 //! ```text
@@ -40,7 +40,7 @@ use magbed::case::Case;
 use magbed::particles::Engine;
 
 /// The coupled step's particle-steps per second on the thesis's sample geometry, its phase
-/// shares and the ratio to the particle engine alone (issue 6, item 9).
+/// shares and the ratio to the particle engine alone.
 #[derive(Debug, Parser)]
 #[command(name = "bench_coupled")]
 struct Args {

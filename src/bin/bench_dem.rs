@@ -1,4 +1,4 @@
-//! DEM benchmark of the particle engine (issue 5, item 7): a settled bed of the thesis's beads
+//! DEM benchmark of the particle engine: a settled bed of the thesis's beads
 //! (d_p 2.63 mm, ρ_p 1181 kg/m³, χ_P 0.264) in the 0.10 × 0.45 × 0.05 m column, gravity, Hooke
 //! contacts k_n 80, k_t 8 N/m, e 0.9, γ 0.3 (dashpots from the effective mass, K-6),
 //! Δt = 2·10⁻⁴ s, forward Euler, no fluid; measured with the field off and on (uniform
@@ -28,7 +28,7 @@
 //! spins, forces, torques and wall histories in array order, and `snapshot` over the postcard
 //! bytes of [`Engine::snapshot`] (which adds the contact list with every pair's history, the
 //! magnetic list and the Verlet positions). A change meant to be bit-identical must leave both
-//! unchanged (issue 5: the engine is a reference others compare against).
+//! unchanged (the engine is a reference others compare against).
 //!
 //! `--skin S` fixes the Verlet skin of the timed runs at `S d_p` (default: the engine's
 //! adaptive skin, 0.1–0.5 d_p; settling always uses the default).
@@ -54,7 +54,7 @@ use magbed::particles::{BedMagnetics, Domain, Engine, EngineConfig, ParticleStat
 use magbed::properties::Particle;
 
 /// The particle engine's particle-steps per second on a settled bed of the thesis's beads,
-/// field off and on (issue 5, item 7).
+/// field off and on.
 #[derive(Debug, Parser)]
 #[command(name = "bench_dem")]
 struct Args {

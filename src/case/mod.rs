@@ -61,7 +61,7 @@ pub struct Case {
     /// Timeline events (App. B.5).
     #[serde(default)]
     pub timeline: Vec<Event>,
-    /// Run-time invariant checks (not in Particle-X; issue 7).
+    /// Run-time invariant checks (not in Particle-X).
     #[serde(default)]
     pub checks: Checks,
 }

@@ -387,7 +387,7 @@ impl Engine {
         self.last
     }
 
-    /// Everything of the engine that changes as it steps, for a checkpoint (issue 7): the
+    /// Everything of the engine that changes as it steps, for a checkpoint: the
     /// whole state (positions, velocities, spins, forces, moments, integrator history, wall
     /// histories), the contact list with every pair's tangential history, the magnetic list,
     /// the Verlet reference positions, the step counter and the last report. With the same

@@ -1,4 +1,4 @@
-//! Instruction sets the bed kernels are compiled for, chosen at run time (issue 5).
+//! Instruction sets the bed kernels are compiled for, chosen at run time.
 //!
 //! The crate is built for the baseline x86-64 target (SSE2: two `f64` per vector). The hot
 //! kernels ([`super::magnetic::aligned_dipole_forces`]) are also compiled, from the very same

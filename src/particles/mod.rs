@@ -10,7 +10,7 @@
 //! | magnetics over the bed | [`magnetic`] | 2.2-6, 2.2-43, 2.2-44, 2.2-49, 2.2-50, K-8 | `tests/particle_magnetics.rs`, `tests/particle_magnetic_pair.rs` |
 //! | one time step, checks | [`engine`] | 4.2-21, 4.2-22, 4.2-23 (K-9) | `tests/particle_engine.rs` |
 //!
-//! The benchmark of issue 5 (a settled bed of 10 000 and 50 000 beads, field off and on) is
+//! The DEM benchmark (a settled bed of 10 000 and 50 000 beads, field off and on) is
 //! `cargo run --release --bin bench_dem` (`src/bin/bench_dem.rs`).
 //!
 //! # Conventions

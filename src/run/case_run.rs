@@ -836,7 +836,7 @@ fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> {
     Ok(text)
 }
 
-/// How a run is driven besides its case (issue 7).
+/// How a run is driven besides its case.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
     /// Simulated seconds between checkpoints; `None` writes only the final one of a failure

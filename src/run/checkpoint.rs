@@ -1,4 +1,4 @@
-//! Checkpoints of a coupled run (issue 7): the complete state, written atomically, read
+//! Checkpoints of a coupled run: the complete state, written atomically, read
 //! back refusing anything from another format, another magbed or another case.
 //!
 //! # File layout (`*.mbck`)

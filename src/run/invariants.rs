@@ -1,4 +1,4 @@
-//! Invariants a coupled run checks while it runs (issue 7, item 4), every
+//! Invariants a coupled run checks while it runs, every
 //! `checks.every` fluid steps:
 //!
 //! 1. **Solid volume**: the particle volume assigned to the voidage cells equals `N V_p`
