@@ -146,40 +146,76 @@ pub fn initial_bed(case: &Case, base: &Path) -> Result<BedFile, RunError> {
     })
 }
 
-/// The voidage of a bed from its height as the time series reads it (`1 − N V_p/(A H)`, H the
-/// 95 % bed height of [`bed_height`] over the case's columns of two cells).
-pub fn voidage_from_height(positions: &[Vec3], case: &Case) -> Result<f64, RunError> {
+/// The bed height of beads at `positions` (m) as the time series reads it: per column of
+/// 2 × 2 fluid cells of the case the height below which 95 % of its beads lie, averaged over
+/// the columns ([`bed_height`]); 0 without beads.
+pub fn bed_height_95(positions: &[Vec3], case: &Case) -> Result<f64, RunError> {
     let c = &case.column;
     if positions.is_empty() {
-        return Ok(1.0);
+        return Ok(0.0);
     }
     let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
-    let h = bed_height(positions, c.width, c.depth, columns, 0.95)?;
-    let v_p = 4.0 / 3.0 * std::f64::consts::PI * case.particles.radius.powi(3);
-    Ok(1.0 - positions.len() as f64 * v_p / (c.width * c.depth * h))
+    Ok(bed_height(positions, c.width, c.depth, columns, 0.95)?)
 }
 
-/// The voidage of a bed's interior: the box two diameters in from the side walls, the floor
-/// and the 95 % bed height ([`crate::run::settle::interior_box`]), solid volumes cut exactly
-/// ([`crate::analysis::packing::packing_figures`]); `None` for a bed too shallow or narrow
-/// to have one. A wall orders the beads beside it and loosens them, so in a narrow column the
-/// bulk voidage from the height reads above the interior's.
-pub fn interior_voidage(positions: &[Vec3], case: &Case) -> Result<Option<f64>, RunError> {
+/// `1 − N V_p/(A H)`: the voidage of `n` beads of volume `v_p` (m³) in the case's column up to
+/// `height` (m); 1 for a bed of no height.
+fn voidage_below(n: usize, v_p: f64, case: &Case, height: f64) -> f64 {
     let c = &case.column;
+    if height > 0.0 {
+        1.0 - n as f64 * v_p / (c.width * c.depth * height)
+    } else {
+        1.0
+    }
+}
+
+/// The volume of one of the case's beads, `π d_p³/6` (m³), as [`Particle::volume`] gives it.
+fn bead_volume(case: &Case) -> f64 {
+    Particle {
+        d_p: 2.0 * case.particles.radius,
+        rho_p: case.particles.density,
+        chi_p: case.particles.susceptibility,
+    }
+    .volume()
+}
+
+/// The voidage of a bed from its height as the time series reads it (`1 − N V_p/(A H)`, H
+/// from [`bed_height_95`]).
+pub fn voidage_from_height(positions: &[Vec3], case: &Case) -> Result<f64, RunError> {
+    let h = bed_height_95(positions, case)?;
+    Ok(voidage_below(positions.len(), bead_volume(case), case, h))
+}
+
+/// The packing of a bed's interior: the box two diameters in from the side walls, the floor
+/// and the 95 % bed height ([`bed_height_95`], [`crate::run::settle::interior_box`]), solid
+/// volumes cut exactly ([`crate::analysis::packing::packing_figures`]), with the box
+/// (`lo`, `hi`, m); `None` for a bed too shallow or narrow to have one.
+pub fn interior_packing(
+    positions: &[Vec3],
+    case: &Case,
+) -> Result<Option<(crate::analysis::packing::PackingFigures, [Vec3; 2])>, RunError> {
     if positions.is_empty() {
         return Ok(None);
     }
-    let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
-    let h = bed_height(positions, c.width, c.depth, columns, 0.95)?;
+    let c = &case.column;
+    let h = bed_height_95(positions, case)?;
     let r = case.particles.radius;
     Ok(
         match crate::run::settle::interior_box(r, c.width, c.depth, h) {
-            Some((lo, hi)) => {
-                Some(crate::analysis::packing::packing_figures(positions, r, lo, hi)?.voidage)
-            }
+            Some((lo, hi)) => Some((
+                crate::analysis::packing::packing_figures(positions, r, lo, hi)?,
+                [lo, hi],
+            )),
             None => None,
         },
     )
+}
+
+/// The voidage of a bed's interior ([`interior_packing`]); `None` for a bed too shallow or
+/// narrow to have one. A wall orders the beads beside it and loosens them, so in a narrow
+/// column the bulk voidage from the height reads above the interior's.
+pub fn interior_voidage(positions: &[Vec3], case: &Case) -> Result<Option<f64>, RunError> {
+    Ok(interior_packing(positions, case)?.map(|(f, _)| f.voidage))
 }
 
 /// The warning for a close-packed start denser than random close packing (a crystal: stiffer
@@ -550,12 +586,7 @@ fn series_row(
     let st = run.engine.state();
     let c = &case.column;
     let height = bed_height_of(run, case)?;
-    let solid = st.len() as f64 * st.species().volume();
-    let voidage = if height > 0.0 {
-        1.0 - solid / (c.width * c.depth * height)
-    } else {
-        1.0
-    };
+    let voidage = voidage_below(st.len(), st.species().volume(), case, height);
     let centre = probe_pressures(run);
     let drop = centre[0].1 - centre[centre.len() - 1].1;
     let rho_f = case.fluid.density;
@@ -614,17 +645,9 @@ fn series_row(
     })
 }
 
-/// The bed height of the run's present state, m: per column of 2 × 2 fluid cells the height
-/// below which 95 % of its particles lie, averaged over the columns (0 without particles).
+/// The bed height of the run's present state, m ([`bed_height_95`]).
 fn bed_height_of(run: &Coupled, case: &Case) -> Result<f64, RunError> {
-    let st = run.engine.state();
-    let c = &case.column;
-    let columns = [c.cells[0].div_ceil(2).max(1), c.cells[2].div_ceil(2).max(1)];
-    Ok(if st.is_empty() {
-        0.0
-    } else {
-        bed_height(st.positions(), c.width, c.depth, columns, 0.95)?
-    })
+    bed_height_95(run.engine.state().positions(), case)
 }
 
 /// Sectors of the run's radial map: out to 8 r_p (four diameters, the "multiples of the

@@ -20,10 +20,10 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::case_run::{build, voidage_from_height};
+use super::case_run::{build, interior_packing, voidage_from_height};
 use super::coupled::{Coupled, RunError};
 use crate::Vec3;
-use crate::analysis::packing::{PackingFigures, packing_figures};
+use crate::analysis::packing::PackingFigures;
 use crate::case::{Case, InitialPositions};
 
 /// How a bed is settled ([`settle`]).
@@ -244,18 +244,9 @@ pub fn settle(
         }
     }
     let st = run.engine.state();
-    let c = &settling.column;
-    let r = settling.particles.radius;
     let voidage = voidage_from_height(st.positions(), &settling)?;
-    let v_p = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-    let surface = st.len() as f64 * v_p / (c.width * c.depth * (1.0 - voidage));
-    let interior = match interior_box(r, c.width, c.depth, surface) {
-        Some((lo, hi)) => Some((
-            packing_figures(st.positions(), r, lo, hi)?,
-            [[lo.x, lo.y, lo.z], [hi.x, hi.y, hi.z]],
-        )),
-        None => None,
-    };
+    let interior = interior_packing(st.positions(), &settling)?
+        .map(|(f, [lo, hi])| (f, [[lo.x, lo.y, lo.z], [hi.x, hi.y, hi.z]]));
     let report = SettleReport {
         status,
         time: run.fluid.state.time,
