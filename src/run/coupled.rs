@@ -637,6 +637,22 @@ impl Coupled {
         if zero_gradient {
             let g = self.fluid.grid;
             let s = &mut self.fluid.state;
+            // The inlet face's velocity is prescribed: the implicit drag's `K u` there is
+            // known, at the velocity the beads read (`u_view`: u_y/ε of the first row), so it
+            // goes to the first row as a force, and the exchange stays equal and opposite.
+            // (A tangential ghost reads as its interior node, so its coefficient folds as it
+            // is.) The inlet row's side ghosts too: they read the inlet face beside them.
+            let dims = s.drag[1].dims;
+            for i in 0..dims[0] {
+                for k in 0..dims[2] {
+                    let kd = s.drag[1].at([i, 0, k]);
+                    if kd != 0.0 {
+                        let f = s.force[1].at([i, 0, k]) - kd * self.u_view[1].at([i, 0, k]);
+                        s.force[1].set([i, 0, k], f);
+                        s.drag[1].set([i, 0, k], 0.0);
+                    }
+                }
+            }
             crate::coupling::fluid_fields::fold_particle_ghosts(&g, &mut s.force);
             crate::coupling::fluid_fields::fold_particle_ghosts(&g, &mut s.drag);
             // What the fluid's equations now receive, from the folded nodes.
