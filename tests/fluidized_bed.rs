@@ -8,28 +8,31 @@
 //! same (hydrostatic buoyancy, Eq. 2.2-5), so both must give the same ε; only the pressure
 //! differs. At 5 LPM (u0 = 0.0170 m/s, Table 3.1) the steady bed has ε = 0.5766.
 //!
-//! Two tests:
+//! The tests:
 //!
-//! 1. `a_bed_at_the_steady_voidage_is_carried_by_the_drag` (CI): 288 beads on a simple cubic
+//! 1. `a_fluidized_bed_rests_on_nothing` (CI): the thesis's method from a settled bed at 5
+//!    and 8 LPM: the fluid carries the bed's buoyant weight within 2 %, and Δp·A equals it
+//!    within 2 % under the consistent form.
+//! 2. `a_bed_at_the_steady_voidage_is_carried_by_the_drag` (CI): 288 beads on a simple cubic
 //!    lattice whose spacing makes every voidage cell exactly ε = 0.5766 (each cell holds
-//!    2 × 2 × 2 whole spheres), with the inlet at u0 from the start. After 0.1 s the fluid
-//!    has settled to `u0/ε` in the bed and the beads of the bed's interior cell rows must
-//!    feel a drag equal to their weight. Measures the mean vertical fluid force over W per
-//!    cell row.
-//! 2. `a_packed_bed_expands_to_the_steady_voidage` (`#[ignore]`, ≈ 25 s in release, far
+//!    2 × 2 × 2 whole spheres), with the inlet at u0 from the start, read through the no-slip
+//!    mirror. After 0.1 s the fluid has settled to `u0/ε` in the bed and the beads of the
+//!    bed's interior cell rows must feel a drag equal to their weight; the mirror's shortfall
+//!    beside the walls and at the inlet is pinned.
+//! 3. `a_zero_gradient_reading_carries_the_wall_and_bottom_beads` (CI): the same lattice read
+//!    through zero-gradient ghosts (the default), on 5 mm and 10 mm voidage cells.
+//! 4. `a_packed_bed_expands_to_the_steady_voidage` (`#[ignore]`, ≈ 25 s in release, far
 //!    beyond CI in the debug profile): 2000 beads close-packed in a 0.03 × 0.10 × 0.03 m
 //!    column fluidized at 5 LPM for 3 s, voidage time-averaged over the last second.
 //!    `cargo test --release --test fluidized_bed -- --ignored --nocapture`.
 //!
-//! What the coupled model gives (findings, docs/DEVIATIONS.md R-14): the interior of the bed
-//! reaches the steady-bed voidage within about 0.01, but the bed does not float as a whole:
-//! the beads of the first cell row (the inlet face carries u0, not u0/ε, so the velocity the
-//! beads there interpolate is low) and of the top cell row (ε and u interpolated across the
-//! free surface) feel 40–70 % of their weight, and the floor carries them through contacts —
-//! about 9 % of the bed's weight in total. The voidage from the 95 % bed height
-//! `1 − N V_p/(A H)` therefore reads well below the steady-bed value (0.506 against 0.577
-//! in test 2): part of that is the definition itself (centres, 95 %: a uniform bed of the
-//! steady voidage reads 0.543), the rest the denser floor and surface rows.
+//! What the coupled model gives (findings, docs/DEVIATIONS.md R-14): read through the
+//! fluid solver's own ghosts (the no-slip mirror, the superficial inlet velocity, ε = 1 below
+//! the inlet), the beads beside the walls and in the first cell row feel 30–70 % of their
+//! weight and the floor carries them: 6–10 % of the bed's weight, the bed 12–20 % low.
+//! Read through zero-gradient ghosts the bed rests on nothing. The voidage from the 95 % bed
+//! height `1 − N V_p/(A H)` reads below the steady-bed value by its definition (centres,
+//! 95 %: a uniform bed of 0.5766 in test 4's column reads 0.543).
 
 use std::path::Path;
 
@@ -103,6 +106,7 @@ fn mean(s: (usize, f64)) -> f64 {
 /// width and the number of bed rows.
 fn lattice_bed(
     boundary: magbed::coupling::ParticleBoundary,
+    cell_ratio: usize,
 ) -> (Vec<RowForce>, Coupled, f64, f64, usize) {
     let eps = steady_voidage();
     let bead = magbed::properties::Particle::thesis();
@@ -123,7 +127,7 @@ fn lattice_bed(
         }
     }
     let dir = std::env::temp_dir().join(format!(
-        "magbed-fluidized-{boundary:?}-{}",
+        "magbed-fluidized-{boundary:?}-{cell_ratio}-{}",
         std::process::id()
     ));
     std::fs::create_dir_all(&dir).unwrap();
@@ -135,7 +139,7 @@ fn lattice_bed(
     case.column.depth = width;
     case.column.height = ny as f64 * cell;
     case.column.cells = [nx, ny, nx];
-    case.column.cell_ratio = 1;
+    case.column.cell_ratio = cell_ratio;
     case.method.particle_boundary = boundary;
     case.method.initial_positions = InitialPositions::File {
         path: "lattice.txt".into(),
@@ -143,8 +147,9 @@ fn lattice_bed(
     let mut run = magbed::run::build(&case, &dir).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     // Every bed cell starts at exactly the steady voidage (round-off of the sphere–box
-    // volumes): the set-up is what the test claims.
-    for j in 1..=ny_bed {
+    // volumes): the set-up is what the test claims. (With 10 mm voidage cells the top
+    // fluid row of the bed interpolates toward the empty cells above it.)
+    for j in 1..=ny_bed + 1 - cell_ratio {
         let e = run.fluid.state.eps.at([2, j, 2]);
         assert!((e - eps).abs() < 1e-12, "cell row {j}: ε = {e}");
     }
@@ -162,7 +167,7 @@ fn lattice_bed(
 #[test]
 fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
     let (rows, run, _cell, _width, ny_bed) =
-        lattice_bed(magbed::coupling::ParticleBoundary::Mirror);
+        lattice_bed(magbed::coupling::ParticleBoundary::Mirror, 1);
     let nx = 4;
     // Continuity: the superficial velocity ε u_y through the interior faces of the bed
     // (faces 1..3, ε on a face the mean of its two cells), averaged over the cross-section,
@@ -298,16 +303,19 @@ fn a_packed_bed_expands_to_the_steady_voidage() {
 /// interstitial inlet velocity and its own voidage. On the same lattice bed (every cell at
 /// the steady voidage, so every bead's drag should equal its weight), the wall ring now
 /// carries what the inner beads carry (ring/inner within 2 %; measured 0.997–1.001 in rows
-/// 1–3, where the mirror gives 0.32–0.58), and the bottom row's inner beads their weight
-/// within 5 % (measured 1.0005, the mirror 0.60; the interior rows still move by up to 13 %
-/// 0.05–0.1 s after the start as the flow redistributes, which the 5 % leaves room for).
-#[test]
-fn a_zero_gradient_reading_carries_the_wall_and_bottom_beads() {
+/// 1–3 on 5 mm voidage cells and 0.995–1.001 on 10 mm ones, where the mirror gives
+/// 0.32–0.58), and the bottom row's inner beads their weight within 5 % (measured 1.0005
+/// and 1.0106, the mirror 0.60; the interior rows still move by up to 26 % 0.05–0.1 s after
+/// the start as the flow redistributes, which the 5 % leaves room for).
+#[rstest::rstest]
+#[case::on_5_mm_voidage_cells(1)]
+#[case::on_10_mm_voidage_cells(2)]
+fn a_zero_gradient_reading_carries_the_wall_and_bottom_beads(#[case] cell_ratio: usize) {
     let (rows, _run, _cell, _width, _ny) =
-        lattice_bed(magbed::coupling::ParticleBoundary::ZeroGradient);
+        lattice_bed(magbed::coupling::ParticleBoundary::ZeroGradient, cell_ratio);
     for (j, r) in rows.iter().enumerate() {
         eprintln!(
-            "cell row {}: inner F/W {:.4}; wall ring F/W {:.4}",
+            "CELLRATIO {cell_ratio}, cell row {}: inner F/W {:.4}; wall ring F/W {:.4}",
             j + 1,
             mean(r.inner),
             mean(r.ring)
@@ -326,4 +334,88 @@ fn a_zero_gradient_reading_carries_the_wall_and_bottom_beads() {
         "bottom row: {}",
         mean(rows[0].inner)
     );
+}
+
+/// What the time series records each fluid step, collected.
+#[derive(Default)]
+struct Series(Vec<magbed::run::SeriesRow>);
+
+impl magbed::run::Progress for Series {
+    fn update(&mut self, _time: f64, _end: f64, row: &magbed::run::SeriesRow) {
+        self.0.push(row.clone());
+    }
+}
+
+/// The mean of `x` and its standard error from `blocks` block means (the blocks long
+/// against the bed's fluctuation time, so that their means are close to independent).
+fn mean_and_error(x: &[f64], blocks: usize) -> (f64, f64) {
+    let n = x.len() / blocks;
+    let means: Vec<f64> = x
+        .chunks_exact(n)
+        .map(|b| b.iter().sum::<f64>() / n as f64)
+        .collect();
+    let m = means.iter().sum::<f64>() / means.len() as f64;
+    let var = means.iter().map(|b| (b - m).powi(2)).sum::<f64>() / (means.len() - 1) as f64;
+    (m, (var / means.len() as f64).sqrt())
+}
+
+/// A fluidized bed rests on nothing (the textbook criterion; the manometer of Ch. 3 reads
+/// it): in a steady bed without field the beads' vertical fluid force (drag, lift, buoyancy)
+/// equals their buoyant weight, and under the consistent form (K-3: the fluid's pressure
+/// and gravity terms without ε) the dynamic Δp·A across the bed equals it too.
+///
+/// The thesis's method from its first step: 711 beads settled in the liquid at rest
+/// (`fixtures/beds/narrow_711.txt`, `magbed settle`, interior ε 0.415), App. B.2's explicit
+/// coupling (DTRATIO 50, no implicit drag), the beads reading the fluid through
+/// zero-gradient ghosts (`method.particle_boundary`, the default; R-14), a 0.02 × 0.08 ×
+/// 0.02 m column of 5 mm cells and voidage cells, the inlet at u0 from the start, at two flow
+/// rates of Table 3.1 (5 and 8 LPM). The bed expands for about 1.5 s; the figures are
+/// averaged over the last 2 s of 4 (200 fluid steps; 4 blocks of 0.5 s give the standard
+/// error of the mean).
+///
+/// Tolerance 2 % on both (the figure asked of a fluidized bed), against measured means
+/// 0.9954 ± 0.0017 and 1.0090 ± 0.0025 (5 LPM), 0.9996 ± 0.0003 and 1.0102 ± 0.0008 (8 LPM).
+/// With the no-slip mirror instead the same bed reads 0.899 and 0.830: the test
+/// fails on the reading it replaced. On 10 mm voidage cells this narrow column holds only
+/// 2 × 2 of them and its figures wander by ±0.009 between 0.5 s blocks; R-14 gives their
+/// balance in the wider column (0.988–1.000 over 15 s), and
+/// `a_zero_gradient_reading_carries_the_wall_and_bottom_beads` tests the reading on them.
+#[rstest::rstest]
+#[case::five_lpm_on_5_mm_voidage_cells(0.0170, 1)]
+#[case::eight_lpm_on_5_mm_voidage_cells(0.0287, 1)]
+fn a_fluidized_bed_rests_on_nothing(#[case] u0: f64, #[case] cell_ratio: usize) {
+    let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/cases");
+    let mut case = Case::from_toml_file(&cases.join("narrow_bed.toml")).unwrap();
+    // The shipped case is what the test claims: the thesis's method, without field.
+    assert!(!case.method.implicit_drag && !case.magnetic_field.enabled);
+    assert_eq!(
+        case.method.particle_boundary,
+        magbed::coupling::ParticleBoundary::ZeroGradient
+    );
+    assert_eq!(case.particles.count, 711);
+    case.method.formulation = Formulation::Consistent;
+    case.column.cell_ratio = cell_ratio;
+    case.column.u_inlet = u0;
+    case.control.end_time = 4.0;
+    let out = std::env::temp_dir().join(format!(
+        "magbed-rests-on-nothing-{u0}-{cell_ratio}-{}",
+        std::process::id()
+    ));
+    let mut series = Series::default();
+    let summary = magbed::run::run(&case, &cases, &out, &mut series).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(summary.status, "completed");
+    let window: Vec<&magbed::run::SeriesRow> =
+        series.0.iter().filter(|r| r.time > 2.0 + 1e-9).collect();
+    assert_eq!(window.len(), 200);
+    let carried: Vec<f64> = window.iter().map(|r| r.weight_carried).collect();
+    let dp: Vec<f64> = window.iter().map(|r| r.dp_over_weight).collect();
+    let (wc, wc_se) = mean_and_error(&carried, 4);
+    let (dpw, dp_se) = mean_and_error(&dp, 4);
+    eprintln!(
+        "u0 {u0} m/s, CELLRATIO {cell_ratio}: fluid carries {wc:.4} ± {wc_se:.4} of the buoyant weight, Δp·A {dpw:.4} ± {dp_se:.4} of it; ε from height {:.4}",
+        summary.voidage_from_height
+    );
+    assert!((wc - 1.0).abs() < 0.02, "weight carried {wc} ± {wc_se}");
+    assert!((dpw - 1.0).abs() < 0.02, "Δp·A / W = {dpw} ± {dp_se}");
 }

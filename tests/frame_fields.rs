@@ -46,7 +46,11 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 fn the_fluid_at_the_beads_in_a_uniform_flow() {
-    let case = small_case();
+    let mut case = small_case();
+    // The stored fields as they are (the mirror reading): the zero-gradient reading of the
+    // default gives the bottom row's beads the interstitial u_y/ε of the inlet face instead
+    // (R-14; its ghosts are checked in `fluidized_bed.rs` and the fluid_fields unit tests).
+    case.method.particle_boundary = magbed::coupling::ParticleBoundary::Mirror;
     let mut run = magbed::run::build(&case, Path::new(".")).unwrap();
     let big_u = Vec3::new(0.003, 0.02, -0.001);
     for d in 0..3 {

@@ -141,11 +141,12 @@ pub struct Method {
     /// (docs/DEVIATIONS.md ). Without `implicit_drag` it has no effect.
     #[serde(default = "yes")]
     pub implicit_drag_particles: bool,
-    /// How the fluid is read beyond the column's faces at the beads: `"mirror"` (the
-    /// fluid solver's ghosts: no-slip mirror, superficial inlet, ε = 1 below the inlet; the
-    /// default) or `"zero-gradient"` (tangential velocities and ε as their interior
+    /// How the fluid is read beyond the column's faces at the beads:
+    /// `"zero-gradient"` (the default: tangential velocities and ε as their interior
     /// neighbour, the interstitial velocity on the inlet face, the reactions given there
-    /// added to the interior nodes).
+    /// added to the interior nodes) or `"mirror"` (the fluid solver's ghosts: no-slip
+    /// mirror, superficial inlet, ε = 1 below the inlet; a fluidized bed then rests partly
+    /// on the floor).
     pub particle_boundary: crate::coupling::ParticleBoundary,
     /// Apply the Saffman–Mei and Magnus lift forces (Eqs. 2.2-13..19) in the coupled run.
     pub lift: bool,
@@ -164,7 +165,7 @@ impl Default for Method {
             formulation: Formulation::Thesis,
             implicit_drag: false,
             implicit_drag_particles: true,
-            particle_boundary: crate::coupling::ParticleBoundary::Mirror,
+            particle_boundary: crate::coupling::ParticleBoundary::ZeroGradient,
             lift: true,
             distributor_plate: None,
         }

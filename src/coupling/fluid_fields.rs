@@ -850,8 +850,8 @@ pub enum ParticleBoundary {
     /// The fluid solver's own ghosts: a tangential velocity mirrored at a wall (no slip,
     /// `u_G = −u_P`, so a bead beside a wall meets about u/2), the superficial inlet velocity
     /// on the inlet face, ε = 1 in the inlet ghost; the reactions given to ghost nodes are
-    /// not in the fluid's equations.
-    #[default]
+    /// not in the fluid's equations. Beside a wall the beads carry too little of their
+    /// weight (a fluidized bed in a 0.03 m column: 0.94 of it, R-14).
     Mirror,
     /// Zero gradient: a ghost reads as its interior neighbour for the tangential velocities
     /// and for ε (the thesis's Ch. 4.2.3: "in practice the boundary condition ε = 1 is
@@ -861,7 +861,9 @@ pub enum ParticleBoundary {
     /// last node and the wall meets the last node's fluid, as a cell-value reading (no
     /// interpolation) would give it. The reactions given to ghost nodes and to the inlet face
     /// are added to the interior node they read (the adjoint), so the fluid receives all of
-    /// them. The fluid solver's own boundary conditions are unchanged.
+    /// them. The fluid solver's own boundary conditions are unchanged. The default: with it
+    /// a fluidized bed rests on nothing (0.99–1.00 of its weight carried, R-14).
+    #[default]
     ZeroGradient,
 }
 
