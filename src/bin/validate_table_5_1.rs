@@ -5,8 +5,9 @@
 //!
 //! ```text
 //! cargo run --release --bin validate_table_5_1 -- [--cases "5LPM 0A,5LPM 60A,8LPM 0A,8LPM 60A"]
-//!     [--column reduced|tall] [--formulation thesis|consistent] [--start packed|random|steady]
-//!     [--n N] [--time 3] [--avg 1]
+//!     [--column reduced|tall] [--formulation thesis|consistent]
+//!     [--start settled|packed|random|steady] [--bed FILE] [--implicit-drag]
+//!     [--particle-boundary mirror|zero-gradient] [--n N] [--time 3] [--avg 1]
 //!     [--out validation/results]
 //! ```
 //!
@@ -14,9 +15,10 @@
 //!
 //! Each run: the embedded default case's settings (`fixtures/cases/default.toml`: thesis
 //! beads, Hooke contacts, DTRATIO 50, lift) on 5 mm cells with 10 mm voidage cells
-//! (CELLRATIO 2), `--n` beads close-packed, a constant inlet at the row's u0, the field B0
-//! along +y (non-interacting dipoles) and the drag treated implicitly (the explicit coupling
-//! diverges without the field's drag reduction, docs/DEVIATIONS.md R-14). The column:
+//! (CELLRATIO 2), `--n` beads from a settled bed, a constant inlet at the row's u0, the field
+//! B0 along +y (non-interacting dipoles) and App. B.2's explicit coupling (`--implicit-drag`
+//! treats the drag implicitly on both sides instead, `method.implicit_drag`; from a settled
+//! bed it is not needed, docs/DEVIATIONS.md R-11). The column:
 //!
 //! - `reduced` (default): 0.03 × 0.15 × 0.03 m, 2000 beads; the virtual probe (Eq. 5.1-2) is
 //!   read on the centre line over 0.2 H .. 0.7 H (H the 95 % bed height), since the bed is
@@ -26,8 +28,12 @@
 //!   the bed is as high as the thesis's, and the probe is read as the experiment was, over
 //!   0.05 < y < 0.25 m (Eq. 5.1-2).
 //!
-//! `--start` places the beads: `packed` (default) close-packed on the floor, the bed
-//! expanding from below; `random` at random in the whole column, settling onto the bed from
+//! `--start` places the beads: `settled` (default) a random bed poured into the liquid at
+//! rest and settled by the case's own model without field (`magbed settle`, R-18) once per
+//! column and bead count, written to `OUT/settled_<column>_<n>.txt` and reused from there
+//! (or read from `--bed FILE`), every condition starting from the same bed; `packed`
+//! close-packed on the floor (a crystal no settled bed has, R-17), the bed expanding from
+//! below; `random` at random in the whole column, settling onto the bed from
 //! above; `steady` on a jittered lattice filled to the steady-bed model's voidage of the run
 //! (with or without the correction), so the bed only relaxes to the 3-D model's own state.
 //! Both `packed` and `random` take more than 5 s of simulated time to settle in the tall
@@ -35,6 +41,8 @@
 //!
 //! `--formulation` picks the fluid equations' form (K-3): the thesis's (default) or the
 //! consistent one, whose dynamic pressure gradient is the manometer's.
+//! `--particle-boundary` how the beads read the fluid beside the walls and the inlet
+//! (`method.particle_boundary`, R-14): zero-gradient ghosts (default) or the no-slip mirror.
 //! Over the last `--avg` seconds of `--time`, averaged per fluid step: the voidage from the 95 %
 //! bed height `1 − N V_p/(A H)`, the interior voidage (bead count between 0.2 H and 0.7 H),
 //! the virtual probe's voidage, and the share of the bed's weight the fluid carries.
@@ -90,8 +98,18 @@ struct Args {
     #[arg(long)]
     n: Option<usize>,
     /// The initial bed.
-    #[arg(long, value_enum, default_value_t = Start::Packed)]
+    #[arg(long, value_enum, default_value_t = Start::Settled)]
     start: Start,
+    /// A settled bed file to start from (with `--start settled`) instead of settling one.
+    #[arg(long, value_name = "FILE")]
+    bed: Option<String>,
+    /// Treat the drag implicitly on both sides (`method.implicit_drag`), not App. B.2's
+    /// explicit coupling.
+    #[arg(long)]
+    implicit_drag: bool,
+    /// How the beads read the fluid beside the walls and the inlet (`method.particle_boundary`).
+    #[arg(long, value_enum, default_value_t = Boundary::ZeroGradient)]
+    particle_boundary: Boundary,
     /// Simulated time, s.
     #[arg(long, default_value_t = 3.0, value_parser = positive_finite)]
     time: f64,
@@ -138,11 +156,29 @@ struct Setup {
     n: usize,
     /// How the beads start.
     start: Start,
+    /// The settled bed file (with [`Start::Settled`]).
+    bed: Option<String>,
+    /// `method.implicit_drag`.
+    implicit_drag: bool,
+    /// `method.particle_boundary`.
+    boundary: Boundary,
+}
+
+/// How the beads read the fluid beside the walls and the inlet (R-14).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Boundary {
+    /// Zero-gradient ghosts for the tangential velocities and the voidage (the case default).
+    ZeroGradient,
+    /// The no-slip mirror ghosts the fluid solves with.
+    Mirror,
 }
 
 /// The initial bed of a validation run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Start {
+    /// A random bed settled in the liquid at rest (`magbed settle`), the same for every
+    /// condition: the thesis's sample's start (`CHOICEPARTICLEPOSITION = 3`).
+    Settled,
     /// Close-packed on the floor (the case's default): the bed expands from below.
     Packed,
     /// At random in the whole column: the beads settle onto the bed from above.
@@ -206,9 +242,10 @@ impl Setup {
 
     fn describe(&self) -> String {
         format!(
-            "{} beads {}, 0.03 × {} × 0.03 m, {} form (K-3), probe over {}",
+            "{} beads {}, 0.03 × {} × 0.03 m, {} form (K-3), {}, {} particle boundary, probe over {}",
             self.n,
             match self.start {
+                Start::Settled => "from a settled random bed",
                 Start::Packed => "from a close pack",
                 Start::Random => "from random positions in the column",
                 Start::Steady => "from a jittered lattice at the steady-bed voidage",
@@ -219,6 +256,15 @@ impl Setup {
             } else {
                 "thesis"
             },
+            if self.implicit_drag {
+                "drag implicit on both sides"
+            } else {
+                "App. B.2's explicit coupling"
+            },
+            match self.boundary {
+                Boundary::Mirror => "mirror",
+                Boundary::ZeroGradient => "zero-gradient",
+            },
             if self.tall {
                 "0.05 < y < 0.25 m (Eq. 5.1-2)"
             } else {
@@ -226,6 +272,63 @@ impl Setup {
             }
         )
     }
+}
+
+/// The column of a run as a case: the embedded default case's settings with `setup`'s
+/// column, beads and cells (5 mm cells, 10 mm voidage cells).
+fn column_case(setup: &Setup) -> Case {
+    let mut case = Case::default_case();
+    case.particles.count = setup.n;
+    if setup.tall {
+        case.column.height = 0.45;
+        case.column.cells = [6, 90, 6];
+    } else {
+        case.column.height = 0.15;
+        case.column.cells = [6, 30, 6];
+    }
+    case.column.cell_ratio = 2;
+    case
+}
+
+/// The settled bed of `setup`'s column and bead count: `OUT/settled_<column>_<n>.txt` if an
+/// earlier validation wrote it, else poured and settled now without field (`magbed settle`'s
+/// criterion and defaults, R-18) and written there. Returns its path.
+fn settled_bed(setup: &Setup, out: &str) -> Result<String, Box<dyn std::error::Error>> {
+    use magbed::run::settle::{SettleOptions, settle, settled_header};
+    let file = Path::new(out).join(format!(
+        "settled_{}_{}.txt",
+        if setup.tall { "tall" } else { "reduced" },
+        setup.n
+    ));
+    if file.exists() {
+        println!("settled bed: {} (reused)", file.display());
+        return Ok(file.display().to_string());
+    }
+    let mut case = column_case(setup);
+    case.name = format!("validation column, {} beads", setup.n);
+    case.magnetic_field.enabled = false;
+    case.method.drag_correction = false;
+    case.method.implicit_drag = setup.implicit_drag;
+    let options = SettleOptions::default();
+    println!(
+        "settling {} beads into {} (the liquid at rest, no field) ...",
+        setup.n,
+        file.display()
+    );
+    let (run, report) = settle(&case, Path::new("."), &options, None, &mut |_| {})?;
+    let st = run.engine.state();
+    let text = magbed::particles::state::format_bed(
+        st.positions(),
+        st.velocities(),
+        &settled_header(&case, &options, &report),
+    );
+    std::fs::create_dir_all(out)?;
+    std::fs::write(&file, text)?;
+    println!(
+        "settled after {} s ({:.0} s): voidage from the 95 % height {:.4}",
+        report.time, report.wall_seconds, report.voidage_from_height
+    );
+    Ok(file.display().to_string())
 }
 
 fn simulate(
@@ -243,17 +346,13 @@ fn simulate(
         Correction::None
     };
     let steady = solve(&BedProperties::thesis(), c.u0, c.b0, corr)?.voidage;
-    let mut case = Case::default_case();
+    let mut case = column_case(setup);
     case.name = format!("{} 3-D", c.case);
-    case.particles.count = n;
-    if setup.tall {
-        case.column.height = 0.45;
-        case.column.cells = [6, 90, 6];
-    } else {
-        case.column.height = 0.15;
-        case.column.cells = [6, 30, 6];
-    }
     match setup.start {
+        Start::Settled => {
+            let path = setup.bed.clone().expect("main settles the bed first");
+            case.method.initial_positions = magbed::case::InitialPositions::File { path };
+        }
         Start::Packed => {}
         Start::Random => {
             case.method.initial_positions = magbed::case::InitialPositions::Random { height: None }
@@ -286,11 +385,14 @@ fn simulate(
     if setup.consistent {
         case.method.formulation = magbed::case::Formulation::Consistent;
     }
-    case.column.cell_ratio = 2;
     case.column.u_inlet = c.u0;
     case.timeline.clear();
     case.control.end_time = time;
-    case.method.implicit_drag = true;
+    case.method.implicit_drag = setup.implicit_drag;
+    case.method.particle_boundary = match setup.boundary {
+        Boundary::Mirror => magbed::coupling::ParticleBoundary::Mirror,
+        Boundary::ZeroGradient => magbed::coupling::ParticleBoundary::ZeroGradient,
+    };
     case.method.drag_correction = correction;
     case.magnetic_field.enabled = c.b0 > 0.0;
     case.magnetic_field.b0 = [0.0, c.b0, 0.0];
@@ -373,15 +475,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let tall = args.column == Column::Tall;
     let consistent = args.formulation == Formulation::Consistent;
     let n = args.n.unwrap_or(if tall { 8775 } else { 2000 });
-    let setup = Setup {
+    let (time, avg, out) = (args.time, args.avg, args.out);
+    if avg > time {
+        return Err(format!("--avg {avg} is longer than --time {time}").into());
+    }
+    let mut setup = Setup {
         tall,
         consistent,
         n,
         start: args.start,
+        bed: args.bed,
+        implicit_drag: args.implicit_drag,
+        boundary: args.particle_boundary,
     };
-    let (time, avg, out) = (args.time, args.avg, args.out);
-    if avg > time {
-        return Err(format!("--avg {avg} is longer than --time {time}").into());
+    if setup.start == Start::Settled && setup.bed.is_none() {
+        setup.bed = Some(settled_bed(&setup, &out)?);
     }
     let table = magbed::experiment::table_5_1();
     let mut rows = Vec::new();
@@ -455,14 +563,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?;
     }
     let stem = format!(
-        "table_5_1_3d{}{}{}",
+        "table_5_1_3d{}{}{}{}{}",
         if tall { "_tall" } else { "" },
         match setup.start {
-            Start::Packed => "",
+            Start::Settled => "",
+            Start::Packed => "_packed",
             Start::Random => "_random",
             Start::Steady => "_steady",
         },
-        if consistent { "_consistent" } else { "" }
+        if consistent { "_consistent" } else { "" },
+        if setup.implicit_drag { "_implicit" } else { "" },
+        match setup.boundary {
+            Boundary::Mirror => "_mirror",
+            Boundary::ZeroGradient => "",
+        }
     );
     std::fs::write(Path::new(&out).join(format!("{stem}.csv")), csv)?;
     std::fs::write(Path::new(&out).join(format!("{stem}.md")), md)?;
