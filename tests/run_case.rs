@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use magbed::case::Case;
+use magbed::case::{Case, InitialPositions};
 use magbed::run::{Quiet, run};
 
 mod common;
@@ -74,8 +74,13 @@ fn a_short_run_writes_every_output() {
 #[test]
 fn two_runs_of_the_same_case_write_identical_files() {
     let (a, b) = (out_dir("det-a"), out_dir("det-b"));
-    run(&small_case(), Path::new("."), &a, &mut Quiet).unwrap();
-    run(&small_case(), Path::new("."), &b, &mut Quiet).unwrap();
+    let sa = run(&small_case(), Path::new("."), &a, &mut Quiet).unwrap();
+    let sb = run(&small_case(), Path::new("."), &b, &mut Quiet).unwrap();
+    // The same final state, so the same digest, and summary.json carries it.
+    assert_eq!(sa.state_sha256, sb.state_sha256);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(json["state_sha256"], sa.state_sha256.as_str());
     for name in ["timeseries.csv", "particles_00002.vtk", "fluid_00002.vtk"] {
         let (x, y) = (
             std::fs::read(a.join(name)).unwrap(),
@@ -126,4 +131,39 @@ fn the_run_writes_app_e_radial_map_of_its_bed() {
     assert!((first - 12.0).abs() < 1e-9, "HCP coordination: {first}");
     assert_eq!(shell(2.25, 2.75), 0.0, "the next HCP shell is at 2.86 r_p");
     let _ = std::fs::remove_dir_all(out);
+}
+
+/// The state digest of `summary.json` tells runs apart that differ only in an input: the
+/// small case from random positions (App. B.2's `CHOICEPARTICLEPOSITION = 2`) with seed 2005
+/// twice, then 2006. The digest is a SHA-256 of every number of the final state bit for bit,
+/// so any difference of one bit in one bead changes it (a collision of SHA-256 aside); the
+/// two seeds place every bead elsewhere. It is 64 lower-case hex digits.
+#[test]
+fn the_state_digest_is_the_same_for_the_same_input_and_differs_with_the_seed() {
+    let case = |seed: u64| {
+        let mut c = small_case();
+        c.method.initial_positions = InitialPositions::Random { height: None };
+        c.method.seed = seed;
+        c.control.end_time = 0.02;
+        c
+    };
+    let digest = |seed: u64, tag: &str| {
+        let out = out_dir(tag);
+        let s = run(&case(seed), Path::new("."), &out, &mut Quiet).unwrap();
+        let _ = std::fs::remove_dir_all(out);
+        s.state_sha256
+    };
+    let (a, b, c) = (
+        digest(2005, "seed-a"),
+        digest(2005, "seed-b"),
+        digest(2006, "seed-c"),
+    );
+    assert_eq!(a.len(), 64, "{a}");
+    assert!(
+        a.chars()
+            .all(|ch| ch.is_ascii_hexdigit() && !ch.is_ascii_uppercase()),
+        "{a}"
+    );
+    assert_eq!(a, b, "the same case twice");
+    assert_ne!(a, c, "another seed");
 }

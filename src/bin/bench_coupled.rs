@@ -21,17 +21,18 @@
 //! (particles, voidage, interpolation and coupling, fluid, with the median pressure-correction
 //! sweeps per fluid step), and the engine's own step (no fluid forces) on a copy of the state
 //! each block reached, timed right after that block over the same number of particle steps:
-//! the median of the blocks' ratios coupled / engine per particle step (the target is
+//! the median of the blocks' ratios coupled / engine per particle step (the target is
 //! ≤ 1.5; timed back to back, so that a shift of the machine's load between blocks moves both
 //! sides), and the ratio of the coupled step to its own particle phase (100 / its share; the
-//! same engine doing the same step inside the same blocks). Then the SHA-256 of the final coupled state (the postcard
-//! bytes of `Coupled::snapshot()`, floats as their IEEE bits) after the warm-up and timed
-//! steps, so that a change meant to be bit-identical is checked on the same run.
+//! same engine doing the same step inside the same blocks). Then the digest of the final
+//! coupled state after the warm-up and timed steps (`Coupled::state_sha256`, the SHA-256 of
+//! the postcard bytes of `Coupled::snapshot()`, floats as their IEEE bits: what every run's
+//! `summary.json` gives as `state_sha256`), so that a change meant to be bit-identical is
+//! checked on the same run.
 
 use std::time::Instant;
 
 use clap::Parser;
-use sha2::{Digest, Sha256};
 
 mod common;
 use common::{Fields, at_least_one, median};
@@ -120,11 +121,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 engine_per_step.push(alone);
                 ratios.push(coupled / alone);
             }
-            let bytes = postcard::to_stdvec(&run.snapshot())?;
-            let digest: String = Sha256::digest(&bytes)
-                .iter()
-                .map(|b| format!("{b:02x}"))
-                .collect();
+            let digest = run.state_sha256()?;
             let (lo, hi) = rates
                 .iter()
                 .fold((f64::INFINITY, 0.0f64), |(a, b), &r| (a.min(r), b.max(r)));

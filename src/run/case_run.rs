@@ -49,7 +49,9 @@
 //! - `final_bed.txt` — the bed at the end (Particle-X's WRITEPARTLOC), a bed file that
 //!   `method.initial_positions = { kind = "file", path = ... }` starts another run from;
 //! - `summary.json` — the final figures and the throughput (particle-steps per second), the
-//!   folder written, the main inputs and the units of the dimensional figures.
+//!   digest of the final state (`state_sha256`, [`super::CoupledSnapshot::sha256`]: two runs
+//!   that end in the same state bit for bit, and only those, share it), the folder written,
+//!   the main inputs and the units of the dimensional figures.
 //!
 //! Every CSV column with a unit names it in its header (`time_s`, `bed_height_m`,
 //! `pressure_drop_pa`, `probe_gradient_pa_per_m`, `mass_residual_m3_per_s`,
@@ -464,6 +466,10 @@ pub struct Summary {
     /// What stopped the run (which particle or node, which step, which residual), if it
     /// did not complete.
     pub error: Option<String>,
+    /// The digest of the state the run ended with (its last good state on a failure, as
+    /// `final_bed`): [`super::CoupledSnapshot::sha256`], SHA-256 of every particle's and every
+    /// fluid field's numbers bit for bit, so that two runs can be compared from outside.
+    pub state_sha256: String,
     /// The checkpoint written last (the final one on a failure or an interrupt: the last
     /// good state), if any.
     pub final_checkpoint: Option<String>,
@@ -1309,6 +1315,7 @@ pub fn run_with(
     let particle_steps = coupled.engine.step_count();
     let n = coupled.engine.state().len();
     let last = c.last_row.as_ref();
+    let state_sha256 = coupled.state_sha256()?;
     let summary = Summary {
         case: case.name.clone(),
         particles: n,
@@ -1331,6 +1338,7 @@ pub fn run_with(
         warnings: case.warnings().into_iter().chain(run_warnings).collect(),
         status: status.into(),
         error,
+        state_sha256,
         final_checkpoint: last_checkpoint.map(|p| p.display().to_string()),
         restarted_from,
         output_folder: out.display().to_string(),

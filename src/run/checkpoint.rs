@@ -136,10 +136,6 @@ pub struct Checkpoint {
     pub state: CoupledSnapshot,
 }
 
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
 /// The case's TOML, as stored in checkpoints.
 pub fn case_toml(case: &Case) -> String {
     // A case read by magbed always serialises (every field is plain data); an error here
@@ -151,7 +147,7 @@ pub fn case_toml(case: &Case) -> String {
 pub fn case_hash(case: &Case) -> String {
     let mut c = case.clone();
     c.control.end_time = 0.0;
-    hex(&Sha256::digest(case_toml(&c).as_bytes()))
+    super::sha256_hex(case_toml(&c).as_bytes())
 }
 
 impl Checkpoint {

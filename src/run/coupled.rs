@@ -192,6 +192,29 @@ pub struct CoupledSnapshot {
     pub fluid: FluidState,
 }
 
+impl CoupledSnapshot {
+    /// The state digest: the SHA-256 (64 lower-case hex digits) of the snapshot's postcard
+    /// bytes, the very payload a checkpoint stores. It covers, bit for bit (postcard writes
+    /// every `f64` as its 8 IEEE-754 bytes, little-endian): the species; every particle's id,
+    /// position, velocity, spin, force, torque, external force and torque, magnetic moment,
+    /// the previous step's accelerations and velocity (AB2), its wall contacts' tangential
+    /// displacements; the contact list with every contact's history, the magnetic neighbour
+    /// list, the Verlet bookkeeping, histories still to be matched after a restart, the step
+    /// count and the last step's report (its contact counts); the fluid's time, step counter,
+    /// pressure, voidage (now and at the previous step), the three velocity components, the
+    /// particles' force and implicit drag coefficient on the fluid. Not covered: the
+    /// per-step implicit drag coefficients the coupling sets before each particle step, the
+    /// sub-step accumulators and the vorticity, which each fluid step recomputes (the
+    /// snapshot's doc). Two states with the same digest restart into the same run.
+    ///
+    /// `summary.json`'s `state_sha256` and `bench_coupled`'s printed digest are this.
+    pub fn sha256(&self) -> Result<String, RunError> {
+        let bytes = postcard::to_stdvec(self)
+            .map_err(|e| RunError::Setup(format!("the state could not be serialised: {e}")))?;
+        Ok(super::sha256_hex(&bytes))
+    }
+}
+
 /// The fluid at each particle ([`Coupled::particle_fluid`]), in the engine's order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParticleFluid {
@@ -319,6 +342,11 @@ impl Coupled {
             engine: self.engine.snapshot(),
             fluid: self.fluid.state.clone(),
         }
+    }
+
+    /// The digest of the present state, [`CoupledSnapshot::sha256`] of [`Coupled::snapshot`].
+    pub fn state_sha256(&self) -> Result<String, RunError> {
+        self.snapshot().sha256()
     }
 
     /// [`Coupled::snapshot`] into an existing snapshot, reusing its memory.

@@ -28,3 +28,13 @@ pub use coupled::{
     ExchangeStiffness, ParticleFluid, RunError,
 };
 pub use invariants::InvariantViolation;
+
+/// The SHA-256 of `bytes` as 64 lower-case hex digits: the digest of the case in checkpoints
+/// ([`checkpoint::case_hash`]) and of a run's final state ([`CoupledSnapshot::sha256`]).
+pub(crate) fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
