@@ -10,6 +10,7 @@
 //! | Di Felice drag, 2.2-11/12 | [`drag::di_felice`] | `tests/drag_correlations.rs`, `tests/stokes_settling.rs` |
 //! | drag correction, 5.2-4 | [`drag::correction`] | `tests/drag_correlations.rs` |
 //! | `exp`, `ln`, `log10`, `xʸ` of the drag and lift, `atan2` of the voidage (R-16) | [`elementary`] | `tests/elementary_functions.rs` |
+//! | the numbers and range checks every model is written over, scalar or in lanes | [`real`] | `tests/fluid_force_fast_path.rs` |
 //! | Saffman/Mei/Magnus lift, 2.2-13..19 | [`lift`] | `tests/lift_torque.rs` |
 //! | viscous torque, 2.2-20/21 | [`torque`] | `tests/lift_torque.rs` |
 //! | soft-sphere contacts, 2.2-22..33 | [`collision`] | `tests/collision_restitution.rs` |
@@ -45,6 +46,7 @@ pub mod output;
 pub mod particles;
 pub mod plot;
 pub mod properties;
+pub mod real;
 pub mod regress;
 pub mod run;
 pub mod timestep;

@@ -17,10 +17,10 @@
 
 use std::f64::consts::PI;
 
-use crate::drag::check_fluid;
-use crate::error::{finite_vec, in_range, positive};
-use crate::lift::rotation_reynolds;
+use crate::drag::fluid_check;
+use crate::lift::{rotation_reynolds_check, rotation_reynolds_eval};
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real, arr, norm3, scale3, vec3};
 use crate::{Result, Vec3};
 
 /// A viscous torque law.
@@ -74,30 +74,68 @@ impl ViscousTorque {
     }
 
     fn evaluate(self, fluid: &Fluid, d_p: f64, omega_r: Vec3, checked: bool) -> Result<Vec3> {
+        let omega_r = arr(omega_r);
+        let re_omega = rotation_reynolds_eval(fluid, d_p, norm3(omega_r));
+        let t = scale3(omega_r, self.factor(fluid, d_p, re_omega));
+        let mut c = FirstError::new();
+        self.check(&mut c, true, fluid, d_p, omega_r, re_omega, checked, t);
+        c.result()?;
+        Ok(vec3(t))
+    }
+
+    /// The law's `T / ω_r` (N·m·s) over any [`Real`], without its checks: low-re
+    /// `−π μf d_p³` (Eq. 2.2-20); dennis `−2.01 μf d_p³ (1 + 0.201 Re_ω^½)` (Eq. 2.2-21, K-5)
+    /// with `re_omega` = `Re_ω` of Eq. 2.2-17. The torque is `ω_r` times it.
+    #[inline(always)]
+    pub fn factor<R: Real>(self, fluid: &Fluid, d_p: f64, re_omega: R) -> R {
+        let base = fluid.mu_f * d_p.powi(3);
+        match self {
+            ViscousTorque::LowReynolds => R::of(-PI * base),
+            ViscousTorque::Dennis => {
+                R::of(-2.01 * base) * (R::of(1.0) + R::of(0.201) * re_omega.sqrt())
+            }
+        }
+    }
+
+    /// Which law a relative spin of rotation Reynolds number `re_omega` takes:
+    /// `(low, beyond)`, low-re for `Re_ω < 20`, otherwise Dennis, `beyond` its range
+    /// where `Re_ω > 1000` (Eq. 2.2-21's `20 ≤ Re_ω ≤ 1000`).
+    #[inline(always)]
+    pub fn regime<R: Real>(re_omega: R) -> (R::Mask, R::Mask) {
+        let low = re_omega.lt(R::of(20.0));
+        (low, !low & re_omega.gt(R::of(1000.0)))
+    }
+
+    /// The tests of [`ViscousTorque::torque`] where `gate` holds, in its order: ρf, μf, d_p
+    /// finite and > 0, ω_r finite; for Dennis, `Re_ω` as [`crate::lift::rotation_reynolds`]
+    /// checks it and, where `in_range` holds, within `20 ≤ Re_ω ≤ 1000`; then `T`
+    /// (`ω_r` times [`ViscousTorque::factor`]) finite.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn check<R: Real, C: Check<R>>(
+        self,
+        c: &mut C,
+        gate: R::Mask,
+        fluid: &Fluid,
+        d_p: f64,
+        omega_r: [R; 3],
+        re_omega: R,
+        in_range: R::Mask,
+        t: [R; 3],
+    ) {
         let model = match self {
             ViscousTorque::LowReynolds => "Eq. 2.2-20 viscous torque",
             ViscousTorque::Dennis => "Eq. 2.2-21 Dennis viscous torque",
         };
-        check_fluid(model, fluid)?;
-        positive(model, "d_p", d_p)?;
-        finite_vec(model, "omega_r", omega_r)?;
-        let base = fluid.mu_f * d_p.powi(3);
-        let t = match self {
-            ViscousTorque::LowReynolds => omega_r * (-PI * base),
-            ViscousTorque::Dennis => {
-                let re_omega = rotation_reynolds(fluid, d_p, omega_r)?;
-                if checked {
-                    in_range(
-                        model,
-                        "Re_omega",
-                        re_omega,
-                        "20 <= Re_omega <= 1000",
-                        |re| (20.0..=1000.0).contains(&re),
-                    )?;
-                }
-                omega_r * (-2.01 * base * (1.0 + 0.201 * re_omega.sqrt()))
-            }
-        };
-        finite_vec(model, "T", t)
+        fluid_check(c, gate, model, fluid);
+        c.positive(gate, model, "d_p", R::of(d_p));
+        c.finite_vec(gate, model, "omega_r", omega_r);
+        if self == ViscousTorque::Dennis {
+            rotation_reynolds_check(c, gate, fluid, d_p, omega_r, re_omega);
+            let holds = re_omega.ge(R::of(20.0)) & re_omega.le(R::of(1000.0));
+            let allowed = "20 <= Re_omega <= 1000";
+            c.in_range(gate & in_range, model, "Re_omega", re_omega, allowed, holds);
+        }
+        c.finite_vec(gate, model, "T", t);
     }
 }

@@ -3,7 +3,8 @@
 //!
 //! `fluid_force` evaluates drag (Eqs. 2.2-8, 2.2-10..12, Д of Eq. 5.2-4), Saffman–Mei lift
 //! (Eqs. 2.2-13..17), Magnus lift (Eqs. 2.2-18, 2.2-19) and the viscous torque (Eqs. 2.2-20,
-//! 2.2-21) along one straight path that validates its inputs once, and hands the inputs the
+//! 2.2-21) along one straight path (the sub-models' formulas, their `eval`s, with their range
+//! tests, their `check`s, asked together without a branch), and hands the inputs the
 //! sub-models might refuse to the sub-models themselves. [`reference`] below is the former
 //! body of `fluid_force`, composed of the public sub-models ([`drag_force`], [`saffman_mei`],
 //! [`magnus`], [`relative_spin`], [`rotation_reynolds`], [`ViscousTorque`]), each validating

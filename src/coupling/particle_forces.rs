@@ -10,14 +10,25 @@
 //! | viscous torque | Eq. 2.2-20 for `Re_ω < 20`, Dennis (Eq. 2.2-21, K-5) for `20 ≤ Re_ω ≤ 1000` | beyond 1000 Dennis carried on, and the particle counted ([`FluidForce::torque_extrapolated`]) |
 //!
 //! The fluid receives the reaction `−(drag + lift)` ([`FluidForce::on_fluid`]).
+//!
+//! No formula is written here: each is its model's `eval` (generic over [`crate::real::Real`])
+//! and each range test its model's `check`; this file composes them, the table's branches,
+//! and evaluates the composition for a block of beads at once ([`fluid_forces`]).
 
-use std::f64::consts::PI;
-
+use crate::drag::di_felice::{drag_check, drag_eval};
 use crate::drag::{DragCorrection, drag_force};
-use crate::elementary;
-use crate::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
+use crate::lift::magnus::{magnus_check, magnus_eval};
+use crate::lift::mei::{
+    mei_covers, mei_factor_check, mei_factor_eval, shear_parameter_check, shear_parameter_eval,
+};
+use crate::lift::saffman::{saffman_check, saffman_eval};
+use crate::lift::{
+    magnus, relative_spin, relative_spin_eval, rotation_reynolds, rotation_reynolds_check,
+    rotation_reynolds_eval, saffman_mei,
+};
 use crate::particles::Isa;
 use crate::properties::{Fluid, Particle};
+use crate::real::{AllHold, Check, Real, norm3, scale3, select3, sub3};
 use crate::torque::ViscousTorque;
 use crate::{ModelError, Result, Vec3};
 
@@ -84,17 +95,16 @@ impl FluidForce {
 ///
 /// The result (every bit) and the error are those of composing the sub-models
 /// ([`drag_force`], [`saffman_mei`], [`magnus()`], [`rotation_reynolds`],
-/// [`ViscousTorque::torque`]) as in the table above. The inputs are checked once, and the
-/// formulas then evaluated along one straight path with the sub-models' floating-point
-/// operations in their order; wherever a sub-model could refuse an input or take another
-/// branch than the straight path (a non-finite value, `Re_p` outside Dallavalle's range,
-/// ε, Д or a property out of range), the sub-models themselves are called, which give the
-/// error. `tests/fluid_force_fast_path.rs` checks the equality bit for bit.
+/// [`ViscousTorque::torque`]) as in the table above. The sub-models' own formulas (their
+/// `eval`s) are evaluated along one straight path, each shared quantity once, and their own
+/// range tests (their `check`s) asked together; wherever one could refuse an input or take
+/// another branch than the straight path (a non-finite value, `Re_p` outside Dallavalle's
+/// range, ε, Д or a property out of range), the sub-models themselves are called, which give
+/// the error. `tests/fluid_force_fast_path.rs` checks the equality bit for bit.
 ///
-/// `#[inline]`: inlined into the coupled step's loop over the beads, the call's argument and
-/// result copies (four `Vec3` and a `Result<FluidForce>` through memory) go away (callgrind:
-/// 117 fewer instructions per bead and sub-step). Inlining changes no floating-point
-/// operation: Rust neither contracts nor reassociates them.
+/// `#[inline]`: inlined into a caller's loop over the beads, the call's argument and result
+/// copies go away; inlining changes no floating-point operation (Rust neither contracts nor
+/// reassociates them).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn fluid_force(
@@ -113,75 +123,6 @@ pub fn fluid_force(
     }
 }
 
-/// Whether `x` is finite and strictly positive (false for NaN).
-#[inline]
-fn positive_finite(x: f64) -> bool {
-    x > 0.0 && x <= f64::MAX
-}
-
-/// Whether `x` is finite, as [`finite3`] (false for ±∞ and NaN).
-#[inline]
-#[allow(clippy::eq_op)] // as in finite3
-fn finite(x: f64) -> bool {
-    x - x == 0.0
-}
-
-/// The quantities of [`lane`] that are the same for every particle of a run: the fluid, the
-/// diameter and Д, and the products of them that the formulas begin with (each computed
-/// with the operations, in the order, that the formulas write).
-#[derive(Debug, Clone, Copy)]
-struct Uniform {
-    /// ρf, μf, d_p finite and > 0, 0 < Д ≤ 1.
-    valid: bool,
-    rho_f: f64,
-    mu_f: f64,
-    d_p: f64,
-    drag_factor: f64,
-    /// A = π d_p²/4, m².
-    area: f64,
-    /// ρf d_p (the first product of Re_p).
-    rho_d: f64,
-    /// ρf d_p d_p and 4 μf (Re_ω).
-    rho_dd: f64,
-    four_mu: f64,
-    /// μf ρf and 1.61 d_p d_p (Saffman).
-    mu_rho: f64,
-    saffman: f64,
-    /// ½ ρf (Magnus).
-    half_rho: f64,
-    /// −π μf d_p³ and −2.01 μf d_p³ (the torques).
-    torque_low: f64,
-    torque_dennis: f64,
-}
-
-impl Uniform {
-    #[inline(always)]
-    fn new(model: &FluidForceModel, fluid: &Fluid, d_p: f64) -> Self {
-        let (rho_f, mu_f, drag_factor) = (fluid.rho_f, fluid.mu_f, model.drag_factor);
-        let base = mu_f * d_p.powi(3);
-        Uniform {
-            valid: positive_finite(rho_f)
-                && positive_finite(mu_f)
-                && positive_finite(d_p)
-                && drag_factor > 0.0
-                && drag_factor <= 1.0,
-            rho_f,
-            mu_f,
-            d_p,
-            drag_factor,
-            area: PI * d_p * d_p / 4.0,
-            rho_d: rho_f * d_p,
-            rho_dd: rho_f * d_p * d_p,
-            four_mu: 4.0 * mu_f,
-            mu_rho: mu_f * rho_f,
-            saffman: 1.61 * d_p * d_p,
-            half_rho: 0.5 * rho_f,
-            torque_low: -PI * base,
-            torque_dennis: -2.01 * base,
-        }
-    }
-}
-
 /// One particle's result from [`lane`]: the fields of [`FluidForce`] as plain numbers, and
 /// whether the straight path holds for this input (`ok`); if not, the numbers mean nothing.
 #[derive(Debug, Clone, Copy, Default)]
@@ -195,70 +136,28 @@ struct LaneForce {
     torque_extrapolated: bool,
 }
 
-/// `√(x² + y² + z²)`, added in nalgebra's order (`Vec3::norm`).
-#[inline(always)]
-fn norm3(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-
-/// `a × b` in nalgebra's operations (`Vec3::cross`).
-#[inline(always)]
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-#[inline(always)]
-fn scale3(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-/// Whether all three components of `a` are finite: `x − x` is exactly +0 for a finite `x`
-/// and NaN for ±∞ or NaN, so the sum is 0 exactly when every component is finite (one
-/// comparison instead of three bit tests).
-#[inline(always)]
-#[allow(clippy::eq_op)] // x − x is the test: not 0 for x = ±∞ or NaN
-fn finite3(a: [f64; 3]) -> bool {
-    (a[0] - a[0]) + (a[1] - a[1]) + (a[2] - a[2]) == 0.0
-}
-
-/// `if c { a } else { +0 }`, component by component.
-#[inline(always)]
-fn select3(c: bool, a: [f64; 3]) -> [f64; 3] {
-    [0, 1, 2].map(|k| if c { a[k] } else { 0.0 })
-}
-
-/// [`fluid_force`] of one particle without the sub-models' validation and `Result`s, and
-/// without a branch: every formula is evaluated, and where a sub-model would take another
-/// branch the value is chosen by a select (so that a loop of it over a block of particles
-/// is compiled into vector instructions, [`fluid_forces`]). The same floating-point
-/// operations in the same order as the sub-models (`sqrt`, nalgebra's `norm` and `cross`,
-/// the [`crate::elementary`] `log10`, `exp` and `pow_positive` with the same arguments), each
-/// shared quantity (`|u−v|`, `|∇×u|`, `ω_r`, `|ω_r|`, `Re_ω`, `A`) computed once. `ok` is
-/// false wherever [`composed`] could err or branch otherwise; then the caller asks it.
+/// [`fluid_force`] of one particle without `Result`s and without a branch: the sub-models'
+/// formulas (their `eval`s: [`drag_eval`], [`saffman_eval`], [`shear_parameter_eval`],
+/// [`mei_factor_eval`], [`magnus_eval`], [`ViscousTorque::factor`], with the shared
+/// quantities `|u−v|`, `|∇×u|`, `ω_r`, `|ω_r|`, `Re_ω` computed once by the same functions)
+/// all evaluated, and where a sub-model would take another branch the value chosen by a
+/// select, so that a loop of it over a block of particles is compiled into vector
+/// instructions ([`fluid_forces`]). `ok` is whether every sub-model's own range test (its
+/// `check`, run with [`AllHold`]) holds on the branches [`composed`] takes: where it is
+/// false, [`composed`] could err or branch otherwise, and the caller asks it.
 ///
-/// The conditions, and the checks of the sub-models they stand for:
-/// * ρf, μf, d_p finite and > 0; 0 < ε ≤ 1; 0 < Д ≤ 1; u, v finite (all sub-models);
-/// * with lift or torque, ω and ∇×u finite (Saffman, Eq. 2.2-13; Saffman–Mei; Λ), and
-///   `|ω_r|`, `Re_ω` finite (Eq. 2.2-17, Magnus, the torque);
-/// * `|u−v|` finite; for `|u−v| > 0`: `0 < Re_p < 2·10⁵` (Dallavalle, Eq. 2.2-10; `log10`
-///   of Eq. 2.2-12), `C_D0` and `C_D` finite (Eq. 2.2-10, 2.2-11), `F_D` finite;
-/// * with lift: `|∇×u|` finite, `F_SL,0` and Λ finite (Eq. 2.2-13, 2.2-15), Mei's factor
-///   finite (Eq. 2.2-14), `F_ML` finite (Eq. 2.2-18); with torque: `T` finite (2.2-20/21).
-///
-/// The branches are the sub-models' own: no drag and `Re_p = 0` when `u = v`, no Mei factor
-/// when `|∇×u| = 0` or `u = v`, Λ outside `0.005 < Λ < 0.4` skips the Saffman–Mei lift
-/// (flagged), no Magnus lift when `u = v` or `ω_r = 0`, no torque when `ω_r = 0`, the
-/// low-Re torque for `Re_ω < 20`, Dennis's up to 1000 and beyond it (flagged). A quantity
-/// left out is +0, as in the sub-models' sums (`0 + F_SL` holds no −0, so adding a left-out
-/// +0 Magnus term changes no bit).
+/// The branches are [`composed`]'s: no drag and `Re_p = 0` when `u = v`; no Mei factor when
+/// `|∇×u| = 0` or `u = v`; Λ outside Mei's range skips the Saffman–Mei lift (flagged); no
+/// Magnus lift when `u = v` or `ω_r = 0`; no torque when `ω_r = 0`; the low-Re torque for
+/// `Re_ω < 20`, Dennis's up to 1000 and beyond it (flagged). A quantity left out is +0, as
+/// in [`composed`]'s sums (`0 + F_SL` holds no −0, so adding a left-out +0 Magnus term
+/// changes no bit).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn lane(
-    c: &Uniform,
+    model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
     lift_on: bool,
     torque_on: bool,
     eps: f64,
@@ -267,72 +166,75 @@ fn lane(
     v: [f64; 3],
     omega: [f64; 3],
 ) -> LaneForce {
-    let mut ok = c.valid && eps > 0.0 && eps <= 1.0 && finite3(u) && finite3(v);
+    let mut ok = AllHold::new();
+    let zero = [0.0; 3];
 
-    // Drag, Eq. 2.2-11 with Dallavalle's C_D0 (Eq. 2.2-10), β of Eq. 2.2-12 and Д:
-    // F_D = Д C_D0 ε^−β ½ ρf |u−v| (u−v) A, A = π d_p²/4 (m²), Re_p = ρf d_p |u−v| / μf.
-    let slip = [u[0] - v[0], u[1] - v[1], u[2] - v[2]];
+    let slip = sub3(u, v);
     let speed = norm3(slip);
-    ok &= finite(speed);
     let moving = speed != 0.0;
-    let re_p = c.rho_d * speed / c.mu_f;
-    let t = 0.632 + 4.8 / re_p.sqrt();
-    let cd0 = t * t;
-    let x = 1.5 - elementary::log10(re_p);
-    let beta = 3.7 - 0.65 * elementary::exp(-0.5 * x * x);
-    let c_d = cd0 * elementary::pow_positive(eps, -beta);
-    let cd = c.drag_factor * c_d;
-    let drag = scale3(slip, cd * 0.5 * c.rho_f * speed * c.area);
-    ok &= !moving || (re_p > 0.0 && re_p < 2.0e5 && finite(cd0) && finite(c_d) && finite3(drag));
+    let d = drag_eval(fluid, d_p, eps, model.drag_factor, slip, speed);
+    drag_check(
+        &mut ok,
+        true,
+        fluid,
+        d_p,
+        eps,
+        model.drag_factor,
+        u,
+        v,
+        speed,
+        &d,
+    );
     let mut out = LaneForce {
-        drag: select3(moving, drag),
-        re_p: if moving { re_p } else { 0.0 },
+        drag: select3(moving, d.force, zero),
+        re_p: f64::select(moving, d.re_p, 0.0),
         ..LaneForce::default()
     };
     if !(lift_on || torque_on) {
-        out.ok = ok;
+        out.ok = ok.0;
         return out;
     }
 
-    // Relative spin ω_r = ω − ½∇×u (rad/s, Eq. 2.2-16) and Re_ω = ρf d_p² |ω_r| / (4 μf)
-    // (Eq. 2.2-17).
-    ok &= finite3(omega) && finite3(curl_u);
-    let omega_r = [0, 1, 2].map(|k| omega[k] - 0.5 * curl_u[k]);
+    let omega_r = relative_spin_eval(omega, curl_u);
     let spin = norm3(omega_r);
-    let re_omega = c.rho_dd * spin / c.four_mu;
-    ok &= finite(spin) && finite(re_omega);
+    let re_omega = rotation_reynolds_eval(fluid, d_p, spin);
 
     if lift_on {
-        // Saffman, Eq. 2.2-13: F_SL,0 = 1.61 d_p² (μf ρf / |∇×u|)^½ (u−v) × ∇×u (N), times
-        // Mei's factor (Eq. 2.2-14 as written, K-4) of Λ = d_p |∇×u| / (2 |u−v|) (Eq. 2.2-15).
+        // saffman_mei: ω finite, Saffman's F_SL,0; where sheared, Λ, Re_ω and Mei's factor.
         let vorticity = norm3(curl_u);
-        ok &= finite(vorticity);
         let sheared = vorticity != 0.0 && moving;
-        let scale = c.saffman * (c.mu_rho / vorticity).sqrt();
-        let f0 = scale3(cross3(slip, curl_u), scale);
-        let lambda = c.d_p * vorticity / (2.0 * speed);
-        let inside = lambda > 0.005 && lambda < 0.4;
-        let a = 0.3314 * lambda.sqrt();
-        let factor = if re_omega <= 40.0 {
-            (1.0 - a) * elementary::exp(-0.1 * re_omega) + a
-        } else {
-            0.0524 * (lambda * re_omega).sqrt()
-        };
-        ok &= !sheared || (finite3(f0) && finite(lambda) && (!inside || finite(factor)));
+        ok.finite_vec(true, "Eq. 2.2-14 Saffman-Mei lift", "omega", omega);
+        let f0 = saffman_eval(fluid, d_p, slip, curl_u, vorticity);
+        saffman_check(
+            &mut ok, true, fluid, d_p, u, v, curl_u, vorticity, speed, f0,
+        );
+        let lambda = shear_parameter_eval(d_p, vorticity, speed);
+        shear_parameter_check(&mut ok, sheared, d_p, u, v, curl_u, speed, lambda);
+        rotation_reynolds_check(&mut ok, sheared, fluid, d_p, omega_r, re_omega);
+        let inside = mei_covers(lambda);
+        let factor = mei_factor_eval(lambda, re_omega);
+        // Outside Mei's range the lift is skipped, not an error: the factor's tests apply
+        // inside it (those of Λ and Re_ω outside it are the shear parameter's and Re_ω's).
+        mei_factor_check(&mut ok, sheared && inside, lambda, re_omega, factor);
         let saffman = sheared && inside;
         out.lift_skipped = sheared && !inside;
-        let mut lift = [0, 1, 2].map(|k| 0.0 + if saffman { f0[k] * factor } else { 0.0 });
+        let mut lift = [0, 1, 2].map(|k| 0.0 + f64::select(saffman, f0[k] * factor, 0.0));
 
-        // Magnus, Eq. 2.2-18 with C_L = min(0.5, d_p |ω_r| / |u−v|) (Eq. 2.2-19):
-        // F_ML = ½ ρf |u−v| C_L A ((u−v) × ω_r) / |ω_r| (N); zero for u = v or ω_r = 0.
-        let spinning = moving && spin != 0.0;
-        let c_l = (c.d_p * spin / speed).min(0.5);
-        let f_ml = scale3(
-            cross3(slip, omega_r),
-            c.half_rho * speed * c_l * c.area / spin,
+        let f_ml = magnus_eval(fluid.rho_f, d_p, slip, speed, omega_r, spin);
+        magnus_check(
+            &mut ok,
+            true,
+            fluid.rho_f,
+            d_p,
+            u,
+            v,
+            omega_r,
+            speed,
+            spin,
+            f_ml,
         );
-        ok &= !spinning || finite3(f_ml);
-        let f_ml = select3(spinning, f_ml);
+        let spinning = moving && spin != 0.0;
+        let f_ml = select3(spinning, f_ml, zero);
         for k in 0..3 {
             lift[k] += f_ml[k];
         }
@@ -340,21 +242,25 @@ fn lane(
     }
 
     if torque_on {
-        // Eq. 2.2-20, T = −π μf d_p³ ω_r, for Re_ω < 20; Eq. 2.2-21 (Dennis, K-5),
-        // T = −2.01 μf d_p³ ω_r (1 + 0.201 Re_ω^½), for 20 ≤ Re_ω ≤ 1000 and beyond (N·m).
         let turning = spin > 0.0;
-        let low = re_omega < 20.0;
-        let s = if low {
-            c.torque_low
-        } else {
-            c.torque_dennis * (1.0 + 0.201 * re_omega.sqrt())
-        };
+        rotation_reynolds_check(&mut ok, turning, fluid, d_p, omega_r, re_omega);
+        let (low, beyond) = ViscousTorque::regime(re_omega);
+        let s = f64::select(
+            low,
+            ViscousTorque::LowReynolds.factor(fluid, d_p, re_omega),
+            ViscousTorque::Dennis.factor(fluid, d_p, re_omega),
+        );
         let torque = scale3(omega_r, s);
-        ok &= !turning || finite3(torque);
-        out.torque = select3(turning, torque);
-        out.torque_extrapolated = turning && !low && re_omega > 1000.0;
+        // Dennis's range test holds by its branch (20 ≤ Re_ω ≤ 1000) or is not asked
+        // (beyond); the low law's tests are Dennis's without it.
+        let law = ViscousTorque::LowReynolds;
+        law.check(
+            &mut ok, turning, fluid, d_p, omega_r, re_omega, false, torque,
+        );
+        out.torque = select3(turning, torque, zero);
+        out.torque_extrapolated = turning && beyond;
     }
-    out.ok = ok;
+    out.ok = ok.0;
     out
 }
 
@@ -371,10 +277,11 @@ fn straight_path(
     v: Vec3,
     omega: Vec3,
 ) -> Option<FluidForce> {
-    let c = Uniform::new(model, fluid, d_p);
     let a = |w: Vec3| [w.x, w.y, w.z];
     let f = lane(
-        &c,
+        model,
+        fluid,
+        d_p,
         model.lift,
         model.torque,
         eps,
@@ -481,16 +388,15 @@ pub fn fluid_forces_isa(
     out: &mut [FluidForce; LANES],
 ) -> Result<()> {
     let n = n.min(LANES);
-    let c = Uniform::new(model, fluid, d_p);
     let mut lanes = LaneOutputs::default();
     match isa.or_baseline() {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `or_baseline` returned AVX2 only if the processor supports it.
-        Isa::Avx2 => unsafe { block_avx2(&c, model, inputs, n, &mut lanes) },
+        Isa::Avx2 => unsafe { block_avx2(model, fluid, d_p, inputs, n, &mut lanes) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above, for AVX-512F.
-        Isa::Avx512 => unsafe { block_avx512(&c, model, inputs, n, &mut lanes) },
-        _ => block(&c, model, inputs, n, &mut lanes),
+        Isa::Avx512 => unsafe { block_avx512(model, fluid, d_p, inputs, n, &mut lanes) },
+        _ => block(model, fluid, d_p, inputs, n, &mut lanes),
     }
     for l in 0..n {
         out[l] = if lanes.ok[l] != 0 {
@@ -558,48 +464,53 @@ impl LaneOutputs {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn block_avx2(
-    c: &Uniform,
     model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
     inputs: &FluidForceInputs,
     n: usize,
     out: &mut LaneOutputs,
 ) {
-    block(c, model, inputs, n, out)
+    block(model, fluid, d_p, inputs, n, out)
 }
 
 /// [`block`] with AVX-512F enabled (eight lanes per vector instruction).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn block_avx512(
-    c: &Uniform,
     model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
     inputs: &FluidForceInputs,
     n: usize,
     out: &mut LaneOutputs,
 ) {
-    block(c, model, inputs, n, out)
+    block(model, fluid, d_p, inputs, n, out)
 }
 
 /// [`lane`] over the first `n` lanes of a block, with the model's switches as constants.
 #[inline(always)]
 fn block(
-    c: &Uniform,
     model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
     inputs: &FluidForceInputs,
     n: usize,
     out: &mut LaneOutputs,
 ) {
+    let k = (model, fluid, d_p);
     match (model.lift, model.torque) {
-        (true, true) => block_with::<true, true>(c, inputs, n, out),
-        (true, false) => block_with::<true, false>(c, inputs, n, out),
-        (false, true) => block_with::<false, true>(c, inputs, n, out),
-        (false, false) => block_with::<false, false>(c, inputs, n, out),
+        (true, true) => block_with::<true, true>(k, inputs, n, out),
+        (true, false) => block_with::<true, false>(k, inputs, n, out),
+        (false, true) => block_with::<false, true>(k, inputs, n, out),
+        (false, false) => block_with::<false, false>(k, inputs, n, out),
     }
 }
 
+/// [`lane`] over the first `n` lanes, `(model, fluid, d_p)` the uniform inputs.
 #[inline(always)]
 fn block_with<const LIFT: bool, const TORQUE: bool>(
-    c: &Uniform,
+    (model, fluid, d_p): (&FluidForceModel, &Fluid, f64),
     x: &FluidForceInputs,
     n: usize,
     out: &mut LaneOutputs,
@@ -607,7 +518,9 @@ fn block_with<const LIFT: bool, const TORQUE: bool>(
     for l in 0..n.min(LANES) {
         let at = |w: &[[f64; LANES]; 3]| [w[0][l], w[1][l], w[2][l]];
         let f = lane(
-            c,
+            model,
+            fluid,
+            d_p,
             LIFT,
             TORQUE,
             x.eps[l],

@@ -20,11 +20,11 @@
 
 use std::f64::consts::PI;
 
-use super::single_sphere::SingleSphere;
-use super::{check_fluid, particle_reynolds};
+use super::single_sphere::{SingleSphere, dallavalle, dallavalle_covers};
 use crate::elementary;
-use crate::error::{finite, finite_vec, in_range, positive, voidage};
+use crate::error::{finite, positive, voidage};
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real, arr, norm3, scale3, sub3, vec3};
 use crate::{Result, Vec3};
 
 /// Di Felice's voidage exponent, Eq. 2.2-12:
@@ -40,8 +40,15 @@ use crate::{Result, Vec3};
 pub fn beta(re_p: f64) -> Result<f64> {
     const MODEL: &str = "Eq. 2.2-12 Di Felice beta";
     positive(MODEL, "Re_p", re_p)?;
-    let x = 1.5 - elementary::log10(re_p);
-    Ok(3.7 - 0.65 * elementary::exp(-0.5 * x * x))
+    Ok(beta_eval(re_p))
+}
+
+/// The formula of [`beta`] (Eq. 2.2-12) without its check, over any [`Real`]:
+/// `3.7 − 0.65 exp(−(1.5 − log10 Re_p)²/2)`, `re_p` > 0 (dimensionless).
+#[inline(always)]
+pub fn beta_eval<R: Real>(re_p: R) -> R {
+    let x = R::of(1.5) - re_p.log10();
+    R::of(3.7) - R::of(0.65) * (R::of(-0.5) * x * x).exp()
 }
 
 /// Di Felice's drag coefficient in a bed, Eq. 2.2-11 with Dallavalle's `C_D0` (Eq. 2.2-10):
@@ -55,8 +62,15 @@ pub fn drag_coefficient(re_p: f64, eps: f64) -> Result<f64> {
     const MODEL: &str = "Eq. 2.2-11 Di Felice drag coefficient";
     voidage(MODEL, eps)?;
     let cd0 = SingleSphere::Dallavalle.cd0(re_p)?;
-    let b = beta(re_p)?;
-    finite(MODEL, "C_D", cd0 * elementary::pow_positive(eps, -b))
+    beta(re_p)?;
+    finite(MODEL, "C_D", coefficient_eval(re_p, cd0, eps))
+}
+
+/// Eq. 2.2-11's `C_D = C_D0 ε^(−β(Re_p))` from `C_D0` (Eq. 2.2-10 at `re_p`), without a
+/// check, over any [`Real`] (ranges as [`drag_coefficient`]).
+#[inline(always)]
+fn coefficient_eval<R: Real>(re_p: R, cd0: R, eps: R) -> R {
+    cd0 * eps.pow_positive(-beta_eval(re_p))
 }
 
 /// How steeply Di Felice's drag grows with the slip: the exponent
@@ -125,35 +139,114 @@ pub fn drag_force(
     v: Vec3,
     drag_factor: f64,
 ) -> Result<DragForce> {
-    const MODEL: &str = "Eq. 2.2-11 Di Felice drag force";
-    check_fluid(MODEL, fluid)?;
-    positive(MODEL, "d_p", d_p)?;
-    voidage(MODEL, eps)?;
-    in_range(
-        MODEL,
-        "drag_factor",
-        drag_factor,
-        "0 < drag_factor <= 1",
-        |d| d > 0.0 && d <= 1.0,
-    )?;
-    finite_vec(MODEL, "u", u)?;
-    finite_vec(MODEL, "v", v)?;
-    let slip = u - v;
-    let speed = finite(MODEL, "|u-v|", slip.norm())?;
-    if speed == 0.0 {
-        return Ok(DragForce {
+    let (u, v) = (arr(u), arr(v));
+    let slip = sub3(u, v);
+    let speed = norm3(slip);
+    let d = drag_eval(fluid, d_p, eps, drag_factor, slip, speed);
+    let mut c = FirstError::new();
+    drag_check(&mut c, true, fluid, d_p, eps, drag_factor, u, v, speed, &d);
+    c.result()?;
+    Ok(if speed == 0.0 {
+        DragForce {
             force: Vec3::zeros(),
             re_p: 0.0,
             cd: None,
-        });
-    }
-    let re_p = particle_reynolds(fluid, d_p, speed)?;
-    let cd = drag_factor * drag_coefficient(re_p, eps)?;
-    let area = PI * d_p * d_p / 4.0;
-    let force = finite_vec(MODEL, "F_D", slip * (cd * 0.5 * fluid.rho_f * speed * area))?;
-    Ok(DragForce {
-        force,
-        re_p,
-        cd: Some(cd),
+        }
+    } else {
+        DragForce {
+            force: vec3(d.force),
+            re_p: d.re_p,
+            cd: Some(d.cd),
+        }
     })
+}
+
+/// The numbers of [`drag_force`] for one slip, as [`drag_eval`] computes them: meaningful
+/// where [`drag_check`] holds and `|u−v| > 0`.
+#[derive(Debug, Clone, Copy)]
+pub struct DragTerms<R> {
+    /// `Re_p = ρf d_p |u−v| / μf` (Eq. 2.2-8).
+    pub re_p: R,
+    /// Dallavalle's `C_D0(Re_p)` (Eq. 2.2-10).
+    pub cd0: R,
+    /// `C_D = C_D0 ε^(−β)` (Eqs. 2.2-11, 2.2-12).
+    pub c_d: R,
+    /// `Д C_D`.
+    pub cd: R,
+    /// `F_D = Д C_D ½ ρf |u−v| (u−v) A`, N.
+    pub force: [R; 3],
+}
+
+/// The formula of [`drag_force`] (Eqs. 2.2-8, 2.2-10..12, 5.2-4) without its checks, over
+/// any [`Real`]: `slip` = u − v (m/s) and `speed` = |u − v| (m/s, its [`norm3`]), the
+/// other arguments as [`drag_force`]'s. Every operation is the one the formula writes, in
+/// its order, so a lane gives the scalar's bits.
+#[inline(always)]
+pub fn drag_eval<R: Real>(
+    fluid: &Fluid,
+    d_p: f64,
+    eps: R,
+    drag_factor: f64,
+    slip: [R; 3],
+    speed: R,
+) -> DragTerms<R> {
+    let re_p = R::of(fluid.rho_f * d_p) * speed / R::of(fluid.mu_f);
+    let cd0 = dallavalle(re_p);
+    let c_d = coefficient_eval(re_p, cd0, eps);
+    let cd = R::of(drag_factor) * c_d;
+    let area = PI * d_p * d_p / 4.0;
+    let force = scale3(
+        slip,
+        cd * R::of(0.5) * R::of(fluid.rho_f) * speed * R::of(area),
+    );
+    DragTerms {
+        re_p,
+        cd0,
+        c_d,
+        cd,
+        force,
+    }
+}
+
+/// The valid-range tests of [`drag_force`], in its order, with its errors' evidence (where
+/// `gate` holds): ρf, μf, d_p finite and > 0, `0 < ε ≤ 1`, `0 < Д ≤ 1`, u, v and `|u−v|`
+/// finite; then, for `|u−v| > 0`, `Re_p` finite (Eq. 2.2-8), within Dallavalle's
+/// `0 < Re_p < 2·10⁵` (Table 2.1), `C_D0`, `C_D` and `F_D` finite. `d` is [`drag_eval`]'s.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn drag_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    fluid: &Fluid,
+    d_p: f64,
+    eps: R,
+    drag_factor: f64,
+    u: [R; 3],
+    v: [R; 3],
+    speed: R,
+    d: &DragTerms<R>,
+) {
+    const MODEL: &str = "Eq. 2.2-11 Di Felice drag force";
+    super::fluid_check(c, gate, MODEL, fluid);
+    c.positive(gate, MODEL, "d_p", R::of(d_p));
+    c.voidage(gate, MODEL, eps);
+    let k = R::of(drag_factor);
+    let in_01 = k.gt(R::of(0.0)) & k.le(R::of(1.0));
+    c.in_range(gate, MODEL, "drag_factor", k, "0 < drag_factor <= 1", in_01);
+    c.finite_vec(gate, MODEL, "u", u);
+    c.finite_vec(gate, MODEL, "v", v);
+    c.finite(gate, MODEL, "|u-v|", speed);
+    let moving = gate & speed.ne(R::of(0.0));
+    c.finite(moving, "Eq. 2.2-8 particle Reynolds number", "Re_p", d.re_p);
+    let dallavalle = SingleSphere::Dallavalle;
+    let (id, range) = (dallavalle.id(), dallavalle.range());
+    c.range(moving, id, "Re", d.re_p, range, dallavalle_covers(d.re_p));
+    c.finite(moving, id, "C_D0", d.cd0);
+    c.finite(
+        moving,
+        "Eq. 2.2-11 Di Felice drag coefficient",
+        "C_D",
+        d.c_d,
+    );
+    c.finite_vec(moving, MODEL, "F_D", d.force);
 }

@@ -23,12 +23,26 @@ use std::f64::consts::PI;
 use crate::Result;
 use crate::error::{finite, non_negative, positive};
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real};
 
 /// Checks that both properties of `fluid` are finite and strictly positive.
 pub(crate) fn check_fluid(model: &'static str, fluid: &Fluid) -> Result<()> {
-    positive(model, "rho_f", fluid.rho_f)?;
-    positive(model, "mu_f", fluid.mu_f)?;
-    Ok(())
+    let mut c = FirstError::new();
+    fluid_check(&mut c, true, model, fluid);
+    c.result()
+}
+
+/// The test of [`check_fluid`] as a [`Check`] (ρf, then μf, finite and > 0, where `gate`
+/// holds), for the models' checks over any [`Real`].
+#[inline(always)]
+pub(crate) fn fluid_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    model: &'static str,
+    fluid: &Fluid,
+) {
+    c.positive(gate, model, "rho_f", R::of(fluid.rho_f));
+    c.positive(gate, model, "mu_f", R::of(fluid.mu_f));
 }
 
 /// Drag coefficient from a measured drag force, the definition Eq. 2.2-7:

@@ -15,6 +15,7 @@
 
 use crate::Result;
 use crate::error::{finite, in_range};
+use crate::real::Real;
 
 /// A single-sphere drag correlation, one row of Table 2.1.
 ///
@@ -114,7 +115,7 @@ impl SingleSphere {
                 SingleSphere::Stokes => re < 1.0,
                 SingleSphere::Oseen => re < 5.0,
                 SingleSphere::SchillerNaumann => re < 800.0,
-                SingleSphere::Dallavalle => re < 2.0e5,
+                SingleSphere::Dallavalle => dallavalle_covers(re),
                 SingleSphere::Putnam => re < 3.0e5,
                 SingleSphere::RoweHenwood => true,
                 SingleSphere::CliftGauvin => re < 3.0e5,
@@ -138,7 +139,7 @@ impl SingleSphere {
             SingleSphere::Stokes => stokes,
             SingleSphere::Oseen => stokes * (1.0 + 3.0 * re / 16.0),
             SingleSphere::SchillerNaumann => stokes * (1.0 + 0.15 * re.powf(0.687)),
-            SingleSphere::Dallavalle => (0.632 + 4.8 / re.sqrt()).powi(2),
+            SingleSphere::Dallavalle => dallavalle(re),
             SingleSphere::Putnam if re < 1.0e3 => stokes * (1.0 + re.powf(2.0 / 3.0) / 6.0),
             SingleSphere::Putnam => 0.439,
             SingleSphere::RoweHenwood if re < 1.0e3 => stokes * (1.0 + 0.15 * re.powf(0.687)),
@@ -151,4 +152,21 @@ impl SingleSphere {
         };
         finite(model, "C_D0", cd)
     }
+}
+
+/// Dallavalle's single-sphere coefficient, Eq. 2.2-10 (`Table 2.1 Dallavalle`), without its
+/// check, over any [`Real`]: `C_D0 = (0.632 + 4.8 Re^-0.5)²` for the particle Reynolds number
+/// `re` (dimensionless, valid for `0 < Re < 2·10⁵`, [`dallavalle_covers`]); the square as one
+/// product. [`SingleSphere::cd0`] and the drag kernels evaluate it.
+#[inline(always)]
+pub fn dallavalle<R: Real>(re: R) -> R {
+    let t = R::of(0.632) + R::of(4.8) / re.sqrt();
+    t * t
+}
+
+/// Whether `re` lies in Dallavalle's range `0 < Re < 2·10⁵` (`Table 2.1 Dallavalle`; false
+/// for NaN), over any [`Real`].
+#[inline(always)]
+pub fn dallavalle_covers<R: Real>(re: R) -> R::Mask {
+    re.gt(R::of(0.0)) & re.lt(R::of(2.0e5))
 }

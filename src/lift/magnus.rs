@@ -13,6 +13,7 @@ use std::f64::consts::PI;
 
 use crate::error::{finite, finite_vec, positive};
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real, arr, cross3, norm3, scale3, sub3, vec3};
 use crate::{ModelError, Result, Vec3};
 
 /// Lift coefficient, Eq. 2.2-19 (a ramp capped at 0.5):
@@ -41,7 +42,14 @@ pub fn lift_coefficient(d_p: f64, slip: Vec3, omega_r: Vec3) -> Result<f64> {
     if s == 0.0 {
         return Ok(0.5);
     }
-    Ok((d_p * w / s).min(0.5))
+    Ok(lift_coefficient_eval(d_p, s, w))
+}
+
+/// The ramp of [`lift_coefficient`] (Eq. 2.2-19) over any [`Real`]: `min(0.5, d_p w / s)`
+/// from `s` = |u − v| (m/s, > 0) and `w` = |ω_r| (rad/s).
+#[inline(always)]
+pub fn lift_coefficient_eval<R: Real>(d_p: f64, s: R, w: R) -> R {
+    (R::of(d_p) * w / s).min(R::of(0.5))
 }
 
 /// Magnus lift force, Eq. 2.2-18 with `C_L` from Eq. 2.2-19:
@@ -65,23 +73,64 @@ pub(crate) fn magnus_with_density(
     v: Vec3,
     omega_r: Vec3,
 ) -> Result<Vec3> {
-    const MODEL: &str = "Eq. 2.2-18 Magnus lift";
-    positive(MODEL, "rho_f", rho_f)?;
-    positive(MODEL, "d_p", d_p)?;
-    finite_vec(MODEL, "u", u)?;
-    finite_vec(MODEL, "v", v)?;
-    finite_vec(MODEL, "omega_r", omega_r)?;
-    let slip = u - v;
-    let s = finite(MODEL, "|u-v|", slip.norm())?;
-    let w = finite(MODEL, "|omega_r|", omega_r.norm())?;
-    if s == 0.0 || w == 0.0 {
-        return Ok(Vec3::zeros());
-    }
-    let c_l = lift_coefficient(d_p, slip, omega_r)?;
+    let (u, v, omega_r) = (arr(u), arr(v), arr(omega_r));
+    let slip = sub3(u, v);
+    let (s, w) = (norm3(slip), norm3(omega_r));
+    let f = magnus_eval(rho_f, d_p, slip, s, omega_r, w);
+    let mut c = FirstError::new();
+    magnus_check(&mut c, true, rho_f, d_p, u, v, omega_r, s, w, f);
+    c.result()?;
+    Ok(if s == 0.0 || w == 0.0 {
+        Vec3::zeros()
+    } else {
+        vec3(f)
+    })
+}
+
+/// The formula of [`magnus`] (Eq. 2.2-18 with Eq. 2.2-19's `C_L`) without its checks, over
+/// any [`Real`]: `½ ρf |u−v| C_L A ((u−v) × ω_r) / |ω_r|` (N), `A = π d_p²/4`, from
+/// `slip` = u − v and `s` = its norm (m/s), ω_r and `w` = its norm (rad/s); meaningful for
+/// `s > 0` and `w > 0`.
+#[inline(always)]
+pub fn magnus_eval<R: Real>(
+    rho_f: f64,
+    d_p: f64,
+    slip: [R; 3],
+    s: R,
+    omega_r: [R; 3],
+    w: R,
+) -> [R; 3] {
+    let c_l = lift_coefficient_eval(d_p, s, w);
     let area = PI * d_p * d_p / 4.0;
-    finite_vec(
-        MODEL,
-        "F_ML",
-        slip.cross(&omega_r) * (0.5 * rho_f * s * c_l * area / w),
-    )
+    let scale = R::of(0.5 * rho_f) * s * c_l * R::of(area) / w;
+    scale3(cross3(slip, omega_r), scale)
+}
+
+/// The tests of [`magnus`] where `gate` holds: ρf and d_p finite and > 0; u, v, ω_r, `s` =
+/// |u − v| and `w` = |ω_r| finite; for `s > 0` and `w > 0`, `F_ML` ([`magnus_eval`]'s `f`)
+/// finite. (Eq. 2.2-19's own tests hold there.)
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn magnus_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    rho_f: f64,
+    d_p: f64,
+    u: [R; 3],
+    v: [R; 3],
+    omega_r: [R; 3],
+    s: R,
+    w: R,
+    f: [R; 3],
+) {
+    const MODEL: &str = "Eq. 2.2-18 Magnus lift";
+    c.positive(gate, MODEL, "rho_f", R::of(rho_f));
+    c.positive(gate, MODEL, "d_p", R::of(d_p));
+    c.finite_vec(gate, MODEL, "u", u);
+    c.finite_vec(gate, MODEL, "v", v);
+    c.finite_vec(gate, MODEL, "omega_r", omega_r);
+    c.finite(gate, MODEL, "|u-v|", s);
+    c.finite(gate, MODEL, "|omega_r|", w);
+    let spinning = gate & s.ne(R::of(0.0)) & w.ne(R::of(0.0));
+    c.finite_vec(spinning, MODEL, "F_ML", f);
 }

@@ -18,9 +18,9 @@
 //! ```
 
 use super::{relative_spin, rotation_reynolds, saffman};
-use crate::elementary;
-use crate::error::{finite, finite_vec, in_range, non_negative, positive};
+use crate::error::finite_vec;
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real, arr, norm3, sub3};
 use crate::{ModelError, Result, Vec3};
 
 /// Mei's correction factor `F_SL / F_SL,0`, Eq. 2.2-14 as the thesis writes it (K-4):
@@ -36,24 +36,48 @@ use crate::{ModelError, Result, Vec3};
 /// The branches are discontinuous at `Re_ω = 40` (module docs). Errors: `OutOfRange`,
 /// `NonFinite`.
 pub fn mei_factor(lambda: f64, re_omega: f64) -> Result<f64> {
+    let factor = mei_factor_eval(lambda, re_omega);
+    let mut c = FirstError::new();
+    mei_factor_check(&mut c, true, lambda, re_omega, factor);
+    c.result()?;
+    Ok(factor)
+}
+
+/// The formula of [`mei_factor`] (Eq. 2.2-14 as written, K-4) without its checks, over any
+/// [`Real`]: both branches evaluated, the one of `re_omega` taken (`Re_ω ≤ 40` the first).
+#[inline(always)]
+pub fn mei_factor_eval<R: Real>(lambda: R, re_omega: R) -> R {
+    let a = R::of(0.3314) * lambda.sqrt();
+    let low = (R::of(1.0) - a) * (R::of(-0.1) * re_omega).exp() + a;
+    let high = R::of(0.0524) * (lambda * re_omega).sqrt();
+    R::select(re_omega.le(R::of(40.0)), low, high)
+}
+
+/// Whether Λ lies in Mei's range `0.005 < Λ < 0.4` (Eq. 2.2-15; false for NaN).
+#[inline(always)]
+pub fn mei_covers<R: Real>(lambda: R) -> R::Mask {
+    lambda.gt(R::of(0.005)) & lambda.lt(R::of(0.4))
+}
+
+/// The tests of [`mei_factor`] where `gate` holds, in its order: Λ and `Re_ω` finite, Λ in
+/// Mei's range ([`mei_covers`]), `Re_ω ≥ 0`, the factor ([`mei_factor_eval`]'s) finite.
+#[inline(always)]
+pub fn mei_factor_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    lambda: R,
+    re_omega: R,
+    factor: R,
+) {
     const MODEL: &str = "Eq. 2.2-14 Mei correction";
-    finite(MODEL, "Lambda", lambda)?;
-    finite(MODEL, "Re_omega", re_omega)?;
-    in_range(
-        MODEL,
-        "Lambda",
-        lambda,
-        "0.005 < Lambda < 0.4 (Eq. 2.2-15)",
-        |l| l > 0.005 && l < 0.4,
-    )?;
-    non_negative(MODEL, "Re_omega", re_omega)?;
-    let a = 0.3314 * lambda.sqrt();
-    let factor = if re_omega <= 40.0 {
-        (1.0 - a) * elementary::exp(-0.1 * re_omega) + a
-    } else {
-        0.0524 * (lambda * re_omega).sqrt()
-    };
-    finite(MODEL, "factor", factor)
+    c.finite(gate, MODEL, "Lambda", lambda);
+    c.finite(gate, MODEL, "Re_omega", re_omega);
+    let allowed = "0.005 < Lambda < 0.4 (Eq. 2.2-15)";
+    c.range(gate, MODEL, "Lambda", lambda, allowed, mei_covers(lambda));
+    let inside = gate & mei_covers(lambda);
+    let non_negative = re_omega.ge(R::of(0.0));
+    c.range(inside, MODEL, "Re_omega", re_omega, ">= 0", non_negative);
+    c.finite(inside, MODEL, "factor", factor);
 }
 
 /// Mei's shear parameter, Eq. 2.2-15:
@@ -66,19 +90,50 @@ pub fn mei_factor(lambda: f64, re_omega: f64) -> Result<f64> {
 /// [`mei_factor`], not here. Errors: `Undefined` when `u = v` (Λ unbounded), `NonFinite`,
 /// `OutOfRange` for `d_p ≤ 0`.
 pub fn shear_parameter(d_p: f64, u: Vec3, v: Vec3, curl_u: Vec3) -> Result<f64> {
-    const MODEL: &str = "Eq. 2.2-15 shear parameter";
-    positive(MODEL, "d_p", d_p)?;
-    finite_vec(MODEL, "u", u)?;
-    finite_vec(MODEL, "v", v)?;
-    finite_vec(MODEL, "curl_u", curl_u)?;
-    let slip = finite(MODEL, "|u-v|", (u - v).norm())?;
-    if slip == 0.0 {
+    let (u, v, curl_u) = (arr(u), arr(v), arr(curl_u));
+    let speed = norm3(sub3(u, v));
+    let lambda = shear_parameter_eval(d_p, norm3(curl_u), speed);
+    let mut c = FirstError::new();
+    shear_parameter_check(&mut c, true, d_p, u, v, curl_u, speed, lambda);
+    c.result()?;
+    if speed == 0.0 {
         return Err(ModelError::Undefined {
-            model: MODEL,
+            model: "Eq. 2.2-15 shear parameter",
             reason: "Lambda is unbounded for zero slip velocity u - v".to_string(),
         });
     }
-    finite(MODEL, "Lambda", d_p * curl_u.norm() / (2.0 * slip))
+    Ok(lambda)
+}
+
+/// The formula of [`shear_parameter`] (Eq. 2.2-15) over any [`Real`]:
+/// `d_p |∇×u| / (2 |u − v|)` from `vorticity` = |∇×u| (1/s) and `speed` = |u − v| (m/s, > 0).
+#[inline(always)]
+pub fn shear_parameter_eval<R: Real>(d_p: f64, vorticity: R, speed: R) -> R {
+    R::of(d_p) * vorticity / (R::of(2.0) * speed)
+}
+
+/// The tests of [`shear_parameter`] where `gate` holds: d_p finite and > 0; u, v, ∇×u and
+/// `|u − v|` finite; for `|u − v| > 0`, Λ ([`shear_parameter_eval`]'s) finite. (`u = v`,
+/// where Λ is unbounded, is [`shear_parameter`]'s `Undefined`, after these.)
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn shear_parameter_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    d_p: f64,
+    u: [R; 3],
+    v: [R; 3],
+    curl_u: [R; 3],
+    speed: R,
+    lambda: R,
+) {
+    const MODEL: &str = "Eq. 2.2-15 shear parameter";
+    c.positive(gate, MODEL, "d_p", R::of(d_p));
+    c.finite_vec(gate, MODEL, "u", u);
+    c.finite_vec(gate, MODEL, "v", v);
+    c.finite_vec(gate, MODEL, "curl_u", curl_u);
+    c.finite(gate, MODEL, "|u-v|", speed);
+    c.finite(gate & speed.ne(R::of(0.0)), MODEL, "Lambda", lambda);
 }
 
 /// Saffman lift with Mei's correction, Eq. 2.2-13 times Eq. 2.2-14 (as written, K-4):

@@ -17,9 +17,9 @@ pub use magnus::{lift_coefficient, magnus};
 pub use mei::{mei_factor, saffman_mei, shear_parameter};
 pub use saffman::saffman;
 
-use crate::drag::check_fluid;
-use crate::error::{finite, finite_vec, positive};
+use crate::drag::fluid_check;
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real, arr, norm3, vec3};
 use crate::{Result, Vec3};
 
 /// Relative spin of particle and fluid, Eq. 2.2-16:
@@ -30,7 +30,13 @@ use crate::{Result, Vec3};
 /// (1/s). Returns ω_r in rad/s. No range; non-finite inputs give a non-finite result, which the
 /// users of ω_r ([`rotation_reynolds`], [`magnus()`], the torque) reject.
 pub fn relative_spin(omega: Vec3, curl_u: Vec3) -> Vec3 {
-    omega - 0.5 * curl_u
+    vec3(relative_spin_eval(arr(omega), arr(curl_u)))
+}
+
+/// The formula of [`relative_spin`] (Eq. 2.2-16) over any [`Real`], component by component.
+#[inline(always)]
+pub fn relative_spin_eval<R: Real>(omega: [R; 3], curl_u: [R; 3]) -> [R; 3] {
+    [0, 1, 2].map(|k| omega[k] - R::of(0.5) * curl_u[k])
 }
 
 /// Rotation Reynolds number, Eq. 2.2-17:
@@ -41,13 +47,35 @@ pub fn relative_spin(omega: Vec3, curl_u: Vec3) -> Vec3 {
 /// `omega_r` relative spin ω_r (rad/s, Eq. 2.2-16). Returns the dimensionless `Re_ω ≥ 0`.
 /// Errors: `NonFinite`, `OutOfRange` for non-positive properties or diameter.
 pub fn rotation_reynolds(fluid: &Fluid, d_p: f64, omega_r: Vec3) -> Result<f64> {
+    let omega_r = arr(omega_r);
+    let re_omega = rotation_reynolds_eval(fluid, d_p, norm3(omega_r));
+    let mut c = FirstError::new();
+    rotation_reynolds_check(&mut c, true, fluid, d_p, omega_r, re_omega);
+    c.result()?;
+    Ok(re_omega)
+}
+
+/// The formula of [`rotation_reynolds`] (Eq. 2.2-17) over any [`Real`], from `spin` = |ω_r|
+/// (rad/s, the [`norm3`] of ω_r).
+#[inline(always)]
+pub fn rotation_reynolds_eval<R: Real>(fluid: &Fluid, d_p: f64, spin: R) -> R {
+    R::of(fluid.rho_f * d_p * d_p) * spin / R::of(4.0 * fluid.mu_f)
+}
+
+/// The tests of [`rotation_reynolds`] where `gate` holds: ρf, μf, d_p finite and > 0, ω_r
+/// and `Re_ω` ([`rotation_reynolds_eval`]'s) finite.
+#[inline(always)]
+pub fn rotation_reynolds_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    fluid: &Fluid,
+    d_p: f64,
+    omega_r: [R; 3],
+    re_omega: R,
+) {
     const MODEL: &str = "Eq. 2.2-17 rotation Reynolds number";
-    check_fluid(MODEL, fluid)?;
-    positive(MODEL, "d_p", d_p)?;
-    finite_vec(MODEL, "omega_r", omega_r)?;
-    finite(
-        MODEL,
-        "Re_omega",
-        fluid.rho_f * d_p * d_p * omega_r.norm() / (4.0 * fluid.mu_f),
-    )
+    fluid_check(c, gate, MODEL, fluid);
+    c.positive(gate, MODEL, "d_p", R::of(d_p));
+    c.finite_vec(gate, MODEL, "omega_r", omega_r);
+    c.finite(gate, MODEL, "Re_omega", re_omega);
 }

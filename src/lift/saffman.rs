@@ -9,9 +9,9 @@
 //! assert!(f.y > 0.0 && f.x == 0.0 && f.z == 0.0);
 //! ```
 
-use crate::drag::check_fluid;
-use crate::error::{finite_vec, positive};
+use crate::drag::fluid_check;
 use crate::properties::Fluid;
+use crate::real::{Check, FirstError, Real, arr, cross3, norm3, scale3, sub3, vec3};
 use crate::{Result, Vec3};
 
 /// Saffman lift force `F_SL,0`, Eq. 2.2-13:
@@ -28,17 +28,54 @@ use crate::{Result, Vec3};
 /// ([`super::mei_factor`], or use [`super::saffman_mei`]).
 /// Errors: `NonFinite`, `OutOfRange` for non-positive properties or diameter.
 pub fn saffman(fluid: &Fluid, d_p: f64, u: Vec3, v: Vec3, curl_u: Vec3) -> Result<Vec3> {
+    let (u, v, curl_u) = (arr(u), arr(v), arr(curl_u));
+    let slip = sub3(u, v);
+    let (vorticity, speed) = (norm3(curl_u), norm3(slip));
+    let f = saffman_eval(fluid, d_p, slip, curl_u, vorticity);
+    let mut c = FirstError::new();
+    saffman_check(&mut c, true, fluid, d_p, u, v, curl_u, vorticity, speed, f);
+    c.result()?;
+    let sheared = vorticity != 0.0 && speed != 0.0;
+    Ok(if sheared { vec3(f) } else { Vec3::zeros() })
+}
+
+/// The formula of [`saffman`] (Eq. 2.2-13) without its checks, over any [`Real`]:
+/// `1.61 d_p² (μf ρf / |∇×u|)^½ (u − v) × ∇×u` (N) from `slip` = u − v (m/s), ∇×u (1/s) and
+/// `vorticity` = |∇×u| (its [`norm3`]); meaningful for `|∇×u| > 0` and `u ≠ v`.
+#[inline(always)]
+pub fn saffman_eval<R: Real>(
+    fluid: &Fluid,
+    d_p: f64,
+    slip: [R; 3],
+    curl_u: [R; 3],
+    vorticity: R,
+) -> [R; 3] {
+    let scale = R::of(1.61 * d_p * d_p) * (R::of(fluid.mu_f * fluid.rho_f) / vorticity).sqrt();
+    scale3(cross3(slip, curl_u), scale)
+}
+
+/// The tests of [`saffman`] where `gate` holds: ρf, μf, d_p finite and > 0; u, v, ∇×u
+/// finite; where `|∇×u| > 0` and `|u − v| > 0`, `F_SL` ([`saffman_eval`]'s `f`) finite.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn saffman_check<R: Real, C: Check<R>>(
+    c: &mut C,
+    gate: R::Mask,
+    fluid: &Fluid,
+    d_p: f64,
+    u: [R; 3],
+    v: [R; 3],
+    curl_u: [R; 3],
+    vorticity: R,
+    speed: R,
+    f: [R; 3],
+) {
     const MODEL: &str = "Eq. 2.2-13 Saffman lift";
-    check_fluid(MODEL, fluid)?;
-    positive(MODEL, "d_p", d_p)?;
-    finite_vec(MODEL, "u", u)?;
-    finite_vec(MODEL, "v", v)?;
-    finite_vec(MODEL, "curl_u", curl_u)?;
-    let vorticity = curl_u.norm();
-    let slip = u - v;
-    if vorticity == 0.0 || slip.norm() == 0.0 {
-        return Ok(Vec3::zeros());
-    }
-    let scale = 1.61 * d_p * d_p * (fluid.mu_f * fluid.rho_f / vorticity).sqrt();
-    finite_vec(MODEL, "F_SL", slip.cross(&curl_u) * scale)
+    fluid_check(c, gate, MODEL, fluid);
+    c.positive(gate, MODEL, "d_p", R::of(d_p));
+    c.finite_vec(gate, MODEL, "u", u);
+    c.finite_vec(gate, MODEL, "v", v);
+    c.finite_vec(gate, MODEL, "curl_u", curl_u);
+    let sheared = gate & vorticity.ne(R::of(0.0)) & speed.ne(R::of(0.0));
+    c.finite_vec(sheared, MODEL, "F_SL", f);
 }
