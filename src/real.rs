@@ -46,6 +46,8 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// The smaller of the two (`f64::min`: a NaN operand gives the other).
     fn min(self, other: Self) -> Self;
+    /// The magnitude (the sign bit cleared).
+    fn abs(self) -> Self;
     /// `self < other` (false with a NaN).
     fn lt(self, other: Self) -> Self::Mask;
     /// `self ≤ other` (false with a NaN).
@@ -112,6 +114,10 @@ impl Real for f64 {
         f64::min(self, other)
     }
     #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
     fn lt(self, other: Self) -> bool {
         self < other
     }
@@ -157,6 +163,18 @@ pub fn scale3<R: Real>(a: [R; 3], s: R) -> [R; 3] {
     [a[0] * s, a[1] * s, a[2] * s]
 }
 
+/// `a · b = a_x b_x + a_y b_y + a_z b_z`, added in nalgebra's order (`Vec3::dot`).
+#[inline(always)]
+pub fn dot3<R: Real>(a: [R; 3], b: [R; 3]) -> R {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `a + b`, component by component.
+#[inline(always)]
+pub fn add3<R: Real>(a: [R; 3], b: [R; 3]) -> [R; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
 /// `√(x² + y² + z²)`, added in nalgebra's order (`Vec3::norm`).
 #[inline(always)]
 pub fn norm3<R: Real>(a: [R; 3]) -> R {
@@ -176,7 +194,11 @@ pub fn cross3<R: Real>(a: [R; 3], b: [R; 3]) -> [R; 3] {
 /// `if m { a } else { b }`, component by component.
 #[inline(always)]
 pub fn select3<R: Real>(m: R::Mask, a: [R; 3], b: [R; 3]) -> [R; 3] {
-    [0, 1, 2].map(|k| R::select(m, a[k], b[k]))
+    [
+        R::select(m, a[0], b[0]),
+        R::select(m, a[1], b[1]),
+        R::select(m, a[2], b[2]),
+    ]
 }
 
 /// The components of a vector.

@@ -4,6 +4,7 @@
 use super::{Body, ContactForce, ContactLaw, ContactState, unit};
 use crate::Vec3;
 use crate::error::{ModelError, Result, finite, finite_vec, positive};
+use crate::real::{Real, add3, arr, cross3, dot3, scale3, select3, sub3, vec3};
 
 const PAIR: &str = "Eq. 2.2-25 pair contact";
 
@@ -61,6 +62,9 @@ pub(crate) fn resolve(
 /// `δ_n > 0`, `dt > 0`, a validated law); this function does not check it — its callers do,
 /// once per step — and never panics.
 ///
+/// Up to the sliding test the law is [`stick_eval`], which the particle engine's contact
+/// blocks evaluate lane by lane; the sliding branch (Eqs. 2.2-31, 2.2-32) is this function's.
+///
 /// ```
 /// use magbed::Vec3;
 /// use magbed::collision::ContactLaw;
@@ -81,29 +85,26 @@ pub fn soft_sphere_force(
     delta_t: &mut Vec3,
     dt: f64,
 ) -> (Vec3, Vec3, bool) {
-    let v_n = v_rel.dot(&n);
-    // |F_cn| = |−k_n δ_n − η_n V·n̂| since |n̂| = 1.
-    let f_n = -law.k_n * delta_n - law.eta_n * v_n;
-    let f_cn = f_n * n;
-    let slip = v_rel - v_n * n + spin.cross(&n);
-    // Tangent in exact arithmetic; projecting once more removes the round-off normal part.
-    let v_ct = slip - slip.dot(&n) * n;
-    // Rotate the stored history into the current tangent plane, keeping its length.
-    let old = *delta_t;
-    let old2 = old.norm_squared();
-    let mut rotated = Vec3::zeros();
-    if old2 > 0.0 {
-        let projected = old - old.dot(&n) * n;
-        let p2 = projected.norm_squared();
-        if p2 > f64::MIN_POSITIVE {
-            rotated = projected * (old2 / p2).sqrt();
-        }
-    }
-    let dt_new = rotated + v_ct * dt;
-    let trial = -law.k_t * dt_new - law.eta_t * v_ct;
-    let limit = law.gamma * f_n.abs();
-    let trial2 = trial.norm_squared();
-    if trial2 > limit * limit {
+    let k = stick_eval(
+        law,
+        arr(n),
+        delta_n,
+        arr(v_rel),
+        arr(spin),
+        arr(*delta_t),
+        dt,
+    );
+    let Stick {
+        v_ct,
+        dt_new,
+        trial,
+        limit,
+        trial2,
+        slides,
+        ..
+    } = k;
+    let (f_cn, v_ct, trial) = (vec3(k.f_cn(arr(n))), vec3(v_ct), vec3(trial));
+    if slides {
         // Sliding: t̂ along V_ct, or along −trial when V_ct = 0 (trial2 > 0 here).
         let c2 = v_ct.norm_squared();
         let t_hat = if c2 > f64::MIN_POSITIVE {
@@ -118,8 +119,88 @@ pub fn soft_sphere_force(
         };
         (f_cn, -limit * t_hat, true)
     } else {
-        *delta_t = dt_new;
+        *delta_t = vec3(dt_new);
         (f_cn, trial, false)
+    }
+}
+
+/// The sticking law of one contact as [`stick_eval`] computes it (units as
+/// [`soft_sphere_force`]'s).
+#[derive(Debug, Clone, Copy)]
+pub struct Stick<R: Real> {
+    /// `F_n = −k_n δ_n − η_n V·n̂`, N (Eq. 2.2-25); `F_cn = F_n n̂` is [`Stick::f_cn`].
+    pub f_n: R,
+    /// The tangential slip `V_ct`, m/s (Eq. 2.2-30).
+    pub v_ct: [R; 3],
+    /// The history rotated into the tangent plane and advanced, `δ_t`, m (Eq. 2.2-33).
+    pub dt_new: [R; 3],
+    /// The trial tangential force `−k_t δ_t − η_t V_ct`, N (Eq. 2.2-29).
+    pub trial: [R; 3],
+    /// The Coulomb limit `γ |F_n|`, N.
+    pub limit: R,
+    /// `|trial|²`, N².
+    pub trial2: R,
+    /// Whether the contact slides, `|trial|² > (γ |F_n|)²` (Eq. 2.2-29's bound).
+    pub slides: R::Mask,
+}
+
+impl<R: Real> Stick<R> {
+    /// The normal force `F_cn = F_n n̂` (N, Eq. 2.2-25) for the contact's unit normal `n`.
+    /// (Formed where it is used, not in [`stick_eval`]: in the contact blocks three numbers
+    /// fewer are kept through the tangential law.)
+    #[inline(always)]
+    pub fn f_cn(&self, n: [R; 3]) -> [R; 3] {
+        scale3(n, self.f_n)
+    }
+}
+
+/// The formula of [`soft_sphere_force`] up to the sliding test (Eqs. 2.2-25, 2.2-29, 2.2-30,
+/// 2.2-33), over any [`Real`], without a branch: the arguments as [`soft_sphere_force`]'s, as
+/// components, `old` the stored history δ_t (m). Where `slides` holds, [`soft_sphere_force`]
+/// replaces the trial force by the sliding one (Eqs. 2.2-31, 2.2-32, K-7); elsewhere
+/// `(F_cn, trial)` is the force and `dt_new` the new history. The particle engine's contact
+/// blocks evaluate it lane by lane; the valid range is [`soft_sphere_force`]'s, checked by
+/// its callers.
+#[inline(always)]
+pub fn stick_eval<R: Real>(
+    law: &ContactLaw,
+    n: [R; 3],
+    delta_n: R,
+    v_rel: [R; 3],
+    spin: [R; 3],
+    old: [R; 3],
+    dt: f64,
+) -> Stick<R> {
+    let v_n = dot3(v_rel, n);
+    // |F_cn| = |−k_n δ_n − η_n V·n̂| since |n̂| = 1.
+    let f_n = R::of(-law.k_n) * delta_n - R::of(law.eta_n) * v_n;
+    let slip = add3(sub3(v_rel, scale3(n, v_n)), cross3(spin, n));
+    // Tangent in exact arithmetic; projecting once more removes the round-off normal part.
+    let v_ct = sub3(slip, scale3(n, dot3(slip, n)));
+    // Rotate the stored history into the current tangent plane, keeping its length (none
+    // for an empty history or one along n̂).
+    let old2 = dot3(old, old);
+    let projected = sub3(old, scale3(n, dot3(old, n)));
+    let p2 = dot3(projected, projected);
+    let turn = old2.gt(R::of(0.0)) & p2.gt(R::of(f64::MIN_POSITIVE));
+    let scale = (old2 / R::select(turn, p2, R::of(1.0))).sqrt();
+    let zero = [R::of(0.0); 3];
+    let rotated = select3(turn, scale3(projected, scale), zero);
+    let dt_new = add3(rotated, scale3(v_ct, R::of(dt)));
+    let trial = sub3(
+        scale3(dt_new, R::of(-law.k_t)),
+        scale3(v_ct, R::of(law.eta_t)),
+    );
+    let limit = R::of(law.gamma) * f_n.abs();
+    let trial2 = dot3(trial, trial);
+    Stick {
+        f_n,
+        v_ct,
+        dt_new,
+        trial,
+        limit,
+        trial2,
+        slides: trial2.gt(limit * limit),
     }
 }
 

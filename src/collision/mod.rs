@@ -35,7 +35,7 @@ mod damping;
 mod head_on;
 mod wall;
 
-pub use contact::{pair_contact, soft_sphere_force, try_pair_contact};
+pub use contact::{Stick, pair_contact, soft_sphere_force, stick_eval, try_pair_contact};
 pub use damping::{ContactLaw, damping, effective_mass};
 pub use head_on::{HeadOn, head_on};
 pub use wall::{Wall, try_wall_contact, wall_contact};

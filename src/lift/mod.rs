@@ -36,7 +36,12 @@ pub fn relative_spin(omega: Vec3, curl_u: Vec3) -> Vec3 {
 /// The formula of [`relative_spin`] (Eq. 2.2-16) over any [`Real`], component by component.
 #[inline(always)]
 pub fn relative_spin_eval<R: Real>(omega: [R; 3], curl_u: [R; 3]) -> [R; 3] {
-    [0, 1, 2].map(|k| omega[k] - R::of(0.5) * curl_u[k])
+    let half = R::of(0.5);
+    [
+        omega[0] - half * curl_u[0],
+        omega[1] - half * curl_u[1],
+        omega[2] - half * curl_u[2],
+    ]
 }
 
 /// Rotation Reynolds number, Eq. 2.2-17:

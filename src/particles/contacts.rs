@@ -25,8 +25,9 @@ use super::isa::Isa;
 use super::neighbours::{CellGrid, NeighbourList, pairs_cell_list};
 use super::{ParticleError, Result};
 use crate::Vec3;
-use crate::collision::{ContactLaw, soft_sphere_force};
+use crate::collision::{ContactLaw, soft_sphere_force, stick_eval};
 use crate::error::ModelError;
+use crate::real::{add3, cross3, scale3};
 
 /// Particle-particle and particle-wall contact counts of one step.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -211,7 +212,8 @@ impl ContactList {
     /// distance test, `|x_j − x_i|² < (2r)²`; the others have their history dropped) are
     /// gathered into a block of up to [`CONTACT_BLOCK`] contacts spanning consecutive rows:
     /// separation, relative velocity, spin sum and stored history, by component. The
-    /// sticking law (Eqs. 2.2-25, 2.2-28 .. 2.2-30, 2.2-33, 2.2-29 and 2.2-22, 2.2-23) is
+    /// sticking law (Eqs. 2.2-25, 2.2-28 .. 2.2-30, 2.2-33, 2.2-29 and 2.2-22, 2.2-23: the
+    /// very [`crate::collision::stick_eval`] that [`soft_sphere_force`] evaluates) is
     /// evaluated over the whole block in one branch-free loop — the two conditions of the
     /// history's rotation are selects — which the compiler vectorises (two contacts per
     /// instruction with SSE2, four with AVX2, eight with AVX-512F; [`super::isa`]); the
@@ -575,17 +577,12 @@ impl ContactBlock {
     }
 }
 
-/// The constants of the block loop: `(2r)²` (m²), `r`, `2r` (m), `−k_n`, `−k_t` (N/m),
-/// `η_n`, `η_t` (kg/s), `γ` (1), `Δt` (s).
+/// The constants of the block loop: `(2r)²` (m²), `r`, `2r` (m), the law and `Δt` (s).
 struct StickKernel {
     d2max: f64,
     r: f64,
     two_r: f64,
-    neg_k_n: f64,
-    neg_k_t: f64,
-    eta_n: f64,
-    eta_t: f64,
-    gamma: f64,
+    law: ContactLaw,
     dt: f64,
 }
 
@@ -595,40 +592,20 @@ impl StickKernel {
             d2max: 4.0 * r * r,
             r,
             two_r: 2.0 * r,
-            neg_k_n: -law.k_n,
-            neg_k_t: -law.k_t,
-            eta_n: law.eta_n,
-            eta_t: law.eta_t,
-            gamma: law.gamma,
+            law: *law,
             dt,
         }
     }
 
-    /// The sticking law over the first `b.m` contacts of the block, branch-free; returns how
-    /// many slide (marked in `b.slide`, their results to be replaced). Term by term the
-    /// arithmetic of [`soft_sphere_force`] with the pair loop's inputs (dot products and
-    /// norms summed x, y, z, cross products as nalgebra forms them):
-    ///
-    /// ```text
-    /// n̂ = d (1/|d|),  δ_n = 2r − |d|                               (2.2-28, 2.2-26)
-    /// F_n = −k_n δ_n − η_n V·n̂,  F_cn = F_n n̂                      (2.2-25)
-    /// V_ct = [V − (V·n̂) n̂ + s × n̂] − (·)·n̂ n̂,  s = r (ω_i + ω_j)   (2.2-30)
-    /// δ_t ← |δ_t| unit(δ_t − (δ_t·n̂) n̂) + V_ct Δt                 (2.2-33)
-    /// F_ct = −k_t δ_t − η_t V_ct,  sliding if |F_ct|² > (γ |F_n|)²    (2.2-29)
-    /// F_c = F_cn + F_ct,  T = r n̂ × F_ct                           (2.2-22, 2.2-23)
-    /// ```
+    /// The sticking law ([`stick_eval`], the formula of [`soft_sphere_force`] up to its
+    /// sliding test) over the first `b.m` contacts of the block, branch-free, with the pair
+    /// loop's inputs (`n̂ = d (1/|d|)`, `δ_n = 2r − |d|`, `s = r (ω_i + ω_j)`); then
+    /// `F_c = F_cn + F_ct` and `T = r n̂ × F_ct` (Eqs. 2.2-22, 2.2-23) as the pair loop forms
+    /// them. Returns how many slide (marked in `b.slide`, their results to be replaced).
     #[inline(always)]
     fn stick(&self, b: &mut ContactBlock) -> usize {
         let StickKernel {
-            r,
-            two_r,
-            neg_k_n,
-            neg_k_t,
-            eta_n,
-            eta_t,
-            gamma,
-            dt,
-            ..
+            r, two_r, dt, law, ..
         } = *self;
         // (`min` tells the compiler the loops stay within the arrays: no bounds checks.)
         let end = b.m.min(CONTACT_BLOCK).div_ceil(LANES) * LANES;
@@ -655,49 +632,22 @@ impl StickKernel {
         for g in 0..end / LANES {
             for q in g * LANES..(g + 1) * LANES {
                 let dist = dist2[q].sqrt();
-                let inv = 1.0 / dist;
-                let (nx, ny, nz) = (dx[q] * inv, dy[q] * inv, dz[q] * inv);
-                let delta_n = two_r - dist;
-                let (vrx, vry, vrz) = (vx[q], vy[q], vz[q]);
-                let (sx, sy, sz) = (r * wx[q], r * wy[q], r * wz[q]);
-                let v_n = vrx * nx + vry * ny + vrz * nz;
-                let f_n = neg_k_n * delta_n - eta_n * v_n;
-                // slip = V − (V·n̂) n̂ + s × n̂
-                let slx = (vrx - v_n * nx) + (sy * nz - sz * ny);
-                let sly = (vry - v_n * ny) + (sz * nx - sx * nz);
-                let slz = (vrz - v_n * nz) + (sx * ny - sy * nx);
-                let sn = slx * nx + sly * ny + slz * nz;
-                let (cx, cy, cz) = (slx - sn * nx, sly - sn * ny, slz - sn * nz);
-                // History rotated into the tangent plane (Eq. 2.2-33): a select, not a branch.
-                let (ox, oy, oz) = (hx[q], hy[q], hz[q]);
-                let old2 = ox * ox + oy * oy + oz * oz;
-                let on = ox * nx + oy * ny + oz * nz;
-                let (px, py, pz) = (ox - on * nx, oy - on * ny, oz - on * nz);
-                let p2 = px * px + py * py + pz * pz;
-                let turn = old2 > 0.0 && p2 > f64::MIN_POSITIVE;
-                let scale = (old2 / if turn { p2 } else { 1.0 }).sqrt();
-                let rx = if turn { px * scale } else { 0.0 };
-                let ry = if turn { py * scale } else { 0.0 };
-                let rz = if turn { pz * scale } else { 0.0 };
-                let (ex, ey, ez) = (rx + cx * dt, ry + cy * dt, rz + cz * dt);
-                let (gx, gy, gz) = (
-                    neg_k_t * ex - eta_t * cx,
-                    neg_k_t * ey - eta_t * cy,
-                    neg_k_t * ez - eta_t * cz,
+                let n = scale3([dx[q], dy[q], dz[q]], 1.0 / dist);
+                let k = stick_eval(
+                    &law,
+                    n,
+                    two_r - dist,
+                    [vx[q], vy[q], vz[q]],
+                    scale3([wx[q], wy[q], wz[q]], r),
+                    [hx[q], hy[q], hz[q]],
+                    dt,
                 );
-                let limit = gamma * f_n.abs();
-                let trial2 = gx * gx + gy * gy + gz * gz;
-                let slid = trial2 > limit * limit;
                 // 1 or 0 as an f64, not a bool: a byte store would keep the loop scalar.
-                slide[q] = if slid { 1.0 } else { 0.0 };
-                sliding += slid as usize;
-                (ux[q], uy[q], uz[q]) = (ex, ey, ez);
-                fx[q] = f_n * nx + gx;
-                fy[q] = f_n * ny + gy;
-                fz[q] = f_n * nz + gz;
-                tx[q] = r * (ny * gz - nz * gy);
-                ty[q] = r * (nz * gx - nx * gz);
-                tz[q] = r * (nx * gy - ny * gx);
+                slide[q] = if k.slides { 1.0 } else { 0.0 };
+                sliding += k.slides as usize;
+                [ux[q], uy[q], uz[q]] = k.dt_new;
+                [fx[q], fy[q], fz[q]] = add3(k.f_cn(n), k.trial);
+                [tx[q], ty[q], tz[q]] = scale3(cross3(n, k.trial), r);
             }
         }
         // Padding lanes never slide (δ_t = V = 0: trial 0).
