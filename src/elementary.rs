@@ -13,7 +13,7 @@
 //!   A faster implementation can copy them and reproduce magbed's drag and voidage to the
 //!   bit.
 //! * **Many beads at once.** Without a branch or a table, a loop of them over a block of beads
-//!   is compiled into vector instructions (two, four or eight lanes; `super::particles::isa`),
+//!   is compiled into vector instructions (two, four or eight lanes; `super::kernels::isa`),
 //!   where a libm call handles one value at a time. The coupled step evaluates the drag of
 //!   every bead at every particle sub-step (App. B.2), and these calls were ≈ 5 % of the
 //!   thesis sample's run.

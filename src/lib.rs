@@ -24,6 +24,7 @@
 //! | case input (App. B.4, B.5) | [`case`] | `tests/case_input.rs` |
 //! | steady bed, Table 5.1; regressions | [`bed::steady`], [`regress`] | `tests/table_5_1_*.rs`, `tests/regressions.rs` |
 //! | radial distribution map (App. E) | [`analysis`] | `tests/radial_distribution.rs` |
+//! | kernel machinery: instruction-set dispatch (no physics) | [`kernels`] | `tests/contact_blocks.rs`, `tests/voidage_blocks.rs`, `tests/fluid_force_fast_path.rs` |
 //! | particle engine: state, neighbours, contacts, bed magnetics | [`particles`] | `tests/neighbours.rs`, `tests/contact_history.rs`, `tests/particle_engine.rs`, `tests/particle_magnetics.rs` |
 
 pub mod analysis;
@@ -39,6 +40,7 @@ pub mod error;
 pub mod experiment;
 pub mod fluid;
 pub mod integrators;
+pub mod kernels;
 pub mod lift;
 pub mod magnetics;
 pub mod oracle;

@@ -8,7 +8,7 @@
 //! no platform libm. Each operation is correctly rounded, so a formula gives the same bits
 //! whatever vector width a kernel evaluates it at. The kernels evaluate it on `f64` in a loop
 //! over the lanes of a block, which the compiler turns into vector instructions
-//! ([`crate::particles::Isa`]); the scalar API calls the very same function.
+//! ([`crate::kernels::Isa`]); the scalar API calls the very same function.
 //!
 //! A model's valid-range test (`check`) is written once over [`Check`]: the scalar API runs it
 //! with [`FirstError`], which keeps the typed error of the first failed test with its

@@ -15,9 +15,10 @@
 
 use magbed::Vec3;
 use magbed::collision::{ContactLaw, effective_mass, soft_sphere_force};
+use magbed::kernels::Isa;
 use magbed::particles::contacts::CONTACT_BLOCK;
 use magbed::particles::state::SplitMix64;
-use magbed::particles::{ContactList, Isa, NeighbourList, pairs_all_pairs};
+use magbed::particles::{ContactList, NeighbourList, pairs_all_pairs};
 use magbed::properties::Particle;
 
 const R: f64 = 1.315e-3;

@@ -24,7 +24,7 @@ use magbed::Vec3;
 use magbed::coupling::particle_forces::LANES;
 use magbed::coupling::{CentredFields, FluidLattices, Reactions, SharedStencils, Stencil};
 use magbed::fluid::{Field, Grid};
-use magbed::particles::Isa;
+use magbed::kernels::Isa;
 use magbed::voidage::{OrthantMemo, sphere_orthant_volume};
 use proptest::prelude::*;
 

@@ -32,8 +32,8 @@ use magbed::coupling::particle_forces::{
     FluidForce, FluidForceInputs, FluidForceModel, LANES, fluid_force, fluid_forces_isa,
 };
 use magbed::drag::drag_force;
+use magbed::kernels::Isa;
 use magbed::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
-use magbed::particles::Isa;
 use magbed::properties::Fluid;
 use magbed::torque::ViscousTorque;
 use magbed::{ModelError, Result, Vec3};

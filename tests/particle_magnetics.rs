@@ -28,6 +28,7 @@
 use magbed::Vec3;
 use magbed::constants::MU0;
 use magbed::error::ModelError;
+use magbed::kernels::Isa;
 use magbed::magnetics::{interacting_moments_direct, pair_force};
 use magbed::particles::magnetic::{
     AppliedField, BLOCK, aligned_dipole_forces, aligned_dipole_forces_isa, dipole_pair_forces,
@@ -35,7 +36,7 @@ use magbed::particles::magnetic::{
 };
 use magbed::particles::state::random_without_overlap;
 use magbed::particles::{
-    BedMagnetics, CellGrid, DipoleModel, Domain, Engine, EngineConfig, Isa, NeighbourList,
+    BedMagnetics, CellGrid, DipoleModel, Domain, Engine, EngineConfig, NeighbourList,
     ParticleError, ParticleState, pairs_all_pairs, pairs_cell_list,
 };
 use magbed::properties::Particle;

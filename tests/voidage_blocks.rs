@@ -15,7 +15,7 @@
 //! ≤ 0 is an error before anything is added.
 
 use magbed::Vec3;
-use magbed::particles::Isa;
+use magbed::kernels::Isa;
 use magbed::voidage::{SPHERE_LANES, SolidVolume, UniformGrid};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};

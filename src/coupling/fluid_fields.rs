@@ -13,7 +13,7 @@ use crate::coupling::trilinear::{Lattice, Stencil};
 use crate::elementary::{self, TWO52};
 use crate::error::{ModelError, Result};
 use crate::fluid::{Field, Grid};
-use crate::particles::Isa;
+use crate::kernels::Isa;
 use crate::voidage::{SolidVolume, UniformGrid};
 
 /// The lattice of `u_d` (faces normal to axis d) with its ghosts.
@@ -511,7 +511,7 @@ impl SharedStencils {
 
     /// The stencils of the points `x` (m; at most [`LANES`], the rest ignored) into `out`
     /// (a block from [`Self::new_block`] of these lattices), compiled for the widest
-    /// instruction set the processor has ([`crate::particles::isa`]; the same numbers in
+    /// instruction set the processor has ([`crate::kernels::isa`]; the same numbers in
     /// every version).
     pub fn fill_block(&self, x: &[Vec3], out: &mut StencilBlock) {
         self.fill_block_isa(Isa::best(), x, out)

@@ -17,6 +17,7 @@
 
 use crate::drag::di_felice::{drag_check, drag_eval};
 use crate::drag::{DragCorrection, drag_force};
+use crate::kernels::Isa;
 use crate::lift::magnus::{magnus_check, magnus_eval};
 use crate::lift::mei::{
     mei_covers, mei_factor_check, mei_factor_eval, shear_parameter_check, shear_parameter_eval,
@@ -26,7 +27,6 @@ use crate::lift::{
     magnus, relative_spin, relative_spin_eval, rotation_reynolds, rotation_reynolds_check,
     rotation_reynolds_eval, saffman_mei,
 };
-use crate::particles::Isa;
 use crate::properties::{Fluid, Particle};
 use crate::real::{AllHold, Check, Real, norm3, scale3, select3, sub3};
 use crate::torque::ViscousTorque;
@@ -361,7 +361,7 @@ impl FluidForceInputs {
 /// every lane gets exactly the bits (or, at the first lane whose input a sub-model refuses,
 /// the error) that [`fluid_force`] gives for it. The straight path is evaluated for all
 /// lanes at once, in vector instructions of the widest instruction set the processor has
-/// ([`crate::particles::isa`]; every version gives the same bits, as each lane performs the
+/// ([`crate::kernels::isa`]; every version gives the same bits, as each lane performs the
 /// same IEEE-754 operations); a lane it does not hold for is handed to the sub-models.
 /// `tests/fluid_force_fast_path.rs` checks this for every supported instruction set.
 pub fn fluid_forces(

@@ -21,12 +21,12 @@
 //! - A history is dropped (set to zero) in the first step the pair no longer overlaps, as
 //!   [`crate::collision::try_pair_contact`] does, and is not exported once zero.
 
-use super::isa::Isa;
 use super::neighbours::{CellGrid, NeighbourList, pairs_cell_list};
 use super::{ParticleError, Result};
 use crate::Vec3;
 use crate::collision::{ContactLaw, soft_sphere_force, stick_eval};
 use crate::error::ModelError;
+use crate::kernels::Isa;
 use crate::real::{add3, cross3, scale3};
 
 /// Particle-particle and particle-wall contact counts of one step.
@@ -216,7 +216,7 @@ impl ContactList {
     /// very [`crate::collision::stick_eval`] that [`soft_sphere_force`] evaluates) is
     /// evaluated over the whole block in one branch-free loop — the two conditions of the
     /// history's rotation are selects — which the compiler vectorises (two contacts per
-    /// instruction with SSE2, four with AVX2, eight with AVX-512F; [`super::isa`]); the
+    /// instruction with SSE2, four with AVX2, eight with AVX-512F; [`crate::kernels::isa`]); the
     /// contacts whose trial force exceeds the Coulomb limit (sliding, Eq. 2.2-31) are then
     /// recomputed one by one with [`soft_sphere_force`]. Finally the forces and torques are
     /// scattered and the histories written in list order — each row's own sum kept in a

@@ -12,10 +12,10 @@
 
 use nalgebra::Matrix3;
 
-use super::isa::Isa;
 use super::neighbours::NeighbourList;
 use crate::constants::MU0;
 use crate::error::{ModelError, Result, finite, finite_vec, positive};
+use crate::kernels::Isa;
 use crate::{Vec3, magnetics};
 
 const MODEL: &str = "bed magnetics";
@@ -142,7 +142,7 @@ impl BedMagnetics {
 /// branch-free loop (a pair outside the cutoff, in the list's skin, gets a force of exactly
 /// zero by a select, not a branch, so the compiler can vectorise the loop: two pairs per
 /// instruction with the baseline SSE2, four with AVX2, eight with AVX-512F — the widest the
-/// processor has is chosen at run time, [`super::isa`], with the same bits), and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
+/// processor has is chosen at run time, [`crate::kernels::isa`], with the same bits), and then scattered: `F_i` summed in a local, `−F_i` subtracted from `force[j]`, in list
 /// order. When `m0` lies along one axis (the thesis's field along y) the terms of the other
 /// two components of `m0` vanish and are not computed. Either way every non-zero force
 /// component is rounded exactly as in the formula above, in the same order, so the result is
@@ -167,7 +167,7 @@ pub fn aligned_dipole_forces(
     aligned_dipole_forces_isa(Isa::best(), x, list, m0, cutoff, force)
 }
 
-/// [`aligned_dipole_forces`] compiled for the instruction set `isa` (see [`super::isa`]; an
+/// [`aligned_dipole_forces`] compiled for the instruction set `isa` (see [`crate::kernels::isa`]; an
 /// unsupported one falls back to [`Isa::Baseline`]). Every version gives the same bits;
 /// [`aligned_dipole_forces`] takes [`Isa::best`].
 pub fn aligned_dipole_forces_isa(

@@ -22,7 +22,6 @@
 
 pub mod contacts;
 pub mod engine;
-pub mod isa;
 pub mod magnetic;
 pub mod neighbours;
 pub mod state;
@@ -31,7 +30,6 @@ pub use crate::collision::soft_sphere_force;
 pub use contacts::{ContactCounts, ContactList};
 pub use engine::{Engine, EngineConfig, EngineSnapshot, PhaseTimes, StepReport};
 
-pub use isa::Isa;
 pub use magnetic::{AppliedField, BedMagnetics, DipoleModel};
 pub use neighbours::{AdaptiveSkin, CellGrid, NeighbourList, pairs_all_pairs, pairs_cell_list};
 pub use state::{Domain, ParticleState, SplitMix64};

@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 
 use super::sphere_box::{OrthantMemo, PlanePair, cap, corner_orthant};
 use crate::error::{ModelError, Result, finite_vec, positive};
-use crate::particles::Isa;
+use crate::kernels::Isa;
 use crate::{Vec3, elementary};
 
 /// The two other axes of the pair of planes indexed by its third axis (`[(y, z), (x, z),
@@ -287,7 +287,7 @@ impl SolidVolume {
     /// same order (`tests/voidage_blocks.rs` checks it on every instruction set).
     ///
     /// Blocks of [`SPHERE_LANES`] spheres are evaluated side by side in vector instructions
-    /// (the widest the processor has, [`crate::particles::isa`]): each sphere's cells, planes
+    /// (the widest the processor has, [`crate::kernels::isa`]): each sphere's cells, planes
     /// and caps; then the pairs of planes that are both cut, gathered into one list, with
     /// their transcendental parts and quarter spaces (as the private `add_once_cut` has them). The
     /// corner of a sphere cut along all three axes and the cells are then written sphere by

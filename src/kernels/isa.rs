@@ -1,10 +1,12 @@
 //! Instruction sets the bed kernels are compiled for, chosen at run time.
 //!
 //! The crate is built for the baseline x86-64 target (SSE2: two `f64` per vector). The hot
-//! kernels ([`super::magnetic::aligned_dipole_forces`]) are also compiled, from the very same
-//! source, with AVX2 (four per vector) and AVX-512F (eight) enabled, and the widest one the
-//! processor supports is taken (`is_x86_feature_detected!`). This changes only how many pairs
-//! one instruction handles, never the result: every operation is an IEEE-754 add, subtract,
+//! kernels (the contacts', the dipoles' —
+//! [`crate::particles::magnetic::aligned_dipole_forces`] —, the voidage's, the fluid
+//! forces') are also compiled, from the very same source, with AVX2 (four per vector) and
+//! AVX-512F (eight) enabled, and the widest one the processor supports is taken
+//! (`is_x86_feature_detected!`). This changes only how many pairs one instruction handles,
+//! never the result: every operation is an IEEE-754 add, subtract,
 //! multiply, divide or square root — each correctly rounded whatever the vector width — or
 //! a select, applied lane by lane in the order the source writes; Rust never contracts
 //! `a * b + c` into a fused multiply-add, and no approximate reciprocal is used. The tests
