@@ -1,4 +1,4 @@
-//! The fast paths of the coupled step (issue 6) against the plain reference paths they
+//! The fast paths of the coupled step against the plain reference paths they
 //! replace, bit for bit:
 //! - [`SharedStencils::stencils`] (six 1-D bases shared by the four staggered lattices) equals
 //!   [`Lattice::stencil`] of each lattice of [`FluidLattices::new`], inside and outside the

@@ -1,5 +1,5 @@
 //! The voidage's block path (`SolidVolume::add_spheres_isa`, Ch. 4.1's solid volume per cell
-//! from the exact sphere–box volumes, issue 6 item 2) against the sphere-by-sphere path
+//! from the exact sphere–box volumes) against the sphere-by-sphere path
 //! (`SolidVolume::add_sphere`).
 //!
 //! Expected and measured: for every instruction set the block path is compiled for that the
