@@ -1,4 +1,4 @@
-//! The fast paths of the coupled step (issue 6) against the plain reference paths they
+//! The fast paths of the coupled step against the plain reference paths they
 //! replace, bit for bit:
 //! - [`SharedStencils::stencils`] (six 1-D bases shared by the four staggered lattices) equals
 //!   [`Lattice::stencil`] of each lattice of [`FluidLattices::new`], inside and outside the
@@ -24,7 +24,7 @@ use magbed::Vec3;
 use magbed::coupling::particle_forces::LANES;
 use magbed::coupling::{CentredFields, FluidLattices, Reactions, SharedStencils, Stencil};
 use magbed::fluid::{Field, Grid};
-use magbed::particles::Isa;
+use magbed::kernels::Isa;
 use magbed::voidage::{OrthantMemo, sphere_orthant_volume};
 use proptest::prelude::*;
 

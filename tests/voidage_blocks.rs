@@ -1,5 +1,5 @@
 //! The voidage's block path (`SolidVolume::add_spheres_isa`, Ch. 4.1's solid volume per cell
-//! from the exact sphere–box volumes, issue 6 item 2) against the sphere-by-sphere path
+//! from the exact sphere–box volumes) against the sphere-by-sphere path
 //! (`SolidVolume::add_sphere`).
 //!
 //! Expected and measured: for every instruction set the block path is compiled for that the
@@ -15,7 +15,7 @@
 //! ≤ 0 is an error before anything is added.
 
 use magbed::Vec3;
-use magbed::particles::Isa;
+use magbed::kernels::Isa;
 use magbed::voidage::{SPHERE_LANES, SolidVolume, UniformGrid};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
