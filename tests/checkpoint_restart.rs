@@ -377,6 +377,7 @@ fn the_checkpoint_layout_is_pinned_to_its_format_version() {
                 exchange_stiffness: Some(3.5),
                 exchange_voidage: Some(0.41),
                 drag_stiffness: Some(0.02),
+                voidage_interior: Some(0.39),
             }),
             radial: magbed::analysis::RadialMap::new(1e-2, 2, 2).unwrap(),
         },

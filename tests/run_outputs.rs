@@ -116,7 +116,7 @@ fn csv_headers_name_their_units_and_the_summary_repeats_inputs_and_units() {
          probe_gradient_pa_per_m,contacts_pp,contacts_pw,mass_residual_m3_per_s,\
          mass_residual_after_m3_per_s,residual_ux_n,residual_uy_n,residual_uz_n,pc_sweeps,\
          lift_skipped,torque_extrapolated,list_rebuilds,exchange_stiffness,exchange_voidage,\
-         drag_stiffness"
+         drag_stiffness,voidage_interior"
     );
     assert_eq!(
         header("probe_00000.csv"),

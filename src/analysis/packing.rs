@@ -30,6 +30,29 @@ pub struct PackingFigures {
     pub mean_overlap: f64,
 }
 
+/// The voidage `1 − V_solid/V_box` of spheres of `radius` (m, > 0) centred at `centres` (m,
+/// finite) in the box `[lo, hi]` (m, lo < hi on every axis), each sphere's volume cut exactly
+/// by the box: [`PackingFigures::voidage`] without the contact figures (O(N), no cell list).
+pub fn box_voidage(centres: &[Vec3], radius: f64, lo: Vec3, hi: Vec3) -> Result<f64> {
+    positive(MODEL, "radius", radius)?;
+    finite_vec(MODEL, "box lo", lo)?;
+    finite_vec(MODEL, "box hi", hi)?;
+    if (0..3).any(|a| hi[a] <= lo[a]) {
+        return Err(ModelError::Undefined {
+            model: MODEL,
+            reason: format!("the box [{lo:?}, {hi:?}] is empty: lo must be below hi on every axis"),
+        });
+    }
+    let mut solid = 0.0;
+    for &c in centres {
+        finite_vec(MODEL, "centre", c)?;
+        if (0..3).all(|a| c[a] + radius > lo[a] && c[a] - radius < hi[a]) {
+            solid += sphere_box_volume(c, radius, lo, hi)?;
+        }
+    }
+    Ok(1.0 - solid / (hi - lo).product())
+}
+
 /// The figures of spheres of `radius` (m, > 0) centred at `centres` (m, finite) in the box
 /// `[lo, hi]` (m, lo < hi on every axis).
 ///
@@ -52,24 +75,9 @@ pub fn packing_figures(
     lo: Vec3,
     hi: Vec3,
 ) -> Result<PackingFigures> {
-    positive(MODEL, "radius", radius)?;
-    finite_vec(MODEL, "box lo", lo)?;
-    finite_vec(MODEL, "box hi", hi)?;
-    if (0..3).any(|a| hi[a] <= lo[a]) {
-        return Err(ModelError::Undefined {
-            model: MODEL,
-            reason: format!("the box [{lo:?}, {hi:?}] is empty: lo must be below hi on every axis"),
-        });
-    }
+    // The argument checks are box_voidage's.
+    let voidage = box_voidage(centres, radius, lo, hi)?;
     let d = 2.0 * radius;
-    let mut solid = 0.0;
-    for &c in centres {
-        finite_vec(MODEL, "centre", c)?;
-        if (0..3).all(|a| c[a] + radius > lo[a] && c[a] - radius < hi[a]) {
-            solid += sphere_box_volume(c, radius, lo, hi)?;
-        }
-    }
-    let volume = (hi - lo).product();
 
     // The cell list over the beads' bounding box.
     let (mut min, mut max) = (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY));
@@ -128,7 +136,7 @@ pub fn packing_figures(
         }
     }
     Ok(PackingFigures {
-        voidage: 1.0 - solid / volume,
+        voidage,
         beads,
         coordination: if beads > 0 {
             contacts as f64 / beads as f64

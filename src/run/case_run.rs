@@ -211,11 +211,31 @@ pub fn interior_packing(
     )
 }
 
-/// The voidage of a bed's interior ([`interior_packing`]); `None` for a bed too shallow or
+/// The voidage of a bed's interior (the box of [`interior_packing`], solid volumes cut
+/// exactly: [`crate::analysis::packing::box_voidage`]); `None` for a bed too shallow or
 /// narrow to have one. A wall orders the beads beside it and loosens them, so in a narrow
 /// column the bulk voidage from the height reads above the interior's.
 pub fn interior_voidage(positions: &[Vec3], case: &Case) -> Result<Option<f64>, RunError> {
-    Ok(interior_packing(positions, case)?.map(|(f, _)| f.voidage))
+    if positions.is_empty() {
+        return Ok(None);
+    }
+    interior_voidage_below(positions, case, bed_height_95(positions, case)?)
+}
+
+/// [`interior_voidage`] of a bed whose 95 % height ([`bed_height_95`]) is `height` (m).
+fn interior_voidage_below(
+    positions: &[Vec3],
+    case: &Case,
+    height: f64,
+) -> Result<Option<f64>, RunError> {
+    let c = &case.column;
+    let r = case.particles.radius;
+    match crate::run::settle::interior_box(r, c.width, c.depth, height) {
+        Some((lo, hi)) if !positions.is_empty() => Ok(Some(
+            crate::analysis::packing::box_voidage(positions, r, lo, hi)?,
+        )),
+        _ => Ok(None),
+    }
 }
 
 /// The warning for a close-packed start denser than random close packing (a crystal: stiffer
@@ -421,6 +441,10 @@ pub struct SeriesRow {
     /// ([`super::DragStiffness`], R-15; unstable beyond 2 under forward Euler); empty when
     /// it is implicit or no bead slips.
     pub drag_stiffness: Option<f64>,
+    /// The voidage of the bed's interior ([`interior_voidage`]: the box two diameters in
+    /// from the side walls, the floor and the 95 % height, solid volumes cut exactly); empty
+    /// for a bed too shallow or narrow to have one.
+    pub voidage_interior: Option<f64>,
 }
 
 /// The final figures of a run (`summary.json`).
@@ -587,6 +611,7 @@ fn series_row(
     let c = &case.column;
     let height = bed_height_of(run, case)?;
     let voidage = voidage_below(st.len(), st.species().volume(), case, height);
+    let voidage_interior = interior_voidage_below(st.positions(), case, height)?;
     let centre = probe_pressures(run);
     let drop = centre[0].1 - centre[centre.len() - 1].1;
     let rho_f = case.fluid.density;
@@ -642,6 +667,7 @@ fn series_row(
         exchange_stiffness: report.explicit_exchange.map(|e| e.value),
         exchange_voidage: report.explicit_exchange.map(|e| e.voidage),
         drag_stiffness: report.explicit_drag.map(|d| d.value),
+        voidage_interior,
     })
 }
 

@@ -35,7 +35,7 @@ use crate::case::Case;
 /// The first eight bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"MAGBEDCK";
 /// The layout version this magbed writes and reads.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// The magbed version written into checkpoints; a checkpoint of another version is refused
 /// (the arithmetic may differ, so the continuation would not be the same run).
 pub const MAGBED_VERSION: &str = env!("CARGO_PKG_VERSION");
