@@ -47,6 +47,7 @@ pub mod plot;
 pub mod properties;
 pub mod regress;
 pub mod run;
+pub mod sweep;
 pub mod timestep;
 pub mod torque;
 pub mod voidage;

@@ -64,6 +64,12 @@ enum Command {
         #[arg(value_enum)]
         which: EmbeddedCase,
     },
+    /// Sweeps over the conditions of Table 5.1 as self-contained jobs any batch engine runs
+    /// (GNU parallel, a Slurm job array): plan, run one job, status, report (docs/SWEEP.md).
+    Sweep {
+        #[command(subcommand)]
+        action: SweepAction,
+    },
     /// The model-function oracle for other implementations.
     Oracle {
         #[command(subcommand)]
@@ -203,6 +209,48 @@ enum EmbeddedCase {
 }
 
 #[derive(Subcommand)]
+enum SweepAction {
+    /// Write a sweep's jobs from a spec: DIR/<job>/case.toml per run, DIR/beds/ with the
+    /// settling cases, DIR/settle_jobs.txt (run it first), DIR/jobs.txt (one resumable
+    /// command a line: `parallel -j N < DIR/jobs.txt`), DIR/slurm.sh and DIR/plan.md.
+    Plan {
+        /// The sweep spec (TOML; docs/SWEEP.md lists its keys).
+        spec: PathBuf,
+        /// The sweep's folder.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// The magbed binary the command lines call [default: this one].
+        #[arg(long, value_name = "PATH")]
+        magbed: Option<PathBuf>,
+    },
+    /// Run one job of a sweep, resumably: nothing when its summary says completed; from
+    /// its newest checkpoint when it has one; else afresh. A failed job is reported, not
+    /// repeated, unless --retry.
+    Job {
+        /// The job's folder (holding its case.toml).
+        folder: PathBuf,
+        /// Simulated seconds between checkpoints.
+        #[arg(long, value_name = "SECONDS", default_value_t = 0.5)]
+        checkpoint_every: f64,
+        /// Resume a failed job from its newest checkpoint (its last good state).
+        #[arg(long)]
+        retry: bool,
+    },
+    /// Each job's state (not started, running, interrupted, failed with its error,
+    /// completed) and the simulated time it reached, with counts.
+    Status {
+        /// The sweep's folder.
+        dir: PathBuf,
+    },
+    /// The window means of every run with their standard errors beside the steady-bed
+    /// model and Table 5.1, as DIR/report/report.csv, report.md and PNG plots.
+    Report {
+        /// The sweep's folder.
+        dir: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
 enum OracleAction {
     /// Print (JSON) every function served: name, equation ids, inputs with units, outputs.
     List,
@@ -238,6 +286,13 @@ fn main() -> ExitCode {
             .trim_end());
             Ok(())
         }
+        Command::Sweep { action } => match sweep(action) {
+            Ok(()) => Ok(()),
+            Err(f) => {
+                eprintln!("magbed: {}", f.message);
+                return ExitCode::from(f.code);
+            }
+        },
         Command::Oracle { action } => match action {
             OracleAction::List => {
                 let text = serde_json::to_string_pretty(&magbed::oracle::list())
@@ -598,6 +653,183 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
                 message: format!("{told}{earlier}\n{}", saved(&out)),
                 code,
             })
+        }
+    }
+}
+
+/// `magbed sweep …`.
+fn sweep(action: SweepAction) -> Result<(), Failure> {
+    use magbed::sweep::{job, plan, report, spec};
+    match action {
+        SweepAction::Plan { spec, out, magbed } => {
+            let resolved = spec::read_spec_file(&spec).map_err(|errors| {
+                for e in &errors {
+                    eprintln!("error: {e}");
+                }
+                format!(
+                    "{}: {} error(s); nothing planned",
+                    spec.display(),
+                    errors.len()
+                )
+            })?;
+            let p = plan::plan(&resolved).map_err(|e| e.to_string())?;
+            let exe = match magbed {
+                Some(m) => std::path::absolute(&m).unwrap_or(m),
+                None => std::env::current_exe()
+                    .map_err(|e| format!("cannot name this magbed binary ({e}); give --magbed"))?,
+            };
+            let written = plan::write(&p, &out, &exe).map_err(|e| e.to_string())?;
+            say(written
+                .plan_md
+                .split("## Jobs")
+                .next()
+                .unwrap_or("")
+                .trim_end());
+            eprintln!(
+                "wrote {} job folders and {} into {}; run settle_jobs.txt first, then jobs.txt",
+                p.jobs.len(),
+                written
+                    .files
+                    .iter()
+                    .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().to_string()))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                written.dir.display()
+            );
+            Ok(())
+        }
+        SweepAction::Job {
+            folder,
+            checkpoint_every,
+            retry,
+        } => {
+            let st = job::status(&folder).map_err(|e| e.to_string())?;
+            let case_path = folder.join("case.toml");
+            let restart = match job::next_action(&st, retry) {
+                job::Action::Done(t) => {
+                    eprintln!(
+                        "magbed sweep job: {}: done (completed at t = {t} s); nothing run",
+                        st.name
+                    );
+                    return Ok(());
+                }
+                job::Action::Failed(error) => {
+                    return Err(format!(
+                        "sweep job: {}: failed earlier, not run again (the run is deterministic; --retry resumes it from its newest checkpoint): {error}",
+                        st.name
+                    )
+                    .into());
+                }
+                job::Action::Resume(ck) => {
+                    eprintln!(
+                        "magbed sweep job: {}: {} at t = {} s; resuming from {}",
+                        st.name,
+                        st.state.word(),
+                        st.time.map_or("?".into(), |t| t.to_string()),
+                        ck.display()
+                    );
+                    Some(ck)
+                }
+                job::Action::Fresh => {
+                    let case = job::case_of(&folder).map_err(|e| e.to_string())?;
+                    if let magbed::case::InitialPositions::File { path } =
+                        &case.method.initial_positions
+                    {
+                        let bed = folder.join(path);
+                        if !bed.is_file() {
+                            return Err(format!(
+                                "sweep job: {}: its settled bed {} is not there: run the sweep's settle_jobs.txt first",
+                                st.name,
+                                bed.display()
+                            )
+                            .into());
+                        }
+                    }
+                    eprintln!(
+                        "magbed sweep job: {}: {}; starting afresh",
+                        st.name,
+                        match st.state {
+                            job::State::NotStarted => "not started".to_string(),
+                            _ => format!(
+                                "{} without a checkpoint (its outputs are replaced)",
+                                st.state.word()
+                            ),
+                        }
+                    );
+                    None
+                }
+            };
+            let args = RunArgs {
+                case: Some(case_path),
+                particlex: false,
+                timeline: None,
+                out: Some(folder.clone()),
+                end_time: None,
+                frame_rate: None,
+                implicit_drag: false,
+                implicit_drag_fluid: false,
+                checkpoint_every: Some(checkpoint_every),
+                keep_checkpoints: 3,
+                overwrite: restart.is_none(),
+                restart,
+                vtk_format: None,
+            };
+            run_case(&args)
+        }
+        SweepAction::Status { dir } => {
+            let folders = job::job_folders(&dir).map_err(|e| e.to_string())?;
+            let mut counts: std::collections::BTreeMap<&'static str, usize> = Default::default();
+            say(&format!(
+                "{:<36} {:<12} {:>14}  error",
+                "job", "state", "simulated s"
+            ));
+            for folder in &folders {
+                let st = job::status(folder).map_err(|e| e.to_string())?;
+                *counts.entry(st.state.word()).or_default() += 1;
+                let error = match &st.state {
+                    job::State::Failed { error } => error.lines().next().unwrap_or("").to_string(),
+                    _ => String::new(),
+                };
+                say(&format!(
+                    "{:<36} {:<12} {:>14}  {error}",
+                    st.name,
+                    st.state.word(),
+                    format!(
+                        "{} / {}",
+                        st.time.map_or("–".into(), |t| format!("{t:.2}")),
+                        st.end_time
+                    )
+                ));
+            }
+            say(&format!(
+                "{} jobs: {}",
+                folders.len(),
+                [
+                    "completed",
+                    "running",
+                    "interrupted",
+                    "failed",
+                    "not started"
+                ]
+                .iter()
+                .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
+                .collect::<Vec<_>>()
+                .join(", ")
+            ));
+            Ok(())
+        }
+        SweepAction::Report { dir } => {
+            let r = report::report(&dir).map_err(|e| e.to_string())?;
+            let written = report::write(&r, &dir).map_err(|e| e.to_string())?;
+            say(report::markdown(&r)
+                .split("## Runs")
+                .next()
+                .unwrap_or("")
+                .trim_end());
+            for path in written {
+                eprintln!("wrote {}", path.display());
+            }
+            Ok(())
         }
     }
 }

@@ -231,9 +231,9 @@ fn interior_voidage_below(
     let c = &case.column;
     let r = case.particles.radius;
     match crate::run::settle::interior_box(r, c.width, c.depth, height) {
-        Some((lo, hi)) if !positions.is_empty() => Ok(Some(
-            crate::analysis::packing::box_voidage(positions, r, lo, hi)?,
-        )),
+        Some((lo, hi)) if !positions.is_empty() => Ok(Some(crate::analysis::packing::box_voidage(
+            positions, r, lo, hi,
+        )?)),
         _ => Ok(None),
     }
 }

@@ -1,0 +1,802 @@
+//! A sweep's report (`magbed sweep report DIR`): per run, the window means of its time
+//! series with their standard errors, beside the steady-bed model and Table 5.1's measured
+//! voidage; the share of conditions within 10 % with the correction and the largest
+//! over-expansion without it; the parity and height-error plots (Figs. 5.15–5.17).
+//!
+//! **The window** is the last `window` simulated seconds the run reached: the plan starts
+//! each case's radial map (`output.radial_start`, App. E) where its averaging window
+//! starts, so the window's length is the case's `end_time − radial_start`. A run that has
+//! not completed is reported over the same length up to where it got, marked `partial`.
+//!
+//! **The standard error** of a window mean is found by block averaging (Flyvbjerg and
+//! Petersen 1989): the window's rows are cut into blocks of 1, 2, 4, … rows, as long as at
+//! least [`MIN_BLOCKS`] blocks remain, and the standard error of the mean of the block means
+//! is taken at each block length; the largest is reported (it grows with the block length
+//! until the blocks are longer than the series' correlation time, then levels off: the
+//! largest is the conservative reading of that plateau).
+//!
+//! **The height drift** is the mean bed height over the window's second half minus that over
+//! its first half, over the window's mean height.
+//!
+//! **The height ratio** `(1 − ε_meas)/(1 − ε_sim)` is the simulated bed's height over the
+//! experiment's for the same beads per unit area (ε_sim the voidage from the 95 % height):
+//! above 1 the simulated bed is higher. Its error `ratio − 1` is what "within 10 %" and
+//! "over-expands by as much as 70 %" read.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use super::SweepError;
+use super::job::{State, status};
+use crate::bed::steady::{BedProperties, Correction, solve};
+use crate::case::Case;
+use crate::drag::DragCorrection;
+use crate::plot::{DrawError, canvas, chart, fail, legend};
+use crate::properties::{Fluid, Particle};
+
+/// The fewest blocks a block length may leave for its standard error to be taken.
+pub const MIN_BLOCKS: usize = 8;
+
+/// The height error within which a condition counts as agreeing (the thesis's "below 10 %").
+pub const AGREEMENT: f64 = 0.10;
+
+/// A window mean and its standard error.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Mean {
+    /// The mean.
+    pub mean: f64,
+    /// The standard error of the mean by block averaging (module doc); `None` with fewer
+    /// than [`MIN_BLOCKS`] rows.
+    pub se: Option<f64>,
+    /// Rows averaged.
+    pub n: usize,
+}
+
+/// The mean of `values` with its block-averaged standard error (module doc); `None` for no
+/// values.
+pub fn window_mean(values: &[f64]) -> Option<Mean> {
+    let n = values.len();
+    if n == 0 {
+        return None;
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let mut se: Option<f64> = None;
+    let mut block = 1;
+    while n / block >= MIN_BLOCKS {
+        let m = n / block;
+        // The last m whole blocks (the window's start gives up the remainder).
+        let tail = &values[n - m * block..];
+        let means: Vec<f64> = tail
+            .chunks(block)
+            .map(|c| c.iter().sum::<f64>() / block as f64)
+            .collect();
+        let mu = means.iter().sum::<f64>() / m as f64;
+        let var = means.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / (m - 1) as f64;
+        let this = (var / m as f64).sqrt();
+        se = Some(se.map_or(this, |s: f64| s.max(this)));
+        block *= 2;
+    }
+    Some(Mean {
+        mean,
+        se,
+        n: values.len(),
+    })
+}
+
+/// One run of the report.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Row {
+    /// The job's folder name.
+    pub job: String,
+    /// Table 5.1's label.
+    pub case: String,
+    /// `reduced` or `full` (from the job's name).
+    pub section: String,
+    /// `method.drag_correction`.
+    pub correction: bool,
+    /// `method.seed`.
+    pub seed: u64,
+    /// Nominal flow rate, LPM.
+    pub flow_lpm: u32,
+    /// Superficial velocity, m/s.
+    pub u0: f64,
+    /// Applied field, T.
+    pub b0: f64,
+    /// Table 5.1's chain strength Б.
+    pub chain_strength: f64,
+    /// The run's state (`completed`, `interrupted`, …).
+    pub status: String,
+    /// Whether the run has not reached its end time (reported from what it reached).
+    pub partial: bool,
+    /// Simulated time reached, s.
+    pub simulated_s: f64,
+    /// The window averaged, s (from, to).
+    pub window: [f64; 2],
+    /// Table 5.1's measured voidage.
+    pub voidage_measured: f64,
+    /// The steady-bed model's voidage for the run's condition and correction.
+    pub voidage_model: Option<f64>,
+    /// ε from the 95 % height.
+    pub voidage_height: Option<Mean>,
+    /// ε of the interior (absent where the series has no such column or the bed none).
+    pub voidage_interior: Option<Mean>,
+    /// ε from the virtual probe (absent where the bed does not cover the probe's window).
+    pub voidage_probe: Option<Mean>,
+    /// The share of the bed's weight the fluid carries.
+    pub weight_carried: Option<Mean>,
+    /// The bed height, m.
+    pub bed_height: Option<Mean>,
+    /// The height drift across the window (module doc).
+    pub height_drift: Option<f64>,
+    /// `(1 − ε_meas)/(1 − ε_height)`.
+    pub height_ratio: Option<f64>,
+    /// Its standard error (from ε_height's).
+    pub height_ratio_se: Option<f64>,
+    /// The steady-bed model's `(1 − ε_meas)/(1 − ε_model)`.
+    pub height_ratio_model: Option<f64>,
+}
+
+/// The report: its rows and its summary figures.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Report {
+    /// One per job with a time series, in `jobs.txt`'s order.
+    pub rows: Vec<Row>,
+    /// Jobs without a time series yet (not started), by name.
+    pub missing: Vec<String>,
+}
+
+/// The steady-bed model's properties for a case's beads and liquid.
+fn properties(case: &Case) -> BedProperties {
+    let p = &case.particles;
+    BedProperties {
+        particle: Particle {
+            d_p: 2.0 * p.radius,
+            rho_p: p.density,
+            chi_p: p.susceptibility,
+        },
+        fluid: Fluid {
+            rho_f: case.fluid.density,
+            mu_f: case.fluid.viscosity,
+        },
+        g: crate::Vec3::from(case.gravity.g).norm(),
+        ..BedProperties::thesis()
+    }
+}
+
+/// The columns of a time series read for the report.
+struct Series {
+    time: Vec<f64>,
+    height: Vec<f64>,
+    eps_height: Vec<f64>,
+    eps_probe: Vec<Option<f64>>,
+    eps_interior: Option<Vec<Option<f64>>>,
+    carried: Vec<f64>,
+}
+
+fn read_series(path: &Path) -> Result<Series, SweepError> {
+    let data = |reason: String| SweepError::Data {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let mut reader = csv::Reader::from_path(path).map_err(|e| data(e.to_string()))?;
+    let headers = reader.headers().map_err(|e| data(e.to_string()))?.clone();
+    let col = |name: &str| headers.iter().position(|h| h == name);
+    let need = |name: &str| col(name).ok_or_else(|| data(format!("no column {name}")));
+    let (t, h, e, p, w) = (
+        need("time_s")?,
+        need("bed_height_m")?,
+        need("voidage_from_height")?,
+        need("probe_voidage")?,
+        need("weight_carried")?,
+    );
+    let interior = col("voidage_interior");
+    let mut s = Series {
+        time: Vec::new(),
+        height: Vec::new(),
+        eps_height: Vec::new(),
+        eps_probe: Vec::new(),
+        eps_interior: interior.map(|_| Vec::new()),
+        carried: Vec::new(),
+    };
+    for (n, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| data(format!("row {}: {e}", n + 2)))?;
+        let number = |k: usize| -> Result<f64, SweepError> {
+            let field = record.get(k).unwrap_or("");
+            field
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    data(format!(
+                        "row {}, column {}: '{field}' is not a finite number",
+                        n + 2,
+                        &headers[k]
+                    ))
+                })
+        };
+        let optional = |k: usize| -> Result<Option<f64>, SweepError> {
+            match record.get(k).unwrap_or("") {
+                "" => Ok(None),
+                _ => number(k).map(Some),
+            }
+        };
+        s.time.push(number(t)?);
+        s.height.push(number(h)?);
+        s.eps_height.push(number(e)?);
+        s.eps_probe.push(optional(p)?);
+        s.carried.push(number(w)?);
+        if let (Some(k), Some(v)) = (interior, s.eps_interior.as_mut()) {
+            v.push(optional(k)?);
+        }
+    }
+    Ok(s)
+}
+
+/// The report's row of one job folder; `None` for a job without a time series.
+pub fn row(folder: &Path) -> Result<Option<Row>, SweepError> {
+    let st = status(folder)?;
+    let series_path = folder.join("timeseries.csv");
+    if !series_path.is_file() {
+        return Ok(None);
+    }
+    let case = super::job::case_of(folder)?;
+    let s = read_series(&series_path)?;
+    let Some(&last) = s.time.last() else {
+        return Ok(None);
+    };
+    let label_flow = crate::experiment::table_5_1();
+    let u0 = case.column.u_inlet;
+    let b0 = if case.magnetic_field.enabled {
+        crate::Vec3::from(case.magnetic_field.b0).norm()
+    } else {
+        0.0
+    };
+    let condition = label_flow
+        .iter()
+        .find(|c| (c.u0 - u0).abs() < 1e-12 && (c.b0 - b0).abs() < 1e-12)
+        .ok_or_else(|| SweepError::Data {
+            path: folder.join("case.toml"),
+            reason: format!("u0 = {u0} m/s, B0 = {b0} T is no condition of Table 5.1"),
+        })?;
+    let window_len = case.control.end_time - case.output.radial_start;
+    let from = last - window_len;
+    let idx: Vec<usize> = (0..s.time.len())
+        .filter(|&k| s.time[k] > from + 1e-9)
+        .collect();
+    let pick = |v: &[f64]| idx.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+    let heights = pick(&s.height);
+    let bed_height = window_mean(&heights);
+    let voidage_height = window_mean(&pick(&s.eps_height));
+    let weight_carried = window_mean(&pick(&s.carried));
+    let probe_top = case.output.probe_window[1];
+    let probe_values: Vec<f64> = idx.iter().filter_map(|&k| s.eps_probe[k]).collect();
+    let voidage_probe = match bed_height {
+        Some(h) if h.mean >= probe_top => window_mean(&probe_values),
+        _ => None,
+    };
+    let voidage_interior = s.eps_interior.as_ref().and_then(|v| {
+        let values: Vec<f64> = idx.iter().filter_map(|&k| v[k]).collect();
+        window_mean(&values)
+    });
+    let height_drift = (heights.len() >= 2).then(|| {
+        let half = heights.len() / 2;
+        let first = heights[..half].iter().sum::<f64>() / half as f64;
+        let second = heights[half..].iter().sum::<f64>() / (heights.len() - half) as f64;
+        (second - first) / bed_height.map_or(1.0, |h| h.mean)
+    });
+    let correction = if case.method.drag_correction {
+        Correction::Chaining(DragCorrection::THESIS)
+    } else {
+        Correction::None
+    };
+    let voidage_model = solve(&properties(&case), u0, b0, correction)
+        .ok()
+        .map(|b| b.voidage);
+    let measured = condition.voidage;
+    let ratio = |eps: f64| (1.0 - measured) / (1.0 - eps);
+    let name = st.name.clone();
+    Ok(Some(Row {
+        section: name.split('_').next().unwrap_or("").to_string(),
+        job: name,
+        case: condition.case.clone(),
+        correction: case.method.drag_correction,
+        seed: case.method.seed,
+        flow_lpm: condition.flow_lpm,
+        u0,
+        b0,
+        chain_strength: condition.chain_strength,
+        status: st.state.word().to_string(),
+        partial: st.state != State::Completed,
+        simulated_s: last,
+        window: [idx.first().map_or(last, |&k| s.time[k]), last],
+        voidage_measured: measured,
+        voidage_model,
+        height_ratio: voidage_height.map(|e| ratio(e.mean)),
+        height_ratio_se: voidage_height
+            .and_then(|e| e.se.map(|se| ratio(e.mean) * se / (1.0 - e.mean))),
+        height_ratio_model: voidage_model.map(ratio),
+        voidage_height,
+        voidage_interior,
+        voidage_probe,
+        weight_carried,
+        bed_height,
+        height_drift,
+    }))
+}
+
+/// The report of a sweep's folder: a row per job with a time series.
+pub fn report(dir: &Path) -> Result<Report, SweepError> {
+    let mut rows = Vec::new();
+    let mut missing = Vec::new();
+    for folder in super::job::job_folders(dir)? {
+        match row(&folder)? {
+            Some(r) => rows.push(r),
+            None => missing.push(
+                folder
+                    .file_name()
+                    .map(|n| n.to_string_lossy().to_string())
+                    .unwrap_or_default(),
+            ),
+        }
+    }
+    Ok(Report { rows, missing })
+}
+
+/// The summary figures of the report's rows of one section with the base seed (the first
+/// seed of each condition): with the correction, how many are within [`AGREEMENT`] of the
+/// measured height; without it, the largest over-expansion and where.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Headline {
+    /// The section read.
+    pub section: String,
+    /// Runs with the correction that have a height ratio.
+    pub corrected: usize,
+    /// Of those, within 10 % of the measured height.
+    pub corrected_within: usize,
+    /// Runs without the correction that have a height ratio.
+    pub uncorrected: usize,
+    /// The largest `height_ratio − 1` without the correction, and its condition.
+    pub largest_over_expansion: Option<(f64, String)>,
+    /// The same two figures for the steady-bed model at the same conditions.
+    pub model_corrected_within: usize,
+    /// The model's largest over-expansion without the correction.
+    pub model_largest_over_expansion: Option<(f64, String)>,
+}
+
+/// The [`Headline`] of the rows of `section` (the first seed of each condition only).
+pub fn headline(rows: &[Row], section: &str) -> Headline {
+    let mut seen: Vec<(String, bool)> = Vec::new();
+    let chosen: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.section == section)
+        .filter(|r| {
+            let key = (r.case.clone(), r.correction);
+            let first = !seen.contains(&key);
+            seen.push(key);
+            first
+        })
+        .collect();
+    let within =
+        |r: &&Row, f: fn(&Row) -> Option<f64>| f(r).is_some_and(|h| (h - 1.0).abs() <= AGREEMENT);
+    let largest = |f: fn(&Row) -> Option<f64>| {
+        chosen
+            .iter()
+            .filter(|r| !r.correction)
+            .filter_map(|r| f(r).map(|h| (h - 1.0, r.case.clone())))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    };
+    Headline {
+        section: section.to_string(),
+        corrected: chosen
+            .iter()
+            .filter(|r| r.correction && r.height_ratio.is_some())
+            .count(),
+        corrected_within: chosen
+            .iter()
+            .filter(|r| r.correction && within(r, |r| r.height_ratio))
+            .count(),
+        uncorrected: chosen
+            .iter()
+            .filter(|r| !r.correction && r.height_ratio.is_some())
+            .count(),
+        largest_over_expansion: largest(|r| r.height_ratio),
+        model_corrected_within: chosen
+            .iter()
+            .filter(|r| r.correction && within(r, |r| r.height_ratio_model))
+            .count(),
+        model_largest_over_expansion: largest(|r| r.height_ratio_model),
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| format!("{x}"))
+}
+
+/// The report's CSV: one row per run, units in the headers.
+pub fn csv_text(report: &Report) -> Result<String, SweepError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let header = [
+        "job",
+        "case",
+        "section",
+        "correction",
+        "seed",
+        "flow_lpm",
+        "u0_m_per_s",
+        "b0_t",
+        "chain_strength",
+        "status",
+        "partial",
+        "simulated_s",
+        "window_from_s",
+        "window_to_s",
+        "voidage_measured",
+        "voidage_model",
+        "voidage_height",
+        "voidage_height_se",
+        "voidage_interior",
+        "voidage_interior_se",
+        "voidage_probe",
+        "voidage_probe_se",
+        "weight_carried",
+        "weight_carried_se",
+        "bed_height_m",
+        "bed_height_se_m",
+        "height_drift",
+        "height_ratio",
+        "height_ratio_se",
+        "height_ratio_model",
+    ];
+    let err = |e: csv::Error| SweepError::Data {
+        path: PathBuf::from("report.csv"),
+        reason: e.to_string(),
+    };
+    w.write_record(header).map_err(err)?;
+    for r in &report.rows {
+        let m = |x: &Option<Mean>| opt(x.map(|m| m.mean));
+        let se = |x: &Option<Mean>| opt(x.and_then(|m| m.se));
+        w.write_record([
+            r.job.clone(),
+            r.case.clone(),
+            r.section.clone(),
+            r.correction.to_string(),
+            r.seed.to_string(),
+            r.flow_lpm.to_string(),
+            r.u0.to_string(),
+            r.b0.to_string(),
+            r.chain_strength.to_string(),
+            r.status.clone(),
+            r.partial.to_string(),
+            r.simulated_s.to_string(),
+            r.window[0].to_string(),
+            r.window[1].to_string(),
+            r.voidage_measured.to_string(),
+            opt(r.voidage_model),
+            m(&r.voidage_height),
+            se(&r.voidage_height),
+            m(&r.voidage_interior),
+            se(&r.voidage_interior),
+            m(&r.voidage_probe),
+            se(&r.voidage_probe),
+            m(&r.weight_carried),
+            se(&r.weight_carried),
+            m(&r.bed_height),
+            se(&r.bed_height),
+            opt(r.height_drift),
+            opt(r.height_ratio),
+            opt(r.height_ratio_se),
+            opt(r.height_ratio_model),
+        ])
+        .map_err(err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| SweepError::Data {
+        path: PathBuf::from("report.csv"),
+        reason: e.to_string(),
+    })?;
+    String::from_utf8(bytes).map_err(|e| SweepError::Data {
+        path: PathBuf::from("report.csv"),
+        reason: e.to_string(),
+    })
+}
+
+fn pct(v: f64) -> String {
+    format!("{:+.1} %", 100.0 * v)
+}
+
+fn f4(m: &Option<Mean>) -> String {
+    match m {
+        Some(Mean {
+            mean, se: Some(se), ..
+        }) => format!("{mean:.4} ± {se:.4}"),
+        Some(Mean { mean, se: None, .. }) => format!("{mean:.4}"),
+        None => "–".into(),
+    }
+}
+
+/// The report as Markdown: the summary figures, the seeds' spread against the block
+/// standard errors, and the table.
+pub fn markdown(report: &Report) -> String {
+    let mut md = String::from("# Sweep report\n\n");
+    let _ = writeln!(
+        md,
+        "Window means over each run's last window; ± the standard error of the mean by block averaging (the largest over block lengths of 1, 2, 4, … rows leaving at least {MIN_BLOCKS} blocks). Height ratio `(1 − ε_meas)/(1 − ε_height)`: the simulated bed's height over the experiment's (above 1: higher). Drift: the window's second half's mean height minus its first half's, over the mean. A run marked *partial* has not reached its end time.\n"
+    );
+    let mut sections: Vec<String> = report.rows.iter().map(|r| r.section.clone()).collect();
+    sections.dedup();
+    sections.sort();
+    sections.dedup();
+    for section in &sections {
+        let h = headline(&report.rows, section);
+        let _ = writeln!(md, "## {section} section\n");
+        let _ = writeln!(
+            md,
+            "- with the correction: {} of {} conditions within {:.0} % of the measured bed height (the steady-bed model: {} of them);",
+            h.corrected_within,
+            h.corrected,
+            100.0 * AGREEMENT,
+            h.model_corrected_within
+        );
+        match (&h.largest_over_expansion, &h.model_largest_over_expansion) {
+            (Some((v, c)), model) => {
+                let _ = writeln!(
+                    md,
+                    "- without it ({} conditions): the largest over-expansion {} at {c}{}.\n",
+                    h.uncorrected,
+                    pct(*v),
+                    model.as_ref().map_or(String::new(), |(m, mc)| format!(
+                        " (the steady-bed model: {} at {mc})",
+                        pct(*m)
+                    ))
+                );
+            }
+            (None, _) => {
+                let _ = writeln!(md, "- without it: no run.\n");
+            }
+        }
+    }
+    // The seeds: the spread of a condition's window means over its seeds against their
+    // block standard errors.
+    let mut groups: Vec<(String, String, bool)> = Vec::new();
+    for r in &report.rows {
+        let key = (r.section.clone(), r.case.clone(), r.correction);
+        if !groups.contains(&key)
+            && report
+                .rows
+                .iter()
+                .filter(|o| (o.section.clone(), o.case.clone(), o.correction) == key)
+                .count()
+                > 1
+        {
+            groups.push(key);
+        }
+    }
+    if !groups.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Seeds\n\nThe standard deviation of ε from the height over a condition's seeds, against the mean of their block standard errors (the two should be alike if the block errors are right).\n\n| section | condition | correction | seeds | ε_height per seed | sd over seeds | mean block SE |\n|---|---|---|---|---|---|---|"
+        );
+        for (section, case, corr) in &groups {
+            let these: Vec<&Row> = report
+                .rows
+                .iter()
+                .filter(|r| &r.section == section && &r.case == case && r.correction == *corr)
+                .collect();
+            let means: Vec<f64> = these
+                .iter()
+                .filter_map(|r| r.voidage_height.map(|m| m.mean))
+                .collect();
+            let ses: Vec<f64> = these
+                .iter()
+                .filter_map(|r| r.voidage_height.and_then(|m| m.se))
+                .collect();
+            let mu = means.iter().sum::<f64>() / means.len().max(1) as f64;
+            let sd = if means.len() > 1 {
+                (means.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / (means.len() - 1) as f64)
+                    .sqrt()
+            } else {
+                f64::NAN
+            };
+            let _ = writeln!(
+                md,
+                "| {section} | {case} | {corr} | {} | {} | {sd:.4} | {:.4} |",
+                these.len(),
+                means
+                    .iter()
+                    .map(|m| format!("{m:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                ses.iter().sum::<f64>() / ses.len().max(1) as f64
+            );
+        }
+        md.push('\n');
+    }
+    let _ = writeln!(
+        md,
+        "## Runs\n\n| job | status | simulated s | ε measured | ε model | ε height | ε interior | ε probe | carried | drift | height ratio | model's |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for r in &report.rows {
+        let _ = writeln!(
+            md,
+            "| {} | {}{} | {} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.job,
+            r.status,
+            if r.partial { " (partial)" } else { "" },
+            r.simulated_s,
+            r.voidage_measured,
+            r.voidage_model.map_or("–".into(), |v| format!("{v:.4}")),
+            f4(&r.voidage_height),
+            f4(&r.voidage_interior),
+            f4(&r.voidage_probe),
+            f4(&r.weight_carried),
+            r.height_drift.map_or("–".into(), pct),
+            r.height_ratio.map_or("–".into(), |v| format!("{v:.3}")),
+            r.height_ratio_model
+                .map_or("–".into(), |v| format!("{v:.3}")),
+        );
+    }
+    if !report.missing.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nNot started (no time series): {}.",
+            report.missing.join(", ")
+        );
+    }
+    md
+}
+
+/// Simulated against measured voidage, with and without the correction (Figs. 5.15/5.17):
+/// the diagonal and the ±10 % height-error curves `ε = 1 − (1 − ε_meas)/(1 ± 0.1)`.
+fn draw_parity(rows: &[Row], path: &Path) -> Result<(), DrawError> {
+    let root = canvas(path, (900, 900))?;
+    let all: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| [Some(r.voidage_measured), r.voidage_height.map(|m| m.mean)])
+        .flatten()
+        .collect();
+    let lo = (all.iter().cloned().fold(1.0, f64::min) - 0.05).clamp(0.3, 0.9);
+    let hi = (all.iter().cloned().fold(0.0, f64::max) + 0.05).clamp(lo + 0.1, 1.0);
+    let mut chart = chart(
+        &root,
+        "CFD-DPM sweep: simulated vs measured voidage (Table 5.1)",
+        lo..hi,
+        lo..hi,
+        (
+            "measured voidage ε [-]",
+            "simulated voidage ε (95 % height) [-]",
+        ),
+    )?;
+    chart
+        .draw_series(LineSeries::new([(lo, lo), (hi, hi)], BLACK.stroke_width(2)))?
+        .label("simulated = measured")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 24, y)], BLACK.stroke_width(2)));
+    let grey = RGBColor(140, 140, 140);
+    for f in [1.0 + AGREEMENT, 1.0 - AGREEMENT] {
+        let curve: Vec<(f64, f64)> = (0..=100)
+            .map(|k| lo + (hi - lo) * k as f64 / 100.0)
+            .map(|m| (m, 1.0 - (1.0 - m) / f))
+            .filter(|&(_, s)| s >= lo && s <= hi)
+            .collect();
+        let s = chart.draw_series(LineSeries::new(curve, grey.stroke_width(1)))?;
+        if f > 1.0 {
+            s.label(format!("bed height ±{:.0} %", 100.0 * AGREEMENT))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], grey));
+        }
+    }
+    let point = |r: &Row| r.voidage_height.map(|m| (r.voidage_measured, m.mean));
+    chart
+        .draw_series(
+            rows.iter()
+                .filter(|r| !r.correction)
+                .filter_map(point)
+                .map(|p| TriangleMarker::new(p, 6, RED.filled())),
+        )?
+        .label("without correction (Д = 1)")
+        .legend(|(x, y)| TriangleMarker::new((x + 12, y), 6, RED.filled()));
+    chart
+        .draw_series(
+            rows.iter()
+                .filter(|r| r.correction)
+                .filter_map(point)
+                .map(|p| Circle::new(p, 5, BLUE.filled())),
+        )?
+        .label("with Д = 1 − 0.56 Б^0.62 (Eq. 5.2-4)")
+        .legend(|(x, y)| Circle::new((x + 12, y), 5, BLUE.filled()));
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    root.present()
+}
+
+/// The bed-height error `height_ratio − 1` (%) against Б, one series per flow rate (Fig.
+/// 5.16), of the runs with (`correction`) or without the correction.
+fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), DrawError> {
+    let root = canvas(path, (900, 700))?;
+    let these: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.correction == correction && r.height_ratio.is_some())
+        .collect();
+    let errors: Vec<f64> = these
+        .iter()
+        .filter_map(|r| r.height_ratio.map(|h| 100.0 * (h - 1.0)))
+        .collect();
+    let y_lo = errors.iter().cloned().fold(-15.0, f64::min) - 5.0;
+    let y_hi = errors.iter().cloned().fold(15.0, f64::max) + 5.0;
+    let x_hi = these.iter().map(|r| r.chain_strength).fold(0.1, f64::max) * 1.1;
+    let mut chart = chart(
+        &root,
+        &format!(
+            "Bed height error {} the correction",
+            if correction { "with" } else { "without" }
+        ),
+        -0.01..x_hi,
+        y_lo..y_hi,
+        (
+            "chain strength Б [-]",
+            "bed height error (1−ε_meas)/(1−ε_sim) − 1 [%]",
+        ),
+    )?;
+    let grey = RGBColor(140, 140, 140);
+    chart.draw_series(LineSeries::new([(-0.01, 0.0), (x_hi, 0.0)], BLACK))?;
+    for v in [100.0 * AGREEMENT, -100.0 * AGREEMENT] {
+        let s = chart.draw_series(LineSeries::new([(-0.01, v), (x_hi, v)], grey))?;
+        if v > 0.0 {
+            s.label(format!("±{:.0} %", 100.0 * AGREEMENT))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], grey));
+        }
+    }
+    let mut flows: Vec<u32> = these.iter().map(|r| r.flow_lpm).collect();
+    flows.sort();
+    flows.dedup();
+    for (k, flow) in flows.iter().enumerate() {
+        let colour = Palette99::pick(k).to_rgba();
+        let mut points: Vec<(f64, f64)> = these
+            .iter()
+            .filter(|r| r.flow_lpm == *flow)
+            .filter_map(|r| {
+                r.height_ratio
+                    .map(|h| (r.chain_strength, 100.0 * (h - 1.0)))
+            })
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(1)))?;
+        chart
+            .draw_series(
+                points
+                    .into_iter()
+                    .map(|p| Circle::new(p, 5, colour.filled())),
+            )?
+            .label(format!("{flow} LPM"))
+            .legend(move |(x, y)| Circle::new((x + 12, y), 5, colour.filled()));
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    root.present()
+}
+
+/// Writes `report/report.csv`, `report/report.md`, `report/parity.png`,
+/// `report/height_error_corrected.png` and `report/height_error_uncorrected.png` into the
+/// sweep's folder; returns their paths.
+pub fn write(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, SweepError> {
+    let out = dir.join("report");
+    std::fs::create_dir_all(&out).map_err(|e| SweepError::io(&out, "cannot create", e))?;
+    let mut written = Vec::new();
+    let put = |name: &str, text: &str| -> Result<PathBuf, SweepError> {
+        let path = out.join(name);
+        crate::output::write_atomically(&path, text.as_bytes())
+            .map_err(|e| SweepError::io(&path, "cannot write", e))?;
+        Ok(path)
+    };
+    written.push(put("report.csv", &csv_text(report)?)?);
+    written.push(put("report.md", &markdown(report))?);
+    let path = out.join("parity.png");
+    draw_parity(&report.rows, &path).map_err(fail(&path))?;
+    written.push(path);
+    for (correction, name) in [
+        (true, "height_error_corrected.png"),
+        (false, "height_error_uncorrected.png"),
+    ] {
+        let path = out.join(name);
+        draw_height_error(&report.rows, correction, &path).map_err(fail(&path))?;
+        written.push(path);
+    }
+    Ok(written)
+}

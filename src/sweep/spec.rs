@@ -1,0 +1,531 @@
+//! The specification of a sweep (`magbed sweep plan SPEC.toml`): which base case, which
+//! conditions of Table 5.1, with or without the chaining correction, on which cross-section
+//! with how many beads, for how long, averaged over which window, and the extra runs (other
+//! seeds, the thesis's full cross-section). Every key has a default; the defaults are the
+//! campaign of Table 5.1 on the reduced cross-section (`docs/SWEEP.md`).
+//!
+//! Read like a case ([`crate::case::check`]): an unknown key or a wrong type is toml's
+//! message with its line; every value outside its range is a [`SweepError::BadValue`]
+//! naming the file, the line, the key, the value and what is allowed, all of them at once.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::SweepError;
+use crate::case::Case;
+use crate::case::check::line_of_key;
+use crate::experiment::Condition;
+
+/// The thesis's beads per unit cross-section: 48 750 beads on 0.10 × 0.05 m² (App. B.4),
+/// 1/m².
+pub const THESIS_BEADS_PER_AREA: f64 = 48_750.0 / (0.10 * 0.05);
+
+/// The thesis's cross-section, width × depth, m (Ch. 3.1.1, App. B.4 `COLUMNX`, `COLUMNZ`).
+pub const THESIS_SECTION: [f64; 2] = [0.10, 0.05];
+
+/// Particle-steps per wall-clock second of one core (one bead for one DEM sub-step): the
+/// thesis's sample (48 750 beads, DTRATIO 50, explicit coupling) measured at 0.93 M on this
+/// project's 2-core machine (docs/BENCHMARKS.md). The plan's CPU time is estimated with it.
+pub const MEASURED_PARTICLE_STEPS_PER_SECOND: f64 = 0.93e6;
+
+/// A sweep's specification (the spec file's top level).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Spec {
+    /// The base case every job is made from: `"thesis-sample"` (the embedded sample input of
+    /// App. B.4, B.5), `"default"` (the embedded default case) or a TOML case file (relative
+    /// to the spec's folder). Its beads, liquid, contacts, time step, method and timeline are
+    /// kept; the sweep sets the column, the inventory, the inlet, the field, the correction,
+    /// the seed, the start and the end time.
+    pub base: String,
+    /// `"all"` (the 56 conditions of Table 5.1) or a list of its labels (`"8LPM 60A"`).
+    pub conditions: Conditions,
+    /// Which conditions with a field run with the chaining correction (Eq. 5.2-4): `"both"`
+    /// (each twice), `"on"` or `"off"`. A condition without a field runs once (with the
+    /// correction's setting `"on"` unless `"off"` is asked for; Д = 1 there either way).
+    pub correction: CorrectionChoice,
+    /// Simulated time of each run, s (the settled bed's start to the end of the window).
+    pub end_time: f64,
+    /// The averaging window of the report: the last this many simulated seconds, s.
+    pub window: f64,
+    /// Simulated seconds between a run's checkpoints (what an interrupted job resumes from).
+    pub checkpoint_every: f64,
+    /// Frames per simulated second each run writes (`output.frame_rate`; a frame of the
+    /// thesis's 48 750 beads is ≈ 10 MB); absent: the base case's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame_rate: Option<f64>,
+    /// The virtual probe's window (`output.probe_window`, m); absent: the base case's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub probe_window: Option<[f64; 2]>,
+    /// Particle-steps per wall-clock second of one core, for the plan's CPU-time estimate.
+    pub particle_steps_per_second: f64,
+    /// The cross-section and grid of the runs.
+    pub section: Section,
+    /// How the settled beds the runs start from are made.
+    pub settle: Settle,
+    /// Extra seeds at some conditions (each another settled bed: the seed places the beads
+    /// that settle).
+    pub seeds: Seeds,
+    /// Extra runs on the thesis's full cross-section (0.10 × 0.05 m), to measure what the
+    /// reduced section moves.
+    pub full_section: Vec<FullRun>,
+}
+
+/// `"all"` or a list of Table 5.1's labels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Conditions {
+    /// `"all"`.
+    Word(String),
+    /// Labels such as `"8LPM 60A"`.
+    List(Vec<String>),
+}
+
+impl Default for Conditions {
+    fn default() -> Self {
+        Conditions::Word("all".into())
+    }
+}
+
+/// Which runs of a condition with a field are made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CorrectionChoice {
+    /// With and without the correction.
+    #[default]
+    Both,
+    /// With it only.
+    On,
+    /// Without it only.
+    Off,
+}
+
+/// The cross-section, the column and the grid of the runs (`[section]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Section {
+    /// Column width along x, m.
+    pub width: f64,
+    /// Column depth along z, m.
+    pub depth: f64,
+    /// Column height, m; absent: the base case's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+    /// Fluid cell edge, m, dividing the width, the depth and the height; absent: the base
+    /// case's cell width.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cell_size: Option<f64>,
+    /// Fluid cells per voidage cell (`column.cell_ratio`); absent: the base case's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cell_ratio: Option<usize>,
+    /// Beads per unit cross-section, 1/m²: N = round(beads_per_area · width · depth).
+    pub beads_per_area: f64,
+    /// The bead count itself, instead of `beads_per_area` (the full section's then scales
+    /// by the area).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub particles: Option<usize>,
+}
+
+impl Default for Section {
+    fn default() -> Self {
+        Section {
+            width: 0.04,
+            depth: 0.02,
+            height: None,
+            cell_size: None,
+            cell_ratio: None,
+            beads_per_area: THESIS_BEADS_PER_AREA,
+            particles: None,
+        }
+    }
+}
+
+/// How the settled beds are made (`[settle]`, `magbed settle`'s options).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Settle {
+    /// Top of the region the beads are poured from, m; absent: the height at which the
+    /// poured beads fill 30 % of the column's volume below it (random sequential addition
+    /// jams near 38 %), at most the column's height.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fill_height: Option<f64>,
+    /// Simulated seconds after which an unsettled bed is an error, s.
+    pub max_time: f64,
+    /// At rest when the kinetic energy per bead stays below this many `m g' d_p`
+    /// (`magbed settle --tolerance`).
+    pub tolerance: f64,
+}
+
+impl Default for Settle {
+    fn default() -> Self {
+        Settle {
+            fill_height: None,
+            max_time: 30.0,
+            tolerance: 1e-6,
+        }
+    }
+}
+
+/// Extra seeds (`[seeds]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Seeds {
+    /// The conditions (labels of Table 5.1, among those planned) run again with each extra
+    /// seed, with the same correction settings.
+    pub conditions: Vec<String>,
+    /// The extra seeds (`method.seed`), other than the base case's.
+    pub extra: Vec<u64>,
+}
+
+/// One extra run on the thesis's full cross-section (`[[full_section]]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FullRun {
+    /// A label of Table 5.1.
+    pub condition: String,
+    /// With the chaining correction (Eq. 5.2-4).
+    pub correction: bool,
+}
+
+impl Default for Spec {
+    fn default() -> Self {
+        Spec {
+            base: "thesis-sample".into(),
+            conditions: Conditions::default(),
+            correction: CorrectionChoice::Both,
+            end_time: 8.0,
+            window: 2.0,
+            checkpoint_every: 0.5,
+            frame_rate: Some(0.5),
+            probe_window: None,
+            particle_steps_per_second: MEASURED_PARTICLE_STEPS_PER_SECOND,
+            section: Section::default(),
+            settle: Settle::default(),
+            seeds: Seeds::default(),
+            full_section: Vec::new(),
+        }
+    }
+}
+
+/// A spec read and checked, with what it names resolved: the base case and the conditions.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    /// The spec as read.
+    pub spec: Spec,
+    /// The spec file (as named), for messages.
+    pub file: String,
+    /// The base case.
+    pub base: Case,
+    /// The planned conditions of Table 5.1, in the table's order.
+    pub conditions: Vec<Condition>,
+    /// Column height, m.
+    pub height: f64,
+    /// Fluid cell edge, m.
+    pub cell_size: f64,
+    /// Fluid cells per voidage cell.
+    pub cell_ratio: usize,
+}
+
+/// What the value `n` (a count that should be a whole multiple) is, within round-off: the
+/// whole number nearest it, if it is one to 1e-6 relative.
+fn whole(n: f64) -> Option<usize> {
+    let r = n.round();
+    (r >= 1.0 && (n - r).abs() <= 1e-6 * r).then_some(r as usize)
+}
+
+/// Reads a spec file ([`read_spec`]).
+pub fn read_spec_file(path: &Path) -> Result<Resolved, Vec<SweepError>> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| vec![SweepError::io(path, "cannot read the sweep spec", e)])?;
+    let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    read_spec(&text, &file, &folder)
+}
+
+/// Reads and checks a spec: `text` is the file's content, `file` its name in messages,
+/// `folder` the folder a base case's path is read from. Returns every error found (a schema
+/// error alone, as toml stops at it; else every value outside its range, in the order of
+/// the keys).
+pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<SweepError>> {
+    let spec: Spec = toml::from_str(text).map_err(|e| {
+        vec![SweepError::Toml {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        }]
+    })?;
+    let mut errors = Vec::new();
+    let mut bad = |key: &str, value: String, allowed: String| {
+        errors.push(SweepError::BadValue {
+            place: crate::case::Place {
+                file: file.to_string(),
+                line: line_of_key(text, key),
+            },
+            key: key.to_string(),
+            value,
+            allowed,
+        });
+    };
+    let base = match spec.base.as_str() {
+        "thesis-sample" => Some(Case::thesis_sample()),
+        "default" => Some(Case::default_case()),
+        other => {
+            let path: PathBuf = folder.join(other);
+            match Case::from_toml_file(&path) {
+                Ok(case) => Some(case),
+                Err(e) => {
+                    bad(
+                        "base",
+                        format!("\"{other}\""),
+                        format!(
+                            "\"thesis-sample\", \"default\" or a TOML case file that reads ({e})"
+                        ),
+                    );
+                    None
+                }
+            }
+        }
+    };
+    let table = crate::experiment::table_5_1();
+    let labels = || {
+        format!(
+            "a label of Table 5.1, \"<flow>LPM <current>A\", from \"{}\" to \"{}\" (`magbed bed` lists the 56)",
+            table[0].case,
+            table[table.len() - 1].case
+        )
+    };
+    let known = |label: &str| table.iter().any(|c| c.case == label);
+    let conditions: Vec<Condition> = match &spec.conditions {
+        Conditions::Word(w) if w == "all" => table.clone(),
+        Conditions::Word(w) => {
+            bad(
+                "conditions",
+                format!("\"{w}\""),
+                format!("\"all\" or a list of labels, each {}", labels()),
+            );
+            Vec::new()
+        }
+        Conditions::List(list) => {
+            for (k, label) in list.iter().enumerate() {
+                if !known(label) {
+                    bad(
+                        &format!("conditions[{k}]"),
+                        format!("\"{label}\""),
+                        labels(),
+                    );
+                } else if list[..k].contains(label) {
+                    bad(
+                        &format!("conditions[{k}]"),
+                        format!("\"{label}\""),
+                        "each condition once".into(),
+                    );
+                }
+            }
+            if list.is_empty() {
+                bad(
+                    "conditions",
+                    "[]".into(),
+                    "\"all\" or at least one label".into(),
+                );
+            }
+            table
+                .iter()
+                .filter(|c| list.contains(&c.case))
+                .cloned()
+                .collect()
+        }
+    };
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if !positive(spec.end_time) {
+        bad(
+            "end_time",
+            spec.end_time.to_string(),
+            "> 0 s (finite)".into(),
+        );
+    }
+    if !(positive(spec.window) && spec.window <= spec.end_time) {
+        bad(
+            "window",
+            spec.window.to_string(),
+            format!("> 0 s and at most end_time ({} s)", spec.end_time),
+        );
+    }
+    if !positive(spec.checkpoint_every) {
+        bad(
+            "checkpoint_every",
+            spec.checkpoint_every.to_string(),
+            "> 0 s (finite)".into(),
+        );
+    }
+    if let Some(f) = spec.frame_rate
+        && !(f.is_finite() && f >= 0.0)
+    {
+        bad(
+            "frame_rate",
+            f.to_string(),
+            "≥ 0 frames per simulated second".into(),
+        );
+    }
+    if !positive(spec.particle_steps_per_second) {
+        bad(
+            "particle_steps_per_second",
+            spec.particle_steps_per_second.to_string(),
+            "> 0 particle-steps per second".into(),
+        );
+    }
+    let s = &spec.section;
+    for (key, v) in [("section.width", s.width), ("section.depth", s.depth)] {
+        if !positive(v) {
+            bad(key, v.to_string(), "> 0 m".into());
+        }
+    }
+    let height = s
+        .height
+        .or(base.as_ref().map(|b| b.column.height))
+        .unwrap_or(f64::NAN);
+    if let Some(h) = s.height
+        && !positive(h)
+    {
+        bad("section.height", h.to_string(), "> 0 m".into());
+    }
+    let cell_size = s
+        .cell_size
+        .or(base
+            .as_ref()
+            .map(|b| b.column.width / b.column.cells[0] as f64))
+        .unwrap_or(f64::NAN);
+    let mut dims = vec![
+        ("section.width", s.width),
+        ("section.depth", s.depth),
+        ("section.height", height),
+    ];
+    if !spec.full_section.is_empty() {
+        dims.push(("the full section's width", THESIS_SECTION[0]));
+        dims.push(("the full section's depth", THESIS_SECTION[1]));
+    }
+    if !positive(cell_size) {
+        bad("section.cell_size", cell_size.to_string(), "> 0 m".into());
+    } else if positive(height) {
+        let misfit: Vec<String> = dims
+            .iter()
+            .filter(|(_, d)| positive(*d) && whole(d / cell_size).is_none())
+            .map(|(what, d)| format!("{what} {d} m"))
+            .collect();
+        if !misfit.is_empty() {
+            bad(
+                "section.cell_size",
+                cell_size.to_string(),
+                format!(
+                    "a cell edge in m dividing every length of the column ({} do not divide)",
+                    misfit.join(", ")
+                ),
+            );
+        }
+    }
+    let cell_ratio = s
+        .cell_ratio
+        .or(base.as_ref().map(|b| b.column.cell_ratio))
+        .unwrap_or(1);
+    if positive(cell_size) {
+        let counts: Vec<usize> = dims
+            .iter()
+            .filter_map(|(_, d)| whole(d / cell_size))
+            .collect();
+        if cell_ratio == 0 || counts.iter().any(|n| n % cell_ratio != 0) {
+            bad(
+                "section.cell_ratio",
+                cell_ratio.to_string(),
+                format!("≥ 1 and dividing every cell count ({counts:?})"),
+            );
+        }
+    }
+    if !positive(s.beads_per_area) {
+        bad(
+            "section.beads_per_area",
+            s.beads_per_area.to_string(),
+            "> 0 beads per m²".into(),
+        );
+    }
+    if s.particles == Some(0) {
+        bad(
+            "section.particles",
+            "0".into(),
+            "at least 1 bead (or leave it out to use beads_per_area)".into(),
+        );
+    }
+    if let (Some([lo, hi]), true) = (spec.probe_window, positive(height))
+        && !(lo.is_finite() && lo >= 0.0 && hi > lo && hi <= height)
+    {
+        bad(
+            "probe_window",
+            format!("[{lo}, {hi}]"),
+            format!("0 ≤ probe_window[0] < probe_window[1] ≤ the column's height ({height} m)"),
+        );
+    }
+    if let Some(f) = spec.settle.fill_height
+        && !(positive(f) && f <= height)
+    {
+        bad(
+            "settle.fill_height",
+            f.to_string(),
+            format!("> 0 m and at most the column's height ({height} m)"),
+        );
+    }
+    if !positive(spec.settle.max_time) {
+        bad(
+            "settle.max_time",
+            spec.settle.max_time.to_string(),
+            "> 0 s".into(),
+        );
+    }
+    if !positive(spec.settle.tolerance) {
+        bad(
+            "settle.tolerance",
+            spec.settle.tolerance.to_string(),
+            "> 0 (a kinetic energy per bead in m g' d_p)".into(),
+        );
+    }
+    for (k, label) in spec.seeds.conditions.iter().enumerate() {
+        if !conditions.iter().any(|c| &c.case == label) {
+            bad(
+                &format!("seeds.conditions[{k}]"),
+                format!("\"{label}\""),
+                "one of the planned conditions (`conditions`)".into(),
+            );
+        }
+    }
+    let base_seed = base.as_ref().map(|b| b.method.seed);
+    for (k, seed) in spec.seeds.extra.iter().enumerate() {
+        if Some(*seed) == base_seed || spec.seeds.extra[..k].contains(seed) {
+            bad(
+                &format!("seeds.extra[{k}]"),
+                seed.to_string(),
+                format!(
+                    "a seed other than the base case's ({}) and the other extra seeds",
+                    base_seed.unwrap_or_default()
+                ),
+            );
+        }
+    }
+    for (k, run) in spec.full_section.iter().enumerate() {
+        if !known(&run.condition) {
+            bad(
+                &format!("full_section[{k}].condition"),
+                format!("\"{}\"", run.condition),
+                labels(),
+            );
+        }
+    }
+    match base {
+        Some(base) if errors.is_empty() => Ok(Resolved {
+            spec,
+            file: file.to_string(),
+            base,
+            conditions,
+            height,
+            cell_size,
+            cell_ratio,
+        }),
+        _ => Err(errors),
+    }
+}

@@ -1,0 +1,424 @@
+//! Sweeps (`magbed sweep plan|job|status|report`, docs/SWEEP.md):
+//!
+//! - every spec under `fixtures/sweep/good/` plans, and every case it writes passes the
+//!   checks of `magbed check`; every spec under `fixtures/sweep/bad/` is refused with the
+//!   error its first line states (naming the file, and for a value its line and key);
+//! - the campaign spec's arithmetic: 104 runs of Table 5.1 on the reduced section, about
+//!   10 CPU hours at the measured particle-steps per second;
+//! - block averaging finds the error of a correlated series that the naive one misses;
+//! - a CI-size campaign, end to end as a batch engine runs it: plan, the settle line and
+//!   the job lines run by `sh -c`, one job interrupted by SIGTERM and resumed from its
+//!   checkpoint, `status`, a job line run again doing nothing, `report`, and the trends of
+//!   the thesis's Ch. 5.3 (see [`a_ci_size_campaign_runs_resumes_and_shows_the_trends`]).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use magbed::sweep::{job, plan, report, spec};
+
+const BIN: &str = env!("CARGO_BIN_EXE_magbed");
+
+fn fixture(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("magbed-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn files(dir: &str) -> Vec<PathBuf> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(fixture(dir))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    found.sort();
+    found
+}
+
+#[test]
+fn good_specs_plan_and_their_cases_pass_the_case_checks() {
+    let specs = files("fixtures/sweep/good");
+    assert!(specs.len() >= 3, "{specs:?}");
+    for path in specs {
+        let resolved =
+            spec::read_spec_file(&path).unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        let p = plan::plan(&resolved).unwrap();
+        assert!(!p.jobs.is_empty() && !p.beds.is_empty());
+        let out = temp(&format!(
+            "good-{}",
+            path.file_stem().unwrap().to_string_lossy()
+        ));
+        let written = plan::write(&p, &out, Path::new(BIN)).unwrap();
+        // Every job's case reads with every check of `magbed check`, and is the plan's.
+        for j in &p.jobs {
+            let case_file = out.join(&j.name).join("case.toml");
+            let text = std::fs::read_to_string(&case_file).unwrap();
+            let case = magbed::case::check::check_toml(&text, &j.name)
+                .unwrap_or_else(|e| panic!("{}: {e:?}", case_file.display()));
+            assert_eq!(case, j.case);
+        }
+        let jobs = std::fs::read_to_string(out.join("jobs.txt")).unwrap();
+        assert_eq!(jobs.lines().count(), p.jobs.len());
+        let settle = std::fs::read_to_string(out.join("settle_jobs.txt")).unwrap();
+        assert_eq!(settle.lines().count(), p.beds.len());
+        assert!(written.plan_md.contains("CPU h"));
+        // Planned again into the same folder: nothing differs, nothing is refused.
+        plan::write(&p, &out, Path::new(BIN)).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
+
+/// The expected error of a bad spec: its first line after `# expect:`.
+fn expected_error(text: &str) -> String {
+    let first = text.lines().next().unwrap_or("");
+    first
+        .trim_start_matches('#')
+        .trim()
+        .strip_prefix("expect:")
+        .unwrap_or_else(|| panic!("bad spec lacks an 'expect:' first line: {first}"))
+        .trim()
+        .to_string()
+}
+
+#[test]
+fn bad_specs_are_refused_with_their_stated_error() {
+    let specs = files("fixtures/sweep/bad");
+    assert!(specs.len() >= 10, "{specs:?}");
+    for path in specs {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let errors = spec::read_spec(&text, &name, &fixture("fixtures/sweep/bad"))
+            .expect_err(&format!("{name} must be refused"));
+        let messages: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+        let expected = expected_error(&text);
+        assert!(
+            messages.iter().any(|m| m.contains(&expected)),
+            "{name}: got {messages:#?}, expected one to contain «{expected}»"
+        );
+        for m in &messages {
+            assert!(
+                m.contains(&name),
+                "{name}: the error must name the file: {m}"
+            );
+        }
+    }
+    // Through the command line: the error is printed and nothing is planned.
+    let out = temp("bad-cli");
+    let run = Command::new(BIN)
+        .args(["sweep", "plan"])
+        .arg(fixture("fixtures/sweep/bad/window_longer_than_run.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("window_longer_than_run.toml:3: window = 10 is not allowed"),
+        "{err}"
+    );
+    assert!(!out.join("jobs.txt").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_campaign_spec_is_104_runs_in_about_ten_cpu_hours() {
+    let resolved = spec::read_spec_file(&fixture("fixtures/sweep/good/campaign.toml")).unwrap();
+    let p = plan::plan(&resolved).unwrap();
+    let group = |name: &str| p.groups.iter().find(|g| g.section == name).unwrap().clone();
+    let campaign = group("reduced");
+    // 8 conditions without a field once, 48 with one twice.
+    assert_eq!(campaign.runs, 8 + 2 * 48);
+    // The thesis's beads per unit area on 0.04 × 0.02 m².
+    assert_eq!(campaign.beads, 7800);
+    assert_eq!(campaign.particle_steps, 7800.0 * 40_000.0);
+    // 104 × 3.12e8 / 0.93e6 s = 9.69 h: "about 10 CPU hours" read as 8–11 h.
+    let hours = campaign.cpu_s / 3600.0;
+    assert!((8.0..=11.0).contains(&hours), "{hours} CPU h");
+    // Two extra seeds at three conditions (8LPM 0A once, the two 60A ones twice each).
+    assert_eq!(group("reduced, extra seeds").runs, 2 * (1 + 2 + 2));
+    let full = group("full");
+    assert_eq!((full.runs, full.beads), (4, 48_750));
+    assert_eq!(p.beds.len(), 4);
+}
+
+#[test]
+fn block_averaging_sees_the_correlation_that_the_naive_error_misses() {
+    // 8 plateaus of 16 rows alternating between +1 and −1: the naive standard error of
+    // 128 rows is 1/√128 · sd ≈ 0.089, but the series holds only 8 independent values, so
+    // the mean is uncertain by sd/√8 ≈ 0.378 (sd of ±1 over 8 blocks: √(8/7)).
+    let series: Vec<f64> = (0..128)
+        .map(|k| if (k / 16) % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let m = report::window_mean(&series).unwrap();
+    assert_eq!(m.mean, 0.0);
+    let expected = (8.0f64 / 7.0).sqrt() / 8.0f64.sqrt();
+    assert!((m.se.unwrap() - expected).abs() < 1e-12, "{m:?}");
+    // Uncorrelated ±1 alternating row by row: the block means of 2 or more rows are 0, and
+    // the largest error is the row-by-row one, sd/√n.
+    let alternating: Vec<f64> = (0..64)
+        .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let m = report::window_mean(&alternating).unwrap();
+    let naive = (64.0f64 / 63.0).sqrt() / 8.0;
+    assert!((m.se.unwrap() - naive).abs() < 1e-12, "{m:?}");
+    // Fewer rows than blocks: no standard error, never a NaN.
+    assert_eq!(report::window_mean(&[1.0, 2.0]).unwrap().se, None);
+}
+
+/// Runs a job line as a shell would; returns (success, stderr).
+fn sh(line: &str) -> (bool, String) {
+    let out = Command::new("sh").arg("-c").arg(line).output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+fn line_of<'a>(lines: &'a [String], job: &str) -> &'a str {
+    lines
+        .iter()
+        .find(|l| l.contains(&format!("/{job} ")))
+        .unwrap_or_else(|| panic!("no line for {job}"))
+}
+
+/// Starts `line` in a process group of its own, waits until its job has written a
+/// checkpoint, and stops the group with SIGTERM (as a batch engine's time limit does).
+fn interrupt_after_first_checkpoint(line: &str, folder: &Path) -> String {
+    use std::os::unix::process::CommandExt;
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg(line)
+        .process_group(0)
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while job::status(folder).unwrap().checkpoint.is_none() {
+        assert!(
+            started.elapsed().as_secs() < 300,
+            "no checkpoint within 300 s"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "the job ended early");
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", "--", &format!("-{}", child.id())])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    // The shell dies of the signal (or passes on magbed's 128 + 15); the run checkpointed
+    // and stopped, as its summary says (the caller checks).
+    use std::os::unix::process::ExitStatusExt;
+    assert!(
+        out.status.signal() == Some(15) || out.status.code() == Some(143),
+        "{out:?}"
+    );
+    String::from_utf8_lossy(&out.stderr).to_string()
+}
+
+/// The CI-size campaign (the spec `fixtures/sweep/good/ci.toml`: 8LPM 0A, and 8LPM 60A
+/// with and without the correction, 300 beads on 0.02 × 0.02 m, SIM_TIME s each), end to
+/// end. It asserts:
+///
+/// - the settle line and the job lines run by `sh -c` complete; `status` says so;
+/// - a job stopped by SIGTERM after its first checkpoint is `interrupted`, and its line run
+///   again resumes from the checkpoint and completes;
+/// - a completed job's line run again does nothing (says `done`, leaves its summary as it
+///   was);
+/// - at 60 A the bed is higher without the correction than with it (the drag without
+///   Eq. 5.2-4 lifts the chained bed more; the steady-bed model: ε 0.690 against 0.621);
+/// - the no-field bed's voidage from the height within NO_FIELD_TOLERANCE of the
+///   steady-bed model's 0.690 (see there).
+#[test]
+fn a_ci_size_campaign_runs_resumes_and_shows_the_trends() {
+    let dir = temp("ci");
+    let planned = Command::new(BIN)
+        .args(["sweep", "plan"])
+        .arg(fixture("fixtures/sweep/good/ci.toml"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(planned.status.success(), "{planned:?}");
+    let printed = String::from_utf8_lossy(&planned.stdout);
+    assert!(
+        printed.contains("| reduced | 0.02 × 0.02 | 3 | 200 |"),
+        "{printed}"
+    );
+    let settle = std::fs::read_to_string(dir.join("settle_jobs.txt")).unwrap();
+    for line in settle.lines() {
+        let (ok, err) = sh(line);
+        assert!(ok, "{line}: {err}");
+    }
+    let lines: Vec<String> = std::fs::read_to_string(dir.join("jobs.txt"))
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(lines.len(), 3);
+    let (plain, on, off) = (
+        "reduced_8LPM_0A_on",
+        "reduced_8LPM_60A_on",
+        "reduced_8LPM_60A_off",
+    );
+    // Two at a time, as `parallel -j 2` would: the no-field job then the uncorrected one
+    // on one side, the corrected one interrupted and resumed on the other.
+    let first = {
+        let (a, b) = (
+            line_of(&lines, plain).to_string(),
+            line_of(&lines, off).to_string(),
+        );
+        std::thread::spawn(move || [sh(&a), sh(&b)])
+    };
+    let stopped = interrupt_after_first_checkpoint(line_of(&lines, on), &dir.join(on));
+    assert!(stopped.contains("starting afresh"), "{stopped}");
+    let st = job::status(&dir.join(on)).unwrap();
+    assert_eq!(st.state, job::State::Interrupted, "{stopped}");
+    let reached = st.time.unwrap();
+    let (ok, resumed) = sh(line_of(&lines, on));
+    assert!(ok, "{resumed}");
+    // The same case run by hand, uninterrupted, into a folder of its own: the job's
+    // interrupted and resumed run writes the same series and the same final bed, byte for
+    // byte.
+    let by_hand = dir.join("by_hand");
+    let hand = Command::new(BIN)
+        .arg("run")
+        .arg(dir.join(on).join("case.toml"))
+        .arg("--out")
+        .arg(&by_hand)
+        .output()
+        .unwrap();
+    assert!(hand.status.success(), "{hand:?}");
+    for name in ["timeseries.csv", "final_bed.txt"] {
+        assert!(
+            std::fs::read(dir.join(on).join(name)).unwrap()
+                == std::fs::read(by_hand.join(name)).unwrap(),
+            "{name}: the resumed job and the run by hand differ"
+        );
+    }
+    assert!(
+        resumed.contains("interrupted at t = ") && resumed.contains("resuming from"),
+        "{resumed}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join(on).join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert!(summary["restarted_from"].is_string(), "{summary}");
+    assert!(reached < summary["time"].as_f64().unwrap());
+    for (ok, err) in first.join().unwrap() {
+        assert!(ok, "{err}");
+    }
+    // Every fluid step once in the resumed series: the restart cut it back to its
+    // checkpoint.
+    let series = std::fs::read_to_string(dir.join(on).join("timeseries.csv")).unwrap();
+    let times: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]));
+    assert_eq!(times.len(), (SIM_TIME / 0.01).round() as usize);
+
+    let status = Command::new(BIN)
+        .args(["sweep", "status"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&status.stdout);
+    assert!(
+        text.contains("3 jobs: 3 completed, 0 running, 0 interrupted, 0 failed, 0 not started"),
+        "{text}"
+    );
+
+    // A completed job's line again: nothing run, nothing rewritten.
+    let before = std::fs::read(dir.join(plain).join("summary.json")).unwrap();
+    let (ok, again) = sh(line_of(&lines, plain));
+    assert!(ok && again.contains("done (completed at t = "), "{again}");
+    assert_eq!(
+        std::fs::read(dir.join(plain).join("summary.json")).unwrap(),
+        before
+    );
+
+    let reported = Command::new(BIN)
+        .args(["sweep", "report"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(reported.status.success(), "{reported:?}");
+    let r = report::report(&dir).unwrap();
+    let row = |job: &str| r.rows.iter().find(|x| x.job == job).unwrap().clone();
+    let eps = |job: &str| row(job).voidage_height.unwrap().mean;
+    let height = |job: &str| row(job).bed_height.unwrap().mean;
+    eprintln!(
+        "CI campaign: ε from height 0A {:.4}, 60A on {:.4}, 60A off {:.4}; heights {:.4} {:.4} {:.4} m; model 0A {:.4}",
+        eps(plain),
+        eps(on),
+        eps(off),
+        height(plain),
+        height(on),
+        height(off),
+        row(plain).voidage_model.unwrap()
+    );
+    assert!(
+        height(off) > height(on),
+        "at 60 A the bed without the correction ({} m) must stand higher than with it ({} m)",
+        height(off),
+        height(on)
+    );
+    // The no-field bed expanded from its settled start…
+    let start: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join(plain).join("summary.json")).unwrap())
+            .unwrap();
+    let settled = start["start_voidage_from_height"].as_f64().unwrap();
+    assert!(
+        eps(plain) > settled + 0.05,
+        "the no-field bed (ε {}) has not expanded from its settled start (ε {settled})",
+        eps(plain)
+    );
+    // …its probe read the bed (the window lies inside it)…
+    assert!(row(plain).voidage_probe.is_some());
+    // …and lies within the stated distance of the steady-bed model.
+    let model = row(plain).voidage_model.unwrap();
+    assert!(
+        (eps(plain) - model).abs() <= NO_FIELD_TOLERANCE,
+        "no-field ε {} against the steady-bed model's {model}: more than {NO_FIELD_TOLERANCE} apart",
+        eps(plain)
+    );
+    for name in [
+        "report.csv",
+        "report.md",
+        "parity.png",
+        "height_error_corrected.png",
+        "height_error_uncorrected.png",
+    ] {
+        let path = dir.join("report").join(name);
+        assert!(
+            std::fs::metadata(&path).is_ok_and(|m| m.len() > 0),
+            "{}",
+            path.display()
+        );
+    }
+    let csv = std::fs::read_to_string(dir.join("report/report.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Simulated seconds of each CI run (the spec's `end_time`).
+const SIM_TIME: f64 = 0.6;
+
+/// How far the CI campaign's no-field bed may lie from the steady-bed model's voidage.
+/// Measured: ε from the height 0.563 over the window against the model's 0.690 (0.127
+/// below it). The model is a bed the fluid carries whole, without walls; the CI bed is 7.6
+/// diameters wide and about 4 high (11 mm), the fluid carries 0.80 of its weight (walls and
+/// floor the rest) and at 0.6 s it still expands (300 such beads level off at ε 0.60–0.61
+/// by 3 s). 0.15 admits that with a margin, and still fails a bed that did not fluidize
+/// (its settled start, ε 0.457, is 0.23 away) or one blown apart (ε above 0.84); the
+/// reduced and full sections of the campaign are where the model is tested.
+const NO_FIELD_TOLERANCE: f64 = 0.15;
