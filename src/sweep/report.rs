@@ -524,8 +524,8 @@ pub fn markdown(report: &Report) -> String {
         "Window means over each run's last window; ± the standard error of the mean by block averaging (the largest over block lengths of 1, 2, 4, … rows leaving at least {MIN_BLOCKS} blocks). Height ratio `(1 − ε_meas)/(1 − ε_height)`: the simulated bed's height over the experiment's (above 1: higher). Drift: the window's second half's mean height minus its first half's, over the mean. A run marked *partial* has not reached its end time.\n"
     );
     let mut sections: Vec<String> = report.rows.iter().map(|r| r.section.clone()).collect();
-    sections.dedup();
-    sections.sort();
+    // The reduced section (the campaign) first.
+    sections.sort_by(|a, b| b.cmp(a));
     sections.dedup();
     for section in &sections {
         let h = headline(&report.rows, section);
@@ -542,7 +542,7 @@ pub fn markdown(report: &Report) -> String {
             (Some((v, c)), model) => {
                 let _ = writeln!(
                     md,
-                    "- without it ({} conditions): the largest over-expansion {} at {c}{}.\n",
+                    "- without it ({} runs with a field): the largest over-expansion {} at {c}{}.\n",
                     h.uncorrected,
                     pct(*v),
                     model.as_ref().map_or(String::new(), |(m, mc)| format!(
@@ -678,13 +678,26 @@ fn draw_parity(rows: &[Row], path: &Path) -> Result<(), DrawError> {
             .map(|m| (m, 1.0 - (1.0 - m) / f))
             .filter(|&(_, s)| s >= lo && s <= hi)
             .collect();
-        let s = chart.draw_series(LineSeries::new(curve, grey.stroke_width(1)))?;
+        let s = chart.draw_series(LineSeries::new(curve, grey.stroke_width(2)))?;
         if f > 1.0 {
             s.label(format!("bed height ±{:.0} %", 100.0 * AGREEMENT))
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], grey));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 24, y)], grey.stroke_width(2))
+                });
         }
     }
     let point = |r: &Row| r.voidage_height.map(|m| (r.voidage_measured, m.mean));
+    let full: Vec<&Row> = rows.iter().filter(|r| r.section != "reduced").collect();
+    if !full.is_empty() {
+        chart
+            .draw_series(
+                full.iter()
+                    .filter_map(|r| point(r))
+                    .map(|p| Circle::new(p, 10, BLACK.stroke_width(2))),
+            )?
+            .label("full section (ringed)")
+            .legend(|(x, y)| Circle::new((x + 12, y), 8, BLACK.stroke_width(2)));
+    }
     chart
         .draw_series(
             rows.iter()
@@ -707,20 +720,39 @@ fn draw_parity(rows: &[Row], path: &Path) -> Result<(), DrawError> {
     root.present()
 }
 
+/// The rows that are the first (in `jobs.txt`'s order: the base seed) of their section,
+/// condition and correction.
+fn first_seed<'r>(rows: &[&'r Row]) -> Vec<&'r Row> {
+    let mut seen: Vec<(&str, &str, bool)> = Vec::new();
+    rows.iter()
+        .filter(|r| {
+            let key = (r.section.as_str(), r.case.as_str(), r.correction);
+            let first = !seen.contains(&key);
+            seen.push(key);
+            first
+        })
+        .copied()
+        .collect()
+}
+
 /// The bed-height error `height_ratio − 1` (%) against Б, one series per flow rate (Fig.
-/// 5.16), of the runs with (`correction`) or without the correction.
+/// 5.16), of the runs with (`correction`) or without the correction, and those without a field.
 fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), DrawError> {
     let root = canvas(path, (900, 700))?;
+    // A condition without a field runs once: Д = 1 with the correction or without, so it
+    // belongs to both plots.
     let these: Vec<&Row> = rows
         .iter()
-        .filter(|r| r.correction == correction && r.height_ratio.is_some())
+        .filter(|r| (r.correction == correction || r.b0 == 0.0) && r.height_ratio.is_some())
         .collect();
     let errors: Vec<f64> = these
         .iter()
         .filter_map(|r| r.height_ratio.map(|h| 100.0 * (h - 1.0)))
         .collect();
     let y_lo = errors.iter().cloned().fold(-15.0, f64::min) - 5.0;
-    let y_hi = errors.iter().cloned().fold(15.0, f64::max) + 5.0;
+    let top = errors.iter().cloned().fold(15.0, f64::max) + 5.0;
+    // Room above the points for the legend.
+    let y_hi = top + 0.4 * (top - y_lo);
     let x_hi = these.iter().map(|r| r.chain_strength).fold(0.1, f64::max) * 1.1;
     let mut chart = chart(
         &root,
@@ -738,35 +770,66 @@ fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), 
     let grey = RGBColor(140, 140, 140);
     chart.draw_series(LineSeries::new([(-0.01, 0.0), (x_hi, 0.0)], BLACK))?;
     for v in [100.0 * AGREEMENT, -100.0 * AGREEMENT] {
-        let s = chart.draw_series(LineSeries::new([(-0.01, v), (x_hi, v)], grey))?;
+        let s = chart.draw_series(LineSeries::new(
+            [(-0.01, v), (x_hi, v)],
+            grey.stroke_width(2),
+        ))?;
         if v > 0.0 {
             s.label(format!("±{:.0} %", 100.0 * AGREEMENT))
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], grey));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 24, y)], grey.stroke_width(2))
+                });
         }
     }
+    let first = first_seed(&these);
+    let point = |r: &&Row| {
+        r.height_ratio
+            .map(|h| (r.chain_strength, 100.0 * (h - 1.0)))
+    };
     let mut flows: Vec<u32> = these.iter().map(|r| r.flow_lpm).collect();
     flows.sort();
     flows.dedup();
     for (k, flow) in flows.iter().enumerate() {
         let colour = Palette99::pick(k).to_rgba();
-        let mut points: Vec<(f64, f64)> = these
+        let of_flow = |r: &&&Row| r.flow_lpm == *flow;
+        // The reduced section's first seed joined by a line; other seeds as smaller dots;
+        // the full section as rings.
+        let mut line: Vec<(f64, f64)> = first
             .iter()
-            .filter(|r| r.flow_lpm == *flow)
-            .filter_map(|r| {
-                r.height_ratio
-                    .map(|h| (r.chain_strength, 100.0 * (h - 1.0)))
-            })
+            .filter(of_flow)
+            .filter(|r| r.section == "reduced")
+            .filter_map(point)
             .collect();
-        points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(1)))?;
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(line.clone(), colour.stroke_width(1)))?;
         chart
-            .draw_series(
-                points
-                    .into_iter()
-                    .map(|p| Circle::new(p, 5, colour.filled())),
-            )?
+            .draw_series(line.into_iter().map(|p| Circle::new(p, 5, colour.filled())))?
             .label(format!("{flow} LPM"))
             .legend(move |(x, y)| Circle::new((x + 12, y), 5, colour.filled()));
+        let others = these
+            .iter()
+            .filter(of_flow)
+            .filter(|r| r.section == "reduced" && !first.iter().any(|f| std::ptr::eq(*f, **r)))
+            .filter_map(point);
+        chart.draw_series(others.map(|p| Circle::new(p, 3, colour.filled())))?;
+        let full = these
+            .iter()
+            .filter(of_flow)
+            .filter(|r| r.section != "reduced")
+            .filter_map(point);
+        chart.draw_series(full.map(|p| Circle::new(p, 8, colour.stroke_width(2))))?;
+    }
+    if these.iter().any(|r| r.section != "reduced") {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label("full section (rings)")
+            .legend(|(x, y)| Circle::new((x + 12, y), 7, BLACK.stroke_width(2)));
+    }
+    if these.len() > first.len() {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label("other seeds (small dots)")
+            .legend(|(x, y)| Circle::new((x + 12, y), 3, BLACK.filled()));
     }
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present()

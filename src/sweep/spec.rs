@@ -416,7 +416,7 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
                 "section.cell_size",
                 cell_size.to_string(),
                 format!(
-                    "a cell edge in m dividing every length of the column ({} do not divide)",
+                    "a cell edge in m dividing every length of the column (it does not divide: {})",
                     misfit.join(", ")
                 ),
             );
