@@ -170,6 +170,90 @@ fn block_averaging_sees_the_correlation_that_the_naive_error_misses() {
     assert_eq!(report::window_mean(&[1.0, 2.0]).unwrap().se, None);
 }
 
+#[test]
+fn a_jobs_state_is_read_from_its_folder() {
+    // The files a run leaves, written by hand into a planned job's folder, in the order a
+    // run writes them: each state and what `magbed sweep job` does with it.
+    let resolved = spec::read_spec_file(&fixture("fixtures/sweep/good/ci.toml")).unwrap();
+    let p = plan::plan(&resolved).unwrap();
+    let dir = temp("states");
+    plan::write(&p, &dir, Path::new(BIN)).unwrap();
+    let folder = dir.join(&p.jobs[0].name);
+    let pause = || std::thread::sleep(std::time::Duration::from_millis(20));
+    let st = job::status(&folder).unwrap();
+    assert_eq!(st.state, job::State::NotStarted);
+    assert_eq!(job::next_action(&st, false), job::Action::Fresh);
+    // A series and no summary: running (or killed outright); no checkpoint, so afresh.
+    std::fs::write(
+        folder.join("timeseries.csv"),
+        "time_s,bed_height_m\n0.01,0.01\n0.02,0.01\n",
+    )
+    .unwrap();
+    let st = job::status(&folder).unwrap();
+    assert_eq!(
+        (st.state.clone(), st.time),
+        (job::State::Running, Some(0.02))
+    );
+    assert_eq!(job::next_action(&st, false), job::Action::Fresh);
+    // A checkpoint, then the summary of an interrupt: interrupted, resumed from it.
+    std::fs::create_dir_all(folder.join("checkpoints")).unwrap();
+    let ck = folder.join("checkpoints").join("checkpoint_00000002.mbck");
+    std::fs::write(&ck, b"").unwrap();
+    pause();
+    std::fs::write(
+        folder.join("summary.json"),
+        r#"{"status": "interrupted", "time": 0.02}"#,
+    )
+    .unwrap();
+    let st = job::status(&folder).unwrap();
+    assert_eq!(st.state, job::State::Interrupted);
+    assert_eq!(
+        job::next_action(&st, false),
+        job::Action::Resume(ck.clone())
+    );
+    // The resumed run appends to the series: running again.
+    pause();
+    std::fs::write(folder.join("timeseries.csv"), "time_s\n0.01\n0.02\n0.03\n").unwrap();
+    assert_eq!(job::status(&folder).unwrap().state, job::State::Running);
+    // A failure: told, not repeated, unless retried from the last good state.
+    pause();
+    std::fs::write(
+        folder.join("summary.json"),
+        r#"{"status": "failed", "time": 0.03, "error": "particle 7 left the column"}"#,
+    )
+    .unwrap();
+    let st = job::status(&folder).unwrap();
+    assert_eq!(
+        st.state,
+        job::State::Failed {
+            error: "particle 7 left the column".into()
+        }
+    );
+    assert_eq!(
+        job::next_action(&st, false),
+        job::Action::Failed("particle 7 left the column".into())
+    );
+    assert_eq!(job::next_action(&st, true), job::Action::Resume(ck));
+    // Completed: nothing to do.
+    pause();
+    std::fs::write(
+        folder.join("summary.json"),
+        r#"{"status": "completed", "time": 0.6}"#,
+    )
+    .unwrap();
+    let st = job::status(&folder).unwrap();
+    assert_eq!(st.state, job::State::Completed);
+    assert_eq!(job::next_action(&st, false), job::Action::Done(0.6));
+    // A summary that is not one is an error naming the file.
+    std::fs::write(folder.join("summary.json"), "{").unwrap();
+    let err = job::status(&folder).unwrap_err().to_string();
+    assert!(
+        err.contains("summary.json") && err.contains("JSON"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Runs a job line as a shell would; returns (success, stderr).
 fn sh(line: &str) -> (bool, String) {
     let out = Command::new("sh").arg("-c").arg(line).output().unwrap();

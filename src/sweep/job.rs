@@ -50,7 +50,8 @@ pub struct JobStatus {
     pub folder: PathBuf,
     /// Its state.
     pub state: State,
-    /// The simulated time reached, s (the time series' last row, else the summary's time).
+    /// The simulated time reached, s: a completed run's summary's, else the time series'
+    /// last row (the summary's without one).
     pub time: Option<f64>,
     /// The case's end time, s.
     pub end_time: f64,
@@ -104,7 +105,8 @@ pub fn status(folder: &Path) -> Result<JobStatus, SweepError> {
         .flatten()
         .filter_map(|p| modified(p))
         .max();
-    let time = last_time(&series).or(summary.as_ref().and_then(|s| s["time"].as_f64()));
+    let series_time = last_time(&series);
+    let summary_time = summary.as_ref().and_then(|s| s["time"].as_f64());
     let state = match &summary {
         None if newest_output.is_none() => State::NotStarted,
         None => State::Running,
@@ -133,6 +135,11 @@ pub fn status(folder: &Path) -> Result<JobStatus, SweepError> {
                 });
             }
         },
+    };
+    // A completed run's time is its summary's; a run under way has got as far as its series.
+    let time = match state {
+        State::Completed => summary_time.or(series_time),
+        _ => series_time.or(summary_time),
     };
     Ok(JobStatus {
         name,

@@ -52,7 +52,8 @@ pub struct Spec {
     /// Simulated seconds between a run's checkpoints (what an interrupted job resumes from).
     pub checkpoint_every: f64,
     /// Frames per simulated second each run writes (`output.frame_rate`; a frame of the
-    /// thesis's 48 750 beads is ≈ 10 MB); absent: the base case's.
+    /// thesis's 48 750 beads is ≈ 10 MB, so the default is 0.5; 0 writes the first and the
+    /// last frame only). The run's radial map (App. E) gathers the frames of the window.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frame_rate: Option<f64>,
     /// The virtual probe's window (`output.probe_window`, m); absent: the base case's.
