@@ -270,14 +270,13 @@ fn line_of<'a>(lines: &'a [String], job: &str) -> &'a str {
         .unwrap_or_else(|| panic!("no line for {job}"))
 }
 
-/// Starts `line` in a process group of its own, waits until its job has written a
-/// checkpoint, and stops the group with SIGTERM (as a batch engine's time limit does).
+/// Starts `line` as a shell would, waits until its job has written a checkpoint, and sends
+/// SIGTERM to the shell's process (as a batch engine stopping a job does): the line's
+/// `exec` made that process the run, which checkpoints and exits with 128 + 15.
 fn interrupt_after_first_checkpoint(line: &str, folder: &Path) -> String {
-    use std::os::unix::process::CommandExt;
     let mut child = Command::new("sh")
         .arg("-c")
         .arg(line)
-        .process_group(0)
         .stderr(std::process::Stdio::piped())
         .stdout(std::process::Stdio::null())
         .spawn()
@@ -292,18 +291,12 @@ fn interrupt_after_first_checkpoint(line: &str, folder: &Path) -> String {
         std::thread::sleep(std::time::Duration::from_millis(100));
     }
     let killed = Command::new("kill")
-        .args(["-TERM", "--", &format!("-{}", child.id())])
+        .args(["-TERM", &child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
     let out = child.wait_with_output().unwrap();
-    // The shell dies of the signal (or passes on magbed's 128 + 15); the run checkpointed
-    // and stopped, as its summary says (the caller checks).
-    use std::os::unix::process::ExitStatusExt;
-    assert!(
-        out.status.signal() == Some(15) || out.status.code() == Some(143),
-        "{out:?}"
-    );
+    assert_eq!(out.status.code(), Some(143), "{out:?}");
     String::from_utf8_lossy(&out.stderr).to_string()
 }
 

@@ -356,6 +356,8 @@ fn case_text(case: &Case, path: &Path) -> Result<String, SweepError> {
 /// Writes the plan into `dir` (created if missing): `beds/<bed>.toml`, `<job>/case.toml`,
 /// `settle_jobs.txt`, `jobs.txt`, `slurm.sh` and `plan.md`. `magbed` is the binary the
 /// command lines call (written as an absolute path, so the lines run from any folder).
+/// Each line starts with `exec`: the shell that runs it becomes magbed, so that a signal
+/// sent to it (a batch engine's stop, a time limit) reaches the run, which checkpoints.
 pub fn write(plan: &Plan, dir: &Path, magbed: &Path) -> Result<Written, SweepError> {
     std::fs::create_dir_all(dir.join(BEDS))
         .map_err(|e| SweepError::io(&dir.join(BEDS), "cannot create", e))?;
@@ -369,7 +371,7 @@ pub fn write(plan: &Plan, dir: &Path, magbed: &Path) -> Result<Written, SweepErr
         let out = dir.join(BEDS).join(format!("{}.txt", bed.name));
         writeln!(
             settle_lines,
-            "{exe} settle {} --out {} --fill-height {} --max-time {} --tolerance {:e}",
+            "exec {exe} settle {} --out {} --fill-height {} --max-time {} --tolerance {:e}",
             quote(&toml_path.display().to_string())?,
             quote(&out.display().to_string())?,
             bed.fill_height,
@@ -387,7 +389,7 @@ pub fn write(plan: &Plan, dir: &Path, magbed: &Path) -> Result<Written, SweepErr
         put(&path, &case_text(&job.case, &path)?, true)?;
         writeln!(
             job_lines,
-            "{exe} sweep job {} --checkpoint-every {}",
+            "exec {exe} sweep job {} --checkpoint-every {}",
             quote(&folder.display().to_string())?,
             spec.checkpoint_every
         )
