@@ -51,6 +51,7 @@ pub mod properties;
 pub mod real;
 pub mod regress;
 pub mod run;
+pub mod sweep;
 pub mod timestep;
 pub mod torque;
 pub mod voidage;
