@@ -491,11 +491,12 @@ fn a_ci_size_campaign_runs_resumes_and_shows_the_trends() {
 const SIM_TIME: f64 = 0.6;
 
 /// How far the CI campaign's no-field bed may lie from the steady-bed model's voidage.
-/// Measured: ε from the height 0.563 over the window against the model's 0.690 (0.127
-/// below it). The model is a bed the fluid carries whole, without walls; the CI bed is 7.6
-/// diameters wide and about 4 high (11 mm), the fluid carries 0.80 of its weight (walls and
-/// floor the rest) and at 0.6 s it still expands (300 such beads level off at ε 0.60–0.61
-/// by 3 s). 0.15 admits that with a margin, and still fails a bed that did not fluidize
-/// (its settled start, ε 0.457, is 0.23 away) or one blown apart (ε above 0.84); the
-/// reduced and full sections of the campaign are where the model is tested.
-const NO_FIELD_TOLERANCE: f64 = 0.15;
+/// Measured: ε from the height 0.605 over the window against the model's 0.690 (0.085
+/// below it; 0.563 when the beads read the fluid through the no-slip mirror, R-14). The
+/// model is a uniform bed without walls; the CI bed is 7.6 diameters wide and about 4 high
+/// (12 mm), the 95 % height of so few beads reads below their voidage by its definition
+/// (centres, 95 %), and at 0.6 s the bed still expands. 0.12 admits that with a margin for
+/// the bed's chaos, and still fails a bed that did not fluidize (its settled start, ε 0.457,
+/// is 0.23 away), one the floor carries as the mirror's did, or one blown apart (ε above
+/// 0.81); the reduced and full sections of the campaign are where the model is tested.
+const NO_FIELD_TOLERANCE: f64 = 0.12;
