@@ -459,7 +459,9 @@ impl StencilBlock {
         for l in 0..self.n.min(LANES) {
             let b = base[l];
             let v0 = values[(b + offset[0]).min(last)];
-            let mut acc = [0, 1, 2, 3].map(|k| weight[0][l] * v0[k]);
+            // Written out (an array `map` here was not always inlined).
+            let w0 = weight[0][l];
+            let mut acc = [w0 * v0[0], w0 * v0[1], w0 * v0[2], w0 * v0[3]];
             for c in 1..8 {
                 let v = values[(b + offset[c]).min(last)];
                 for k in 0..4 {
@@ -723,6 +725,27 @@ impl VoidageMap {
     pub fn compute(&mut self, centers: &[Vec3], radius: f64, eps: &mut Field) -> Result<f64> {
         self.solid.clear();
         self.solid.add_spheres(centers, radius)?;
+        self.fill_voidage(eps)
+    }
+
+    /// [`Self::compute`] sphere by sphere ([`SolidVolume::add_sphere`] for each centre in
+    /// order, the direct path of [`crate::coupling::CouplingPath`]): the same volumes added in
+    /// the same order, so the same voidage bit for bit.
+    pub fn compute_direct(
+        &mut self,
+        centers: &[Vec3],
+        radius: f64,
+        eps: &mut Field,
+    ) -> Result<f64> {
+        self.solid.clear();
+        for c in centers {
+            self.solid.add_sphere(*c, radius)?;
+        }
+        self.fill_voidage(eps)
+    }
+
+    /// The interior voidage of `eps` from the solid volumes accumulated; returns their sum, m³.
+    fn fill_voidage(&mut self, eps: &mut Field) -> Result<f64> {
         let total: f64 = self.solid.volumes().iter().sum();
         let l = self.grid.cells;
         if self.ratio == 1 {

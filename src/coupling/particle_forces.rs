@@ -123,6 +123,27 @@ pub fn fluid_force(
     }
 }
 
+/// [`fluid_force`] composed of the sub-models themselves, each checking its range before its
+/// formula: [`drag_force`] (Eqs. 2.2-10..12, 5.2-4), [`saffman_mei`] (Eqs. 2.2-13..17),
+/// [`magnus()`] (Eqs. 2.2-18, 2.2-19), [`rotation_reynolds`] (Eq. 2.2-17) and
+/// [`ViscousTorque`] (Eqs. 2.2-20, 2.2-21), branched as the module's table says. Arguments,
+/// units and ranges as [`fluid_force`], which gives the same bits and errors by its straight
+/// path (`tests/fluid_force_fast_path.rs`); this is the direct coupling path's call
+/// ([`crate::coupling::CouplingPath::Direct`]).
+#[allow(clippy::too_many_arguments)]
+pub fn fluid_force_composed(
+    model: &FluidForceModel,
+    fluid: &Fluid,
+    d_p: f64,
+    eps: f64,
+    u: Vec3,
+    curl_u: Vec3,
+    v: Vec3,
+    omega: Vec3,
+) -> Result<FluidForce> {
+    composed(model, fluid, d_p, eps, u, curl_u, v, omega)
+}
+
 /// One particle's result from [`lane`]: the fields of [`FluidForce`] as plain numbers, and
 /// whether the straight path holds for this input (`ok`); if not, the numbers mean nothing.
 #[derive(Debug, Clone, Copy, Default)]

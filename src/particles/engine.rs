@@ -315,6 +315,7 @@ impl Engine {
     /// The external forces (N) and torques (N·m) added to every particle at the next steps
     /// (the fluid's, in the coupled run). Unlike [`Engine::state_mut`] this cannot re-order
     /// the state, so the neighbour lists stay valid.
+    #[inline]
     pub fn external_mut(&mut self) -> (&mut [Vec3], &mut [Vec3]) {
         self.state.external_mut()
     }
@@ -322,6 +323,7 @@ impl Engine {
     /// Implicit drag coefficients (kg/s) of the next steps (see
     /// [`ParticleState::implicit_drag_mut`]); like [`Engine::external_mut`], it cannot re-order
     /// the state.
+    #[inline]
     pub fn implicit_drag_mut(&mut self) -> &mut [f64] {
         self.state.implicit_drag_mut()
     }

@@ -249,6 +249,7 @@ impl ParticleState {
     }
     /// External forces (N) and torques (N·m) added every step, e.g. the fluid's; zero unless
     /// set (the arrays are allocated, zero, on the first call).
+    #[inline]
     pub fn external_mut(&mut self) -> (&mut [Vec3], &mut [Vec3]) {
         let n = self.len();
         if self.f_ext.len() != n {
@@ -261,6 +262,7 @@ impl ParticleState {
     /// set; allocated on the first call). With forward Euler the velocity step becomes
     /// `v' = (v + Δt F/m) / (1 + Δt K/m)`: a drag `K (u − v')` taken at the new velocity, whose
     /// `K u` part the caller puts into the external force. Adams–Bashforth 2 ignores it.
+    #[inline]
     pub fn implicit_drag_mut(&mut self) -> &mut [f64] {
         let n = self.len();
         if self.k_ext.len() != n {
