@@ -108,6 +108,11 @@ struct RunArgs {
     /// explicit drag (DEVIATIONS R-11).
     #[arg(long, conflicts_with = "implicit_drag")]
     implicit_drag_fluid: bool,
+    /// Run the coupled step's per-bead stages bead by bead with the model functions
+    /// themselves (method.coupling_path = "direct"): the reference the default blocked
+    /// path is checked against; the same state bit for bit, more slowly.
+    #[arg(long)]
+    reference: bool,
     /// Write a checkpoint (the complete state) every this many simulated seconds into
     /// OUT/checkpoints/, and one at the end.
     #[arg(long, value_name = "SECONDS")]
@@ -520,6 +525,9 @@ fn run_case(args: &RunArgs) -> Result<(), Failure> {
         case.method.implicit_drag = true;
         case.method.implicit_drag_particles = false;
     }
+    if args.reference {
+        case.method.coupling_path = magbed::coupling::CouplingPath::Direct;
+    }
     if let Some(format) = &args.vtk_format {
         case.output.vtk_format = match format.as_str() {
             "xml" => magbed::output::vtk::VtkFormat::Xml,
@@ -768,6 +776,7 @@ fn sweep(action: SweepAction) -> Result<(), Failure> {
                 frame_rate: None,
                 implicit_drag: false,
                 implicit_drag_fluid: false,
+                reference: false,
                 checkpoint_every: Some(checkpoint_every),
                 keep_checkpoints: 3,
                 overwrite: restart.is_none(),

@@ -58,6 +58,7 @@ fn bed(implicit_drag: bool) -> Coupled {
             implicit_drag,
             implicit_particle_drag: true,
             particle_boundary: Default::default(),
+            path: Default::default(),
         },
     )
     .unwrap()

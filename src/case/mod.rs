@@ -148,6 +148,12 @@ pub struct Method {
     /// mirror, superficial inlet, ε = 1 below the inlet; a fluidized bed then rests partly
     /// on the floor).
     pub particle_boundary: crate::coupling::ParticleBoundary,
+    /// How the per-bead stages of the coupled step are computed: `"blocked"` (when absent:
+    /// blocks of beads in vector instructions) or `"direct"` (bead by bead with the model
+    /// functions themselves, the reference; `magbed run --reference`). Both give the same
+    /// state bit for bit, the direct path more slowly.
+    #[serde(skip_serializing_if = "crate::coupling::CouplingPath::is_blocked")]
+    pub coupling_path: crate::coupling::CouplingPath,
     /// Apply the Saffman–Mei and Magnus lift forces (Eqs. 2.2-13..19) in the coupled run.
     pub lift: bool,
     /// Optional distributor-plate profile file (`INPUTDISTPLATE`); uniform when absent.
@@ -166,6 +172,7 @@ impl Default for Method {
             implicit_drag: false,
             implicit_drag_particles: true,
             particle_boundary: crate::coupling::ParticleBoundary::ZeroGradient,
+            coupling_path: crate::coupling::CouplingPath::Blocked,
             lift: true,
             distributor_plate: None,
         }

@@ -6,6 +6,7 @@
 //!   field from the particles (with `CELLRATIO`).
 //! - [`particle_forces`]: the fluid's drag, lift and torque on one particle and their
 //!   reaction on the fluid.
+//! - [`path`]: which implementation of the per-bead stages a run takes, blocked or direct.
 //! - [`stability`]: the longest fluid step App. B.2's explicit exchange allows in a packed
 //!   bed.
 //! - [`trilinear`]: the stencil both directions share. Interpolation and distribution use the
@@ -14,6 +15,7 @@
 
 pub mod fluid_fields;
 pub mod particle_forces;
+pub mod path;
 pub mod stability;
 pub mod trilinear;
 
@@ -21,5 +23,8 @@ pub use fluid_fields::{
     CentredFields, FluidLattices, FluidStencils, ParticleBoundary, Reactions, SharedStencils,
     StencilBlock, VoidageMap,
 };
-pub use particle_forces::{FluidForce, FluidForceModel, drag_factor_for_field, fluid_force};
+pub use particle_forces::{
+    FluidForce, FluidForceModel, drag_factor_for_field, fluid_force, fluid_force_composed,
+};
+pub use path::CouplingPath;
 pub use trilinear::{Lattice, Stencil};

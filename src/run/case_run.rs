@@ -364,6 +364,7 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
             implicit_drag: case.method.implicit_drag,
             implicit_particle_drag: case.method.implicit_drag_particles,
             particle_boundary: case.method.particle_boundary,
+            path: case.method.coupling_path,
         },
     )
 }

@@ -6,13 +6,18 @@
 //!    ([`VoidageMap`]); the fluid velocity and voidage at each particle (trilinear on the
 //!    staggered fields); the fluid's drag (with the run's Д), lift and torque on it
 //!    ([`crate::coupling::fluid_force`], evaluated for blocks of beads at once by
-//!    [`fluid_forces`]), handed to the particle engine as external forces; the reaction
-//!    `−(drag + lift)` distributed with the same weights to the momentum control volumes and
-//!    accumulated; one particle step (collisions, magnetic forces, gravity and buoyancy,
+//!    [`crate::coupling::particle_forces::fluid_forces`]), handed to the particle engine as
+//!    external forces; the reaction `−(drag + lift)` distributed with the same weights to
+//!    the momentum control volumes and accumulated; one particle step (collisions, magnetic forces, gravity and buoyancy,
 //!    integration);
 //! 3. the accumulated reaction divided by `DTRATIO` becomes the fluid's particle force
 //!    `F` (App. B.2: "the final result needs to be divided by DTRATIO");
 //! 4. one fluid step (x-, y-, z-momentum, pressure correction; Tables 4.1–4.4).
+//!
+//! Each sub-step runs as named stages in App. B.2's order — voidage, interpolation, fluid
+//! forces, engine step, reaction — then the fluid step; the per-bead stages run either in
+//! blocks of beads in vector instructions or bead by bead with the model functions
+//! ([`CouplingPath`], `stages`), with the same operations in the same order.
 //!
 //! The fluid velocity seen by the particles during the sub-steps is the one of the previous
 //! fluid step, as in Particle-X; so is its vorticity `∇×u` (cell-centre differences,
@@ -21,14 +26,16 @@
 
 use std::time::{Duration, Instant};
 
-use crate::coupling::particle_forces::{FluidForceInputs, LANES, fluid_forces};
 use crate::coupling::{
-    CentredFields, FluidForce, FluidForceModel, FluidLattices, Reactions, SharedStencils,
+    CentredFields, CouplingPath, FluidForceModel, FluidLattices, Reactions, SharedStencils,
     VoidageMap,
 };
 use crate::fluid::{Field, FluidError, FluidSolver, FluidState, StepReport};
 use crate::particles::{Engine, EngineSnapshot, ParticleError};
 use crate::{ModelError, Vec3};
+
+mod stages;
+use stages::{SubStep, Tally};
 
 /// Why a coupled step stopped.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -92,6 +99,10 @@ pub struct CoupledConfig {
     /// How the fluid is read beyond the column's faces at the beads, and where the reactions
     /// given there go (R-14; `method.particle_boundary`).
     pub particle_boundary: crate::coupling::ParticleBoundary,
+    /// Which implementation of the per-bead stages runs (`method.coupling_path`): blocks of
+    /// beads in vector instructions, or bead by bead with the model functions; the same
+    /// state bit for bit.
+    pub path: CouplingPath,
 }
 
 /// What one coupled fluid step did.
@@ -269,6 +280,9 @@ pub struct Coupled {
     /// With [`crate::coupling::ParticleBoundary::ZeroGradient`]: the velocities as the beads
     /// read them this fluid step.
     u_view: [Field; 3],
+    /// On the direct path with [`crate::coupling::ParticleBoundary::ZeroGradient`]: ε as the
+    /// beads read it this sub-step (the inlet ghost row as the first row).
+    eps_view: Field,
     radius: f64,
     times: CoupledTimes,
 }
@@ -323,6 +337,7 @@ impl Coupled {
             exchange,
             vorticity,
             u_view,
+            eps_view: Field::new(g.cell_dims(), 1.0),
             radius,
             times: CoupledTimes::default(),
         };
@@ -464,29 +479,102 @@ impl Coupled {
         self.times
     }
 
-    /// Recomputes the voidage field from the particles; returns the solid volume, m³.
+    /// Stage 1: recomputes the voidage field from the particles (in blocks of spheres or
+    /// sphere by sphere, as the run's [`CouplingPath`] says); returns the solid volume, m³.
     ///
     /// Kept out of line (one call per sub-step) so that a profile separates the voidage
     /// phase from the coupling around it, as the phase timers do.
     #[inline(never)]
     fn update_voidage(&mut self) -> Result<f64, RunError> {
-        let solid = self.voidage.compute(
-            self.engine.state().positions(),
-            self.radius,
-            &mut self.fluid.state.eps,
-        )?;
+        let (x, eps) = (self.engine.state().positions(), &mut self.fluid.state.eps);
+        let solid = match self.config.path {
+            CouplingPath::Blocked => self.voidage.compute(x, self.radius, eps)?,
+            CouplingPath::Direct => self.voidage.compute_direct(x, self.radius, eps)?,
+        };
         crate::fluid::boundary::apply_voidage_bc(&self.fluid.grid, &mut self.fluid.state.eps);
         Ok(solid)
     }
 
-    /// Advances the bed by one fluid step (`DTRATIO` particle steps), as the module doc says.
+    /// Advances the bed by one fluid step (`DTRATIO` particle steps), as the module doc says:
+    /// the stages of App. B.2 in order, on the run's [`CouplingPath`] (the module `stages`).
     pub fn fluid_step(&mut self) -> Result<CoupledReport, RunError> {
         let mut clock = Instant::now();
+        self.begin_fluid_step();
+        // The implicit drag acts on the particles too when they are integrated by forward
+        // Euler; Adams–Bashforth 2 keeps its explicit drag.
+        let euler = self.engine.config().integrator == crate::integrators::Integrator::Euler;
+        let sub = SubStep {
+            implicit_drag: self.config.implicit_drag,
+            implicit_particles: self.config.implicit_drag
+                && self.config.implicit_particle_drag
+                && euler,
+            dt_over_m: self.engine.config().dt / self.engine.state().species().mass(),
+        };
+        let mut tally = Tally::default();
+        for _ in 0..self.config.dt_ratio {
+            self.times.coupling += lap(&mut clock);
+            // 1. The voidage of the fluid cells from the beads.
+            tally.solid = self.update_voidage()?;
+            self.times.voidage += lap(&mut clock);
+            match self.config.path {
+                CouplingPath::Blocked => {
+                    // 2. interpolation, 3. fluid forces and 5. reactions, block by block.
+                    self.beads_blocked(&sub, &mut tally)?;
+                    self.times.coupling += lap(&mut clock);
+                    // 4. The engine's step.
+                    tally.list_rebuilds += usize::from(self.engine.step()?.rebuilt);
+                    self.times.particles += lap(&mut clock);
+                }
+                CouplingPath::Direct => {
+                    // 2. The fluid interpolated to each bead.
+                    let beads = self.interpolate_direct();
+                    // 3. Each bead's fluid forces, handed to the engine.
+                    let forces = self.fluid_forces_direct(&beads, &sub, &mut tally)?;
+                    self.times.coupling += lap(&mut clock);
+                    // 4. The engine's step.
+                    tally.list_rebuilds += usize::from(self.engine.step()?.rebuilt);
+                    self.times.particles += lap(&mut clock);
+                    // 5. Each bead's reaction onto the fluid's nodes.
+                    self.reactions_direct(&beads, &forces, &sub, &mut tally)?;
+                }
+            }
+        }
+        // 5. (cont.) The sub-steps' mean reaction becomes the fluid's particle force.
+        let given = self.reaction_to_fluid();
+        let explicit_exchange = if self.config.implicit_drag {
+            None
+        } else {
+            self.exchange_stiffness()
+        };
+        self.times.coupling += lap(&mut clock);
+        // 6. The fluid's step.
+        let report = self.fluid.step()?;
+        self.times.fluid += lap(&mut clock);
+        let k = 1.0 / self.config.dt_ratio as f64;
+        Ok(CoupledReport {
+            fluid: report,
+            lift_skipped: tally.lift_skipped,
+            torque_extrapolated: tally.torque_extrapolated,
+            list_rebuilds: tally.list_rebuilds,
+            solid_volume: tally.solid,
+            force_on_fluid: tally.total * k,
+            force_in_fluid: given * k,
+            force_scale: tally.scale * k,
+            force_terms: self.config.dt_ratio * self.engine.state().len(),
+            explicit_drag: tally.explicit_drag,
+            explicit_exchange,
+        })
+    }
+
+    /// What a fluid step starts from: the present voidage becomes the old one, the
+    /// accumulated reactions are cleared, and the vorticity (and, with the zero-gradient
+    /// boundary, the velocities as the beads read them) are taken from the previous fluid
+    /// step's velocities.
+    fn begin_fluid_step(&mut self) {
         let s = &mut self.fluid.state;
         s.eps_old.clone_from(&s.eps);
         self.accumulated.clear();
-        let explicit_fluid = !self.config.implicit_drag;
-        if explicit_fluid {
+        if !self.config.implicit_drag {
             self.exchange.data.iter_mut().for_each(|x| *x = 0.0);
         }
         crate::coupling::fluid_fields::vorticity(
@@ -494,10 +582,10 @@ impl Coupled {
             &self.fluid.state.u,
             &mut self.vorticity,
         );
-        self.centred.set_vorticity(&self.vorticity);
-        let zero_gradient =
-            self.config.particle_boundary == crate::coupling::ParticleBoundary::ZeroGradient;
-        if zero_gradient {
+        if self.config.path == CouplingPath::Blocked {
+            self.centred.set_vorticity(&self.vorticity);
+        }
+        if self.config.particle_boundary == crate::coupling::ParticleBoundary::ZeroGradient {
             crate::coupling::fluid_fields::particle_view_velocity(
                 &self.fluid.grid,
                 &self.fluid.state.u,
@@ -505,140 +593,16 @@ impl Coupled {
                 &mut self.u_view,
             );
         }
-        let fluid = self.fluid.config.fluid;
-        let d_p = 2.0 * self.radius;
-        let mut lift_skipped = 0;
-        let mut torque_extrapolated = 0;
-        let mut list_rebuilds = 0;
-        let mut solid = 0.0;
-        let mut total = Vec3::zeros();
-        let mut scale = 0.0;
-        // The implicit drag acts on the particles too when they are integrated by forward
-        // Euler; Adams–Bashforth 2 keeps its explicit drag.
-        let euler = self.engine.config().integrator == crate::integrators::Integrator::Euler;
-        let implicit_particles =
-            self.config.implicit_drag && self.config.implicit_particle_drag && euler;
-        let mut explicit_drag: Option<DragStiffness> = None;
-        let mut inputs = FluidForceInputs::default();
-        let mut block_stencils = self.lattices.new_block();
-        let mut centred = [[0.0; LANES]; 4];
-        let mut block_forces = [FluidForce::default(); LANES];
-        let (mut slip, mut coefficient) = ([0.0; LANES], [0.0; LANES]);
-        for _ in 0..self.config.dt_ratio {
-            self.times.coupling += lap(&mut clock);
-            solid = self.update_voidage()?;
-            self.times.voidage += lap(&mut clock);
-            self.centred.set_voidage(&self.fluid.state.eps);
-            if zero_gradient {
-                self.centred
-                    .set_inlet_voidage_zero_gradient(&self.fluid.grid);
-            }
-            let n = self.engine.state().len();
-            let dt_over_m = self.engine.config().dt / self.engine.state().species().mass();
-            // The beads in blocks of `LANES`: the fluid state interpolated to each bead of
-            // the block, the fluid forces of the whole block at once (vector instructions,
-            // the same bits as bead by bead), then each bead's reaction and external force in
-            // bead order, as a bead-by-bead loop would.
-            for start in (0..n).step_by(LANES) {
-                let m = (n - start).min(LANES);
-                let st = self.engine.state();
-                self.lattices
-                    .fill_block(&st.positions()[start..start + m], &mut block_stencils);
-                let u_read = if zero_gradient {
-                    &self.u_view
-                } else {
-                    &self.fluid.state.u
-                };
-                block_stencils.velocity(u_read, &mut inputs.u);
-                // ε and ∇×u from one read of the packed centre nodes.
-                block_stencils.centred4(self.centred.values(), &mut centred);
-                for (l, i) in (start..start + m).enumerate() {
-                    let (v, omega) = (st.velocities()[i], st.spins()[i]);
-                    inputs.eps[l] = centred[0][l].clamp(f64::MIN_POSITIVE, 1.0);
-                    for k in 0..3 {
-                        inputs.curl_u[k][l] = centred[1 + k][l];
-                        inputs.v[k][l] = v[k];
-                        inputs.omega[k][l] = omega[k];
-                    }
-                }
-                fluid_forces(
-                    &self.config.forces,
-                    &fluid,
-                    d_p,
-                    &inputs,
-                    m,
-                    &mut block_forces,
-                )?;
-                // The slip |u − v| and the drag's coefficient K = |F_D|/|u − v| (kg/s; 0
-                // without slip) of the whole block, in one loop apart from the reactions:
-                // their square roots and division then overlap from bead to bead.
-                for l in 0..m {
-                    let u = Vec3::new(inputs.u[0][l], inputs.u[1][l], inputs.u[2][l]);
-                    let v = Vec3::new(inputs.v[0][l], inputs.v[1][l], inputs.v[2][l]);
-                    let s = (u - v).norm();
-                    let k = block_forces[l].drag.norm() / s;
-                    slip[l] = s;
-                    coefficient[l] = if s > 0.0 { k } else { 0.0 };
-                }
-                for (l, f) in block_forces.iter().enumerate().take(m) {
-                    let i = start + l;
-                    let u = Vec3::new(inputs.u[0][l], inputs.u[1][l], inputs.u[2][l]);
-                    let st = self.engine.state();
-                    let (x, v) = (st.positions()[i], st.velocities()[i]);
-                    lift_skipped += usize::from(f.lift_skipped);
-                    torque_extrapolated += usize::from(f.torque_extrapolated);
-                    let reaction = f.on_fluid();
-                    total += reaction;
-                    scale += reaction.abs().sum();
-                    let (slip, k) = (slip[l], coefficient[l]);
-                    let mut k_particle = 0.0;
-                    if self.config.implicit_drag && slip > 0.0 {
-                        // −F_D = −K (u − v): K into a_P, K v (and the lift's reaction) into b.
-                        block_stencils.give_force_and_coefficient_packed(
-                            l,
-                            k * v - f.lift,
-                            k,
-                            &mut self.accumulated,
-                        );
-                        if implicit_particles {
-                            k_particle = k;
-                        }
-                    } else {
-                        block_stencils.give_force_packed(l, reaction, &mut self.accumulated);
-                        if slip > 0.0 {
-                            let n = crate::drag::di_felice::drag_exponent(f.re_p, inputs.eps[l])?;
-                            block_stencils
-                                .stencil(3, l)
-                                .distribute(n * k, &mut self.exchange.data);
-                        }
-                    }
-                    if implicit_particles {
-                        self.engine.implicit_drag_mut()[i] = k_particle;
-                    } else if slip > 0.0 {
-                        let value = dt_over_m * k;
-                        if explicit_drag.is_none_or(|s: DragStiffness| value > s.value) {
-                            explicit_drag = Some(DragStiffness {
-                                value,
-                                particle: self.engine.state().ids()[i],
-                                position: x,
-                            });
-                        }
-                    }
-                    let (f_ext, t_ext) = self.engine.external_mut();
-                    // With the implicit drag the engine takes −K v at the new velocity: only
-                    // K u goes in here.
-                    f_ext[i] = if k_particle > 0.0 {
-                        k_particle * u + f.lift
-                    } else {
-                        f.drag + f.lift
-                    };
-                    t_ext[i] = f.torque;
-                }
-            }
-            self.times.coupling += lap(&mut clock);
-            list_rebuilds += usize::from(self.engine.step()?.rebuilt);
-            self.times.particles += lap(&mut clock);
-        }
+    }
+
+    /// The reactions accumulated over the sub-steps divided by `DTRATIO` into the fluid's
+    /// particle force (and, with the implicit drag, its coefficients); with the zero-gradient
+    /// boundary the inlet face's and the ghosts' shares folded onto the nodes they read.
+    /// Returns what the fluid's equations receive summed over the sub-steps, N
+    /// ([`CoupledReport::force_in_fluid`] times `DTRATIO`).
+    fn reaction_to_fluid(&mut self) -> Vec3 {
+        let zero_gradient =
+            self.config.particle_boundary == crate::coupling::ParticleBoundary::ZeroGradient;
         let k = 1.0 / self.config.dt_ratio as f64;
         let mut given = Vec3::zeros();
         for d in 0..3 {
@@ -692,27 +656,7 @@ impl Coupled {
                 given[d] = (b - ku) * self.config.dt_ratio as f64;
             }
         }
-        let explicit_exchange = if explicit_fluid {
-            self.exchange_stiffness()
-        } else {
-            None
-        };
-        self.times.coupling += lap(&mut clock);
-        let report = self.fluid.step()?;
-        self.times.fluid += lap(&mut clock);
-        Ok(CoupledReport {
-            fluid: report,
-            lift_skipped,
-            torque_extrapolated,
-            list_rebuilds,
-            solid_volume: solid,
-            force_on_fluid: total * k,
-            force_in_fluid: given * k,
-            force_scale: scale * k,
-            force_terms: self.config.dt_ratio * self.engine.state().len(),
-            explicit_drag,
-            explicit_exchange,
-        })
+        given
     }
 
     /// The stiffest interior cell of the explicit exchange accumulated this fluid step
