@@ -47,6 +47,15 @@ fn same_both_ways(tag: &str, mut case: Case) -> String {
         let out = out_dir(&format!("{tag}-{path:?}"));
         let summary = run(&case, Path::new("."), &out, &mut Quiet).unwrap();
         assert_eq!(summary.fluid_steps, 10, "{tag} {path:?}");
+        // The run took the path asked for, and says so in summary.json.
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let name = match path {
+            CouplingPath::Blocked => "blocked",
+            CouplingPath::Direct => "direct",
+        };
+        assert_eq!(json["inputs"]["coupling_path"], name, "{tag}");
         digests.push(summary.state_sha256);
         dirs.push(out);
     }

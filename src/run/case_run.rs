@@ -538,6 +538,8 @@ pub struct SummaryInputs {
     pub drag_correction: bool,
     /// `method.implicit_drag`.
     pub implicit_drag: bool,
+    /// `method.coupling_path`: `"blocked"` or `"direct"` (`magbed run --reference`).
+    pub coupling_path: crate::coupling::CouplingPath,
     /// `method.interacting_dipoles`.
     pub interacting_dipoles: bool,
     /// `method.lift`.
@@ -566,6 +568,7 @@ impl SummaryInputs {
             formulation: m.formulation,
             drag_correction: m.drag_correction,
             implicit_drag: m.implicit_drag,
+            coupling_path: m.coupling_path,
             interacting_dipoles: m.interacting_dipoles,
             lift: m.lift,
         }
