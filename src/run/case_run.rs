@@ -364,6 +364,7 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
             implicit_drag: case.method.implicit_drag,
             implicit_particle_drag: case.method.implicit_drag_particles,
             particle_boundary: case.method.particle_boundary,
+            path: case.method.coupling_path,
         },
     )
 }
@@ -537,6 +538,8 @@ pub struct SummaryInputs {
     pub drag_correction: bool,
     /// `method.implicit_drag`.
     pub implicit_drag: bool,
+    /// `method.coupling_path`: `"blocked"` or `"direct"` (`magbed run --reference`).
+    pub coupling_path: crate::coupling::CouplingPath,
     /// `method.interacting_dipoles`.
     pub interacting_dipoles: bool,
     /// `method.lift`.
@@ -565,6 +568,7 @@ impl SummaryInputs {
             formulation: m.formulation,
             drag_correction: m.drag_correction,
             implicit_drag: m.implicit_drag,
+            coupling_path: m.coupling_path,
             interacting_dipoles: m.interacting_dipoles,
             lift: m.lift,
         }
