@@ -1,0 +1,130 @@
+#!/bin/sh
+# The campaign of Table 5.1 (docs/SWEEP.md, fixtures/sweep/good/campaign.toml) on this
+# machine through GNU parallel, resumable across sessions and machines.
+#
+#   sh validation/campaign.sh            # all of it: build, plan, settle, run, collect, report
+#   sh validation/campaign.sh collect    # copy the completed runs into validation/results/campaign/
+#   sh validation/campaign.sh report     # collect, then the report into validation/results/campaign/
+#
+# Environment: RUNS (the sweep's folder, default runs/campaign, outside git), JOBS (runs at
+# once, default 2), NICE (default 19).
+#
+# What makes it resumable:
+# - the binary is built once into RUNS/bin from the commit the kept runs name
+#   (validation/results/campaign/COMMIT; HEAD for the first), so every run of the campaign
+#   is one binary's, whatever the work tree holds by then;
+# - each completed run's case.toml, summary.json and timeseries.csv (gzip) are kept under
+#   validation/results/campaign/runs/<job>/ and committed; on a fresh machine they are put
+#   back into RUNS before the jobs run, so `magbed sweep job` finds them completed (the runs
+#   are deterministic: the same binary and case give the same files);
+# - an interrupted job resumes from its checkpoint in RUNS (same machine only);
+# - the settled beds are settled again where missing (deterministic: the same bed).
+set -eu
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+RUNS=${RUNS:-$ROOT/runs/campaign}
+JOBS=${JOBS:-2}
+NICE=${NICE:-19}
+KEEP=$ROOT/validation/results/campaign
+SPEC=$ROOT/fixtures/sweep/good/campaign.toml
+BIN=$RUNS/bin/magbed
+what=${1:-all}
+
+freeze() {
+    # the campaign's binary: built from the commit its kept runs came from
+    # (validation/results/campaign/COMMIT), else from HEAD, into RUNS/bin
+    commit=$(cat "$KEEP/COMMIT" 2>/dev/null || git -C "$ROOT" rev-parse HEAD)
+    if [ -x "$BIN" ]; then
+        [ "$(cat "$RUNS/bin/COMMIT")" = "$commit" ] || {
+            echo "campaign.sh: $BIN was built from $(cat "$RUNS/bin/COMMIT"), the kept runs from $commit; move $RUNS aside" >&2; exit 1; }
+        return
+    fi
+    src=$RUNS/src
+    rm -rf "$src"; mkdir -p "$src"
+    git -C "$ROOT" archive "$commit" | tar -x -C "$src"
+    (cd "$src" && CARGO_TARGET_DIR="$RUNS/target" cargo build --release --bin magbed)
+    mkdir -p "$RUNS/bin"
+    cp "$RUNS/target/release/magbed" "$BIN"
+    echo "$commit" > "$RUNS/bin/COMMIT"
+}
+
+restore() {
+    [ -d "$KEEP/runs" ] || return 0
+    for kept in "$KEEP"/runs/*/; do
+        job=$(basename "$kept")
+        dest=$RUNS/$job
+        [ -f "$dest/case.toml" ] || { echo "campaign.sh: kept run $job is not in the plan" >&2; exit 1; }
+        cmp -s "$kept/case.toml" "$dest/case.toml" || { echo "campaign.sh: kept run $job has another case.toml than the plan's" >&2; exit 1; }
+        [ -f "$dest/summary.json" ] && continue
+        gzip -dc "$kept/timeseries.csv.gz" > "$dest/timeseries.csv"
+        cp "$kept/summary.json" "$dest/summary.json"
+        touch "$dest/summary.json"   # newer than the series: completed, not running
+    done
+}
+
+settle() {
+    # the beds missing of section $1
+    grep -E "/beds/$1_seed[0-9]+\.toml " "$RUNS/settle_jobs.txt" | while read -r line; do
+        bed=$(echo "$line" | sed 's/.* --out \([^ ]*\) .*/\1/')
+        [ -f "$bed" ] || echo "$line"
+    done > "$RUNS/settle_todo_$1.txt"
+    nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/settle_joblog_$1.txt" < "$RUNS/settle_todo_$1.txt"
+}
+
+run() {
+    # the runs of section $1; the order only: 60 A and 0 A at every flow, then the rest of 8 LPM (App. E), then the
+    # other reduced runs, then the extra seeds and the full section, so that a campaign cut
+    # short already shows the trends
+    jobs=$RUNS/jobs.txt
+    {
+        grep -E '/reduced_[0-9]+LPM_(60|0)A_o(n|ff) ' "$jobs" || true
+        grep -E '/reduced_8LPM_[0-9]+A_o(n|ff) ' "$jobs" | grep -vE '_(60|0)A_' || true
+        grep -E '/reduced_[0-9]+LPM_[0-9]+A_o(n|ff) ' "$jobs" | grep -vE '_(60|0)A_|_8LPM_' || true
+        grep -E '_seed[0-9]+ ' "$jobs" || true
+        grep -E '/full_' "$jobs" || true
+    } > "$RUNS/jobs_ordered.txt"
+    [ "$(wc -l < "$RUNS/jobs_ordered.txt")" -eq "$(wc -l < "$jobs")" ] || {
+        echo "campaign.sh: jobs_ordered.txt does not hold every line of jobs.txt once" >&2; exit 1; }
+    grep -E "/$1_" "$RUNS/jobs_ordered.txt" > "$RUNS/jobs_$1.txt" || true
+    nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/joblog_$1.txt" < "$RUNS/jobs_$1.txt"
+}
+
+collect() {
+    mkdir -p "$KEEP/runs"
+    for dir in "$RUNS"/*/; do
+        job=$(basename "$dir")
+        [ -f "$dir/summary.json" ] || continue
+        grep -q '"status": *"completed"' "$dir/summary.json" || continue
+        dest=$KEEP/runs/$job
+        [ -f "$dest/summary.json" ] && cmp -s "$dir/summary.json" "$dest/summary.json" && continue
+        mkdir -p "$dest"
+        cp "$dir/case.toml" "$dir/summary.json" "$dest/"
+        gzip -9n < "$dir/timeseries.csv" > "$dest/timeseries.csv.gz"
+        [ -f "$dir/radial_map.csv" ] && cp "$dir/radial_map.csv" "$dest/"
+        echo "kept $job"
+    done
+    cp "$RUNS/bin/COMMIT" "$KEEP/COMMIT"
+}
+
+report() {
+    "$BIN" sweep status "$RUNS" > "$KEEP/status.txt" || true
+    "$BIN" sweep report "$RUNS"
+    cp "$RUNS"/report/* "$KEEP/"
+}
+
+case $what in
+    all)
+        freeze
+        "$BIN" sweep plan "$SPEC" --out "$RUNS"
+        restore
+        settle reduced
+        run reduced || true   # a failed run is reported by status and report, not fatal
+        collect
+        settle full           # the full section last: its bed alone settles for about 30 min
+        run full || true
+        collect
+        report
+        ;;
+    collect) collect ;;
+    report) collect; report ;;
+    *) echo "campaign.sh: expected no argument, collect or report, not $what" >&2; exit 2 ;;
+esac
