@@ -125,7 +125,8 @@ def check_forces(magbed):
     inside = np.flatnonzero((lam > 0.005) & (lam < 0.4))
     calls = [("lift.mei_factor", {"lambda": lam[i], "re_omega": re_w[i]}) for i in inside]
     ref_f = np.array([o["factor"] for o in oracle(magbed, calls)])
-    out[f"Mei factor ({len(inside)} in range)"] = rel(forces.mei_factor(lam[inside], re_w[inside]),
+    n_hi = int(np.sum(re_w[inside] > 40.0))
+    out[f"Mei factor ({len(inside) - n_hi} Re_w<=40, {n_hi} >40)"] = rel(forces.mei_factor(lam[inside], re_w[inside]),
                                                       ref_f) if len(inside) else 0.0
     mine_sm = forces.saffman_mei(x["u"], x["v"], x["curl"], x["omega"], RHO, MU, D_P)
     ref_sm = np.zeros_like(mine_sm)
