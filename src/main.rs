@@ -70,10 +70,38 @@ enum Command {
         #[command(subcommand)]
         action: SweepAction,
     },
-    /// The model-function oracle for other implementations.
+    /// The model-function oracle for other implementations: closed forms, and stages of the
+    /// coupled step on NumPy arrays (docs/ORACLE.md).
     Oracle {
         #[command(subcommand)]
         action: OracleAction,
+    },
+    /// A suite of small cases with reference outputs and tolerances per stage, and the check
+    /// of another implementation's outputs against it (docs/ORACLE.md).
+    Conformance {
+        #[command(subcommand)]
+        action: ConformanceAction,
+    },
+}
+
+#[derive(Subcommand)]
+enum ConformanceAction {
+    /// Write the suite: DIR/suite.json, DIR/<case>/<stage>/input/ and reference/.
+    Write {
+        /// The suite's folder (created).
+        dir: std::path::PathBuf,
+    },
+    /// Compare a candidate's OUT/<case>/<stage>/<output>.npy with the suite; exit status 1
+    /// when an output is outside its tolerance or refused, or nothing was given.
+    Check {
+        /// The suite's folder.
+        dir: std::path::PathBuf,
+        /// The candidate's outputs.
+        #[arg(long)]
+        candidate: std::path::PathBuf,
+        /// Where the JSON report goes (default: CANDIDATE/conformance_report.json).
+        #[arg(long)]
+        report: Option<std::path::PathBuf>,
     },
 }
 
@@ -261,6 +289,19 @@ enum OracleAction {
     List,
     /// Read JSON Lines requests `{"fn": NAME, "args": {...}}` on stdin; answer one line each.
     Eval,
+    /// Run one stage of the coupled step on the arrays of --in (docs/ORACLE.md): a case.toml
+    /// and .npy inputs; writes the .npy outputs and parameters.json into --out.
+    Stage {
+        /// The stage.
+        #[arg(value_enum)]
+        name: magbed::oracle::stage::Stage,
+        /// The folder of case.toml and the input arrays.
+        #[arg(long = "in")]
+        input: std::path::PathBuf,
+        /// The folder the outputs go to (created).
+        #[arg(long = "out")]
+        output: std::path::PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -305,6 +346,27 @@ fn main() -> ExitCode {
                 text.map(|t| say(&t))
             }
             OracleAction::Eval => oracle_eval(),
+            OracleAction::Stage {
+                name,
+                input,
+                output,
+            } => magbed::oracle::stage::run(name, &input, &output)
+                .map(|files| {
+                    say(&format!(
+                        "oracle stage {}: wrote {} files into {}",
+                        name.name(),
+                        files.len(),
+                        output.display()
+                    ))
+                })
+                .map_err(|e| e.to_string()),
+        },
+        Command::Conformance { action } => match conformance(action) {
+            Ok(()) => Ok(()),
+            Err(f) => {
+                eprintln!("magbed: {}", f.message);
+                return ExitCode::from(f.code);
+            }
         },
     };
     match result {
@@ -317,6 +379,54 @@ fn main() -> ExitCode {
 }
 
 /// Prints a line; a closed pipe (`| head`) ends the output quietly instead of panicking.
+fn conformance(action: ConformanceAction) -> Result<(), Failure> {
+    use magbed::oracle::conformance;
+    let fail = |e: conformance::ConformanceError| Failure {
+        message: e.to_string(),
+        code: 2,
+    };
+    match action {
+        ConformanceAction::Write { dir } => {
+            let suite = conformance::write(&dir).map_err(fail)?;
+            let stages: usize = suite.cases.iter().map(|c| c.stages.len()).sum();
+            say(&format!(
+                "conformance: wrote {} cases, {} stages into {} (suite.json lists them with their tolerances)",
+                suite.cases.len(),
+                stages,
+                dir.display()
+            ));
+            Ok(())
+        }
+        ConformanceAction::Check {
+            dir,
+            candidate,
+            report,
+        } => {
+            let r = conformance::check(&dir, &candidate).map_err(fail)?;
+            let path = report.unwrap_or_else(|| candidate.join("conformance_report.json"));
+            let mut text = serde_json::to_string_pretty(&r).map_err(|e| Failure {
+                message: e.to_string(),
+                code: 2,
+            })?;
+            text.push('\n');
+            std::fs::write(&path, text).map_err(|e| Failure {
+                message: format!("{}: {e}", path.display()),
+                code: 2,
+            })?;
+            print!("{}", conformance::report_text(&r));
+            say(&format!("report: {}", path.display()));
+            if r.passed {
+                Ok(())
+            } else {
+                Err(Failure {
+                    message: "conformance check failed (the lines above name each output)".into(),
+                    code: 1,
+                })
+            }
+        }
+    }
+}
+
 fn say(text: &str) {
     let _ = writeln!(std::io::stdout(), "{text}");
 }

@@ -14,9 +14,12 @@ use crate::Vec3;
 
 pub mod bed;
 pub mod collision;
+pub mod conformance;
 pub mod drag;
 pub mod lift;
 pub mod magnetic;
+pub mod npy;
+pub mod stage;
 pub mod torque;
 pub mod voidage;
 

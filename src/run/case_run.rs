@@ -254,7 +254,7 @@ pub fn dense_start_warning(case: &Case, voidage: f64) -> Option<String> {
 }
 
 /// The coupled bed of a case with the particles at `positions` (m), at rest.
-fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
+pub(crate) fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
     let p = &case.particles;
     let species = Particle {
         d_p: 2.0 * p.radius,

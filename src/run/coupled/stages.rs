@@ -393,3 +393,49 @@ impl Coupled {
         Ok(())
     }
 }
+
+/// The fluid as one bead meets it at stage 2 (`magbed oracle stage interpolation`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluidAtBead {
+    /// ε at the centre, clamped to (0, 1].
+    pub voidage: f64,
+    /// The interstitial fluid velocity u, m/s.
+    pub velocity: Vec3,
+    /// The vorticity ∇×u, 1/s.
+    pub vorticity: Vec3,
+}
+
+impl Coupled {
+    /// Stage 1 on the present beads, as a sub-step runs it on the run's path: the voidage of
+    /// the fluid cells (ghosts set by [`crate::fluid::boundary::apply_voidage_bc`]) and the
+    /// solid volume assigned, m³. `magbed oracle stage voidage` runs it on the direct path.
+    pub fn stage_voidage(&mut self) -> Result<(&Field, f64), RunError> {
+        let solid = self.update_voidage()?;
+        Ok((&self.fluid.state.eps, solid))
+    }
+
+    /// Stage 2 of the direct path as the first sub-step of a fluid step runs it: the step's
+    /// start on the present fields (the vorticity at the cell centres; the beads' view of
+    /// the velocities, whose inlet face reads `u_y/ε` with the present ε, the step's start
+    /// voidage), then the voidage `eps` of the sub-step's stage 1 (ghosts set) in its place,
+    /// and the fluid read at each bead in order.
+    pub fn stage_interpolation(&mut self, eps: &Field) -> Result<Vec<FluidAtBead>, RunError> {
+        if eps.dims != self.fluid.state.eps.dims {
+            return Err(RunError::Setup(format!(
+                "the voidage has dimensions {:?}, the grid's cells {:?}",
+                eps.dims, self.fluid.state.eps.dims
+            )));
+        }
+        self.begin_fluid_step();
+        self.fluid.state.eps.clone_from(eps);
+        Ok(self
+            .interpolate_direct()
+            .iter()
+            .map(|b| FluidAtBead {
+                voidage: b.eps,
+                velocity: b.u,
+                vorticity: b.curl_u,
+            })
+            .collect())
+    }
+}

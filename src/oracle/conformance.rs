@@ -1,0 +1,727 @@
+//! `magbed conformance write DIR` and `magbed conformance check DIR --candidate OUT`: a suite
+//! of small seeded cases, each stage's inputs, magbed's reference outputs and a tolerance per
+//! quantity with its reason; and the comparison of another implementation's outputs with
+//! them (docs/ORACLE.md).
+//!
+//! The suite's layout: `DIR/suite.json` (the cases, their stages and the tolerances),
+//! `DIR/<case>/<stage>/input/` (`case.toml`, `parameters.json`, the input arrays) and
+//! `DIR/<case>/<stage>/reference/` (the outputs of [`super::stage::run`]). A candidate writes
+//! `OUT/<case>/<stage>/<output>.npy`. Written twice, the suite is the same bytes.
+
+use std::path::{Path, PathBuf};
+
+use super::npy::{self, Array, Expect};
+use super::stage::{self, Stage, StageError};
+use crate::Vec3;
+use crate::case::Case;
+use crate::particles::state::SplitMix64;
+
+/// The suite's format, in `suite.json`.
+pub const FORMAT: u32 = 1;
+
+/// How close a candidate's output must be: `|c − r| ≤ atol + rtol |r|` element by element.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Tolerance {
+    /// The output array's name.
+    pub output: String,
+    /// Absolute tolerance, in the array's unit.
+    pub atol: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Why these numbers.
+    pub why: String,
+}
+
+/// One stage of a case in the suite.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SuiteStage {
+    /// The stage ([`Stage::name`]).
+    pub stage: String,
+    /// Each output's tolerance.
+    pub outputs: Vec<Tolerance>,
+}
+
+/// One case of the suite.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SuiteCase {
+    /// The folder name.
+    pub case: String,
+    /// What it exercises.
+    pub description: String,
+    /// Its stages, in App. B.2's order.
+    pub stages: Vec<SuiteStage>,
+}
+
+/// `suite.json`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Suite {
+    /// [`FORMAT`].
+    pub format: u32,
+    /// The magbed version that wrote it.
+    pub magbed_version: String,
+    /// How to compare (the rule of [`Tolerance`]).
+    pub rule: String,
+    /// The cases.
+    pub cases: Vec<SuiteCase>,
+}
+
+/// Why a suite could not be written or checked.
+#[derive(Debug, thiserror::Error)]
+pub enum ConformanceError {
+    /// A stage of the suite.
+    #[error(transparent)]
+    Stage(#[from] StageError),
+    /// An array.
+    #[error(transparent)]
+    Array(#[from] npy::ArrayError),
+    /// A file or folder.
+    #[error("{path}: {reason}")]
+    File {
+        /// The path.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+}
+
+fn file_error(path: &Path, e: impl std::fmt::Display) -> ConformanceError {
+    ConformanceError::File {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The cases.
+
+/// The beads of the suite: the thesis's (App. B.4), r = 1.315 mm.
+const RADIUS: f64 = 0.001315;
+
+/// The base case of the suite: the embedded default case's liquid, beads and method in a
+/// small column of 5 mm cells.
+fn base_case(name: &str, n: usize, cells: [usize; 3], cell_ratio: usize) -> Case {
+    let mut case = Case::default_case();
+    case.name = format!("conformance: {name}");
+    case.particles.count = n;
+    case.particles.radius = RADIUS;
+    case.column.cells = cells;
+    case.column.cell_ratio = cell_ratio;
+    case.column.width = cells[0] as f64 * 0.005;
+    case.column.height = cells[1] as f64 * 0.005;
+    case.column.depth = cells[2] as f64 * 0.005;
+    case.method.initial_positions = crate::case::InitialPositions::ClosePack;
+    case
+}
+
+/// The beads of `straddling`: on cell faces, edges and corners, through the walls, in the
+/// column's corner, touching pairs (m).
+fn straddling_beads() -> Vec<Vec3> {
+    let r = RADIUS;
+    let h = 0.005;
+    vec![
+        Vec3::new(h, 1.5 * h, 0.5 * h),       // centre on an x-face
+        Vec3::new(h, 2.0 * h, 0.5 * h),       // on an x–y edge
+        Vec3::new(h, 3.0 * h, h),             // on a cell corner
+        Vec3::new(r, r, r),                   // in the column's corner, touching 3 walls
+        Vec3::new(0.4 * r, 4.5 * h, 1.5 * h), // through the wall x = 0
+        Vec3::new(3.5 * h, 0.3 * r, 1.5 * h), // through the inlet plane
+        Vec3::new(4.0 * h - 0.5 * r, 5.8 * h, 2.0 * h - 0.2 * r), // through x = a and z = b
+        Vec3::new(2.5 * h - r, 4.0 * h, 0.5 * h), // a touching pair across a face
+        Vec3::new(2.5 * h + r, 4.0 * h, 0.5 * h),
+        Vec3::new(1.5 * h, 5.5 * h - r, 1.5 * h), // a touching pair along y
+        Vec3::new(1.5 * h, 5.5 * h + r, 1.5 * h),
+    ]
+}
+
+/// The beads of `dense`: a cluster of touching beads filling one cell (the cell near
+/// ε 0.3 of [`dense_case`]'s description), and a few around it.
+fn dense_beads() -> Vec<Vec3> {
+    let c = Vec3::new(0.0075, 0.0075, 0.0075);
+    let s = 0.8 * RADIUS;
+    let mut x = Vec::new();
+    for dx in [-1.0, 1.0] {
+        for dy in [-1.0, 1.0] {
+            for dz in [-1.0, 1.0] {
+                x.push(c + Vec3::new(dx, dy, dz) * s);
+            }
+        }
+    }
+    x.push(c);
+    x.push(Vec3::new(0.0025, 0.0075, 0.0075));
+    x.push(Vec3::new(0.0075, 0.0125, 0.0025));
+    x
+}
+
+fn random_in(rng: &mut SplitMix64, lo: Vec3, hi: Vec3) -> Vec3 {
+    Vec3::new(
+        lo[0] + (hi[0] - lo[0]) * rng.next_f64(),
+        lo[1] + (hi[1] - lo[1]) * rng.next_f64(),
+        lo[2] + (hi[2] - lo[2]) * rng.next_f64(),
+    )
+}
+
+fn random_beads(rng: &mut SplitMix64, n: usize, case: &Case) -> Vec<Vec3> {
+    let c = &case.column;
+    let lo = Vec3::new(RADIUS, RADIUS, RADIUS) * 0.5;
+    let hi = Vec3::new(c.width, c.height, c.depth) - lo;
+    (0..n).map(|_| random_in(rng, lo, hi)).collect()
+}
+
+/// A smooth velocity field with a seeded perturbation at every node (m/s): about
+/// 0.05 m/s upward plus swirl, so that slips, shear and vorticity are all non-zero.
+fn velocity_fields(rng: &mut SplitMix64, case: &Case) -> [Array; 3] {
+    let g = crate::fluid::Grid {
+        cells: case.column.cells,
+        spacing: [0.005; 3],
+    };
+    std::array::from_fn(|d| {
+        let dims = g.face_dims(d);
+        let mut data = Vec::with_capacity(dims.iter().product());
+        for i in 0..dims[0] {
+            for j in 0..dims[1] {
+                for k in 0..dims[2] {
+                    let (x, y, z) = (i as f64 * 0.005, j as f64 * 0.005, k as f64 * 0.005);
+                    let base = match d {
+                        0 => 0.02 * (300.0 * y).sin() * (200.0 * z).cos(),
+                        1 => 0.05 + 0.03 * (250.0 * x).cos() * (150.0 * z).sin(),
+                        _ => 0.015 * (180.0 * x + 120.0 * y).sin(),
+                    };
+                    data.push(base + 0.004 * (rng.next_f64() - 0.5));
+                }
+            }
+        }
+        Array::new(&dims, data)
+    })
+}
+
+fn voidage_input(rng: &mut SplitMix64, case: &Case) -> Array {
+    let dims = [
+        case.column.cells[0] + 2,
+        case.column.cells[1] + 2,
+        case.column.cells[2] + 2,
+    ];
+    let n = dims.iter().product();
+    Array::new(&dims, (0..n).map(|_| 0.4 + 0.55 * rng.next_f64()).collect())
+}
+
+fn vectors_array(v: &[Vec3]) -> Array {
+    Array::new(
+        &[v.len(), 3],
+        v.iter().flat_map(|x| [x[0], x[1], x[2]]).collect(),
+    )
+}
+
+/// The per-bead inputs of `force_branches`: each row picks a branch of the fluid-force
+/// table (ε, u, ∇×u, v, ω).
+fn branch_rows() -> Vec<(f64, Vec3, Vec3, Vec3, Vec3)> {
+    let z = Vec3::zeros();
+    let up = Vec3::new(0.0, 0.05, 0.0);
+    vec![
+        // no slip: no drag, no lift; spin gives torque only
+        (
+            0.5,
+            up,
+            Vec3::new(0.0, 0.0, 3.0),
+            up,
+            Vec3::new(1.0, 0.0, 0.0),
+        ),
+        // slip, no vorticity, no spin: drag only
+        (0.45, up, z, z, z),
+        // slip with shear inside Mei's range (Λ between 0.005 and 0.4)
+        (
+            0.6,
+            up,
+            Vec3::new(0.0, 0.0, 4.0),
+            Vec3::new(0.0, 0.01, 0.0),
+            z,
+        ),
+        // shear outside Mei's range (Λ > 0.4): the Saffman–Mei lift left out, Magnus kept
+        (
+            0.6,
+            up,
+            Vec3::new(0.0, 0.0, 400.0),
+            Vec3::new(0.0, 0.01, 0.0),
+            Vec3::new(0.0, 0.0, 50.0),
+        ),
+        // spin with Re_ω < 20: the low-Re torque
+        (
+            0.7,
+            up,
+            Vec3::new(1.0, 0.0, 0.0),
+            z,
+            Vec3::new(0.0, 0.0, 2.0),
+        ),
+        // Re_ω between 20 and 1000: Dennis
+        (0.7, up, z, z, Vec3::new(0.0, 40.0, 30.0)),
+        // Re_ω beyond 1000: Dennis carried on
+        (0.8, up, z, z, Vec3::new(0.0, 0.0, 1200.0)),
+        // a dense cell (ε 0.3) and an oblique slip
+        (
+            0.3,
+            Vec3::new(0.01, 0.08, -0.02),
+            Vec3::new(2.0, -1.0, 0.5),
+            Vec3::new(-0.005, 0.0, 0.004),
+            Vec3::new(3.0, -2.0, 1.0),
+        ),
+        // a nearly empty cell (ε 0.99)
+        (
+            0.99,
+            Vec3::new(0.0, 0.1, 0.0),
+            Vec3::new(0.0, 0.0, -1.5),
+            z,
+            Vec3::new(0.0, 0.0, 0.5),
+        ),
+    ]
+}
+
+/// A case's stages with their input arrays (by name) before the references are computed.
+struct Planned {
+    name: &'static str,
+    description: String,
+    case: Case,
+    stages: Vec<(Stage, Vec<(String, Array)>)>,
+}
+
+fn planned() -> Result<Vec<Planned>, ConformanceError> {
+    let mut out = Vec::new();
+
+    // 1. straddling: cell_ratio 1, hand-placed beads.
+    let case = base_case("straddling", 11, [4, 6, 2], 1);
+    let x = straddling_beads();
+    let mut rng = SplitMix64::new(2101);
+    let u = velocity_fields(&mut rng, &case);
+    let eps = voidage_input(&mut rng, &case);
+    let eps_old = voidage_input(&mut rng, &case);
+    let [ux, uy, uz] = u;
+    out.push(Planned {
+        name: "straddling",
+        description: "11 beads placed by hand in a 4 × 6 × 2-cell column of 5 mm: centres on a cell face, an edge and a corner; one in the column's corner touching three walls; through the wall x = 0, the inlet plane, and the walls x = a and z = b at once; two touching pairs. Random fields for the interpolation.".into(),
+        case,
+        stages: vec![
+            (Stage::Voidage, vec![("positions".into(), vectors_array(&x))]),
+            (
+                Stage::Interpolation,
+                vec![
+                    ("positions".into(), vectors_array(&x)),
+                    ("u_x".into(), ux),
+                    ("u_y".into(), uy),
+                    ("u_z".into(), uz),
+                    ("eps_old".into(), eps_old),
+                    ("eps".into(), eps),
+                ],
+            ),
+        ],
+    });
+
+    // 2. dense: a crowded cell.
+    let case = base_case("dense", 11, [3, 3, 3], 1);
+    out.push(Planned {
+        name: "dense",
+        description: "9 overlapping beads packed around the centre of cell (2, 2, 2) of a 3 × 3 × 3-cell column (the cell's ε about 0.3) and 2 more: a crowded cell of soft spheres.".into(),
+        stages: vec![(Stage::Voidage, vec![("positions".into(), vectors_array(&dense_beads()))])],
+        case,
+    });
+
+    // 3. random_coarse: 10 mm voidage cells, random beads and fields; the interpolation's
+    //    outputs feed the fluid forces (the chain a sub-step runs).
+    let mut case = base_case("random_coarse", 60, [4, 8, 4], 2);
+    case.method.lift = true;
+    let mut rng = SplitMix64::new(2102);
+    let x = random_beads(&mut rng, 60, &case);
+    let [ux, uy, uz] = velocity_fields(&mut rng, &case);
+    let eps = voidage_input(&mut rng, &case);
+    let eps_old = voidage_input(&mut rng, &case);
+    let v: Vec<Vec3> = (0..60)
+        .map(|_| {
+            random_in(
+                &mut rng,
+                Vec3::new(-0.02, -0.02, -0.02),
+                Vec3::new(0.02, 0.06, 0.02),
+            )
+        })
+        .collect();
+    let omega: Vec<Vec3> = (0..60)
+        .map(|_| {
+            random_in(
+                &mut rng,
+                Vec3::new(-30.0, -30.0, -30.0),
+                Vec3::new(30.0, 30.0, 30.0),
+            )
+        })
+        .collect();
+    out.push(Planned {
+        name: "random_coarse",
+        description: "60 beads at seeded random places in a 4 × 8 × 4-cell column with 10 mm voidage cells (cell_ratio 2); seeded random fields; the fluid forces from the interpolation's reference outputs and seeded random bead velocities and spins, with lift.".into(),
+        case,
+        stages: vec![
+            (Stage::Voidage, vec![("positions".into(), vectors_array(&x))]),
+            (
+                Stage::Interpolation,
+                vec![
+                    ("positions".into(), vectors_array(&x)),
+                    ("u_x".into(), ux),
+                    ("u_y".into(), uy),
+                    ("u_z".into(), uz),
+                    ("eps_old".into(), eps_old),
+                    ("eps".into(), eps),
+                ],
+            ),
+            (
+                Stage::FluidForces,
+                vec![
+                    ("velocities".into(), vectors_array(&v)),
+                    ("spins".into(), vectors_array(&omega)),
+                ],
+            ),
+        ],
+    });
+
+    // 4. force_branches: one bead a branch of the fluid-force table, with the chaining
+    //    correction (a field of 60 A's 0.0153 T).
+    let rows = branch_rows();
+    let mut case = base_case("force_branches", rows.len(), [2, 2, 2], 1);
+    case.method.lift = true;
+    case.method.drag_correction = true;
+    case.magnetic_field.enabled = true;
+    case.magnetic_field.b0 = [0.0, 0.0153, 0.0];
+    let get = |f: fn(&(f64, Vec3, Vec3, Vec3, Vec3)) -> Vec3| {
+        vectors_array(&rows.iter().map(f).collect::<Vec<_>>())
+    };
+    out.push(Planned {
+        name: "force_branches",
+        description: "One bead for each branch of the fluid-force table: no slip; slip without shear or spin; shear inside and outside Mei's range; Re_ω below 20, between 20 and 1000, beyond 1000; ε 0.3 with an oblique slip; ε 0.99. With the chaining correction (B0 = 0.0153 T along the flow).".into(),
+        stages: vec![(
+            Stage::FluidForces,
+            vec![
+                ("voidage".into(), Array::new(&[rows.len()], rows.iter().map(|r| r.0).collect())),
+                ("fluid_velocity".into(), get(|r| r.1)),
+                ("fluid_vorticity".into(), get(|r| r.2)),
+                ("velocities".into(), get(|r| r.3)),
+                ("spins".into(), get(|r| r.4)),
+            ],
+        )],
+        case,
+    });
+    Ok(out)
+}
+
+/// The tolerance of each output, scaled by the reference's largest magnitude `scale`.
+fn tolerance(stage: Stage, output: &str, scale: f64) -> Tolerance {
+    let t = |atol: f64, rtol: f64, why: &str| Tolerance {
+        output: output.to_string(),
+        atol,
+        rtol,
+        why: why.to_string(),
+    };
+    match (stage, output) {
+        (Stage::Voidage, _) => t(
+            1e-13,
+            0.0,
+            "ε = 1 − ΣV/V_cell with each sphere–box volume a closed form of a few square roots and arctangents (each within a few ulp): a bead's share is exact to about 1e-15 of its own volume, and a cell holds at most about 10 beads (0.11 of a 5 mm cell each); 1e-13 is a hundred times that, and a wrong term (a missing corner, a cap) moves ε by 1e-4 or more",
+        ),
+        (Stage::Interpolation, "voidage") => t(
+            1e-14,
+            0.0,
+            "a convex combination of eight ε in (0, 1] with weights that are products of three fractions: round-off of a few ulp of 1",
+        ),
+        (Stage::Interpolation, "fluid_velocity") => t(
+            1e-13 * scale,
+            0.0,
+            "a convex combination of eight node values (the inlet face's divided by ε first): a few ulp of the field's largest speed; 1e-13 of it leaves a factor of about 200",
+        ),
+        (Stage::Interpolation, _) => t(
+            1e-11 * scale,
+            0.0,
+            "central differences of velocities over a 5 mm cell, interpolated: the difference of two nodes cancels their leading digits, so the round-off is a few ulp of the largest speed over Δ (about 1e-14 of the largest |∇×u| here); 1e-11 of the largest |∇×u| allows for another order of the differences",
+        ),
+        (Stage::FluidForces, _) => t(
+            1e-12 * scale,
+            1e-12,
+            "closed forms through pow, exp, log10 and square roots, each within a few ulp in any libm: a few tens of ulp in all (an independent NumPy implementation agrees to 1e-15); the absolute part, 1e-12 of the array's largest magnitude, covers components that vanish in the reference",
+        ),
+    }
+}
+
+/// The folder of a case's stage in a suite (or a candidate's output).
+pub fn stage_dir(root: &Path, case: &str, stage: Stage) -> PathBuf {
+    root.join(case).join(stage.name())
+}
+
+fn create(dir: &Path) -> Result<(), ConformanceError> {
+    std::fs::create_dir_all(dir).map_err(|e| file_error(dir, format!("cannot create: {e}")))
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), ConformanceError> {
+    std::fs::write(path, text).map_err(|e| file_error(path, e))
+}
+
+/// Writes the suite into `dir`; returns its [`Suite`].
+pub fn write(dir: &Path) -> Result<Suite, ConformanceError> {
+    let mut suite = Suite {
+        format: FORMAT,
+        magbed_version: crate::run::checkpoint::MAGBED_VERSION.to_string(),
+        rule: "element by element |candidate − reference| ≤ atol + rtol·|reference|; a NaN fails"
+            .into(),
+        cases: Vec::new(),
+    };
+    for p in planned()? {
+        let case_toml = crate::run::checkpoint::case_toml(&p.case);
+        let mut stages = Vec::new();
+        let mut previous: Vec<(String, Array)> = Vec::new();
+        for (st, mut inputs) in p.stages {
+            // The fluid forces of a case with an interpolation read its reference outputs.
+            if st == Stage::FluidForces {
+                for (name, a) in &previous {
+                    if !inputs.iter().any(|(n, _)| n == name) {
+                        inputs.push((name.clone(), a.clone()));
+                    }
+                }
+            }
+            let base = stage_dir(dir, p.name, st);
+            let input = base.join("input");
+            let reference = base.join("reference");
+            create(&input)?;
+            create(&reference)?;
+            write_text(&input.join("case.toml"), &case_toml)?;
+            inputs.sort_by(|a, b| a.0.cmp(&b.0));
+            for (name, a) in &inputs {
+                npy::write(&input, name, a)?;
+            }
+            let (outputs, parameters) = stage::evaluate(st, &input)?;
+            write_text(
+                &input.join("parameters.json"),
+                &stage::parameters_json(&parameters),
+            )?;
+            let mut tolerances = Vec::new();
+            for (name, a) in &outputs {
+                npy::write(&reference, name, a)?;
+                let scale = a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                tolerances.push(tolerance(st, name, scale));
+            }
+            previous = outputs;
+            stages.push(SuiteStage {
+                stage: st.name().to_string(),
+                outputs: tolerances,
+            });
+        }
+        suite.cases.push(SuiteCase {
+            case: p.name.to_string(),
+            description: p.description,
+            stages,
+        });
+    }
+    let mut text = serde_json::to_string_pretty(&suite).map_err(|e| file_error(dir, e))?;
+    text.push('\n');
+    write_text(&dir.join("suite.json"), &text)?;
+    Ok(suite)
+}
+
+// ---------------------------------------------------------------------------------------
+// The check.
+
+/// One output compared.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Comparison {
+    /// The case.
+    pub case: String,
+    /// The stage.
+    pub stage: String,
+    /// The output.
+    pub output: String,
+    /// `pass`, `fail`, or why it could not be compared (`missing`, a refused array).
+    pub verdict: String,
+    /// The largest `|c − r|`.
+    pub max_abs: Option<f64>,
+    /// The largest `|c − r| / |r|` over the elements with `r ≠ 0`.
+    pub max_rel: Option<f64>,
+    /// The element where `|c − r| − (atol + rtol |r|)` is largest (its multi-index).
+    pub worst_index: Option<Vec<u64>>,
+    /// The tolerance.
+    pub atol: f64,
+    /// The tolerance.
+    pub rtol: f64,
+    /// The candidate's file or what was wrong with it.
+    pub note: String,
+}
+
+/// The report of a check (written as JSON).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CheckReport {
+    /// The suite checked.
+    pub suite: PathBuf,
+    /// The candidate's folder.
+    pub candidate: PathBuf,
+    /// Every output of every stage the candidate gave.
+    pub comparisons: Vec<Comparison>,
+    /// Stages the candidate did not give (no `OUT/<case>/<stage>/` folder), `case/stage`.
+    pub not_given: Vec<String>,
+    /// Whether every output given passed and at least one was compared.
+    pub passed: bool,
+}
+
+fn unravel(mut flat: u64, shape: &[u64]) -> Vec<u64> {
+    let mut index = vec![0; shape.len()];
+    for (slot, &n) in index.iter_mut().zip(shape).rev() {
+        *slot = flat % n.max(1);
+        flat /= n.max(1);
+    }
+    index
+}
+
+fn compare(c: &Array, r: &Array, tol: &Tolerance) -> (bool, f64, Option<f64>, Vec<u64>) {
+    let mut ok = true;
+    let (mut max_abs, mut max_rel) = (0.0f64, None::<f64>);
+    let (mut worst, mut worst_excess) = (0usize, f64::NEG_INFINITY);
+    for (k, (cv, rv)) in c.data.iter().zip(&r.data).enumerate() {
+        let diff = (cv - rv).abs();
+        let allowed = tol.atol + tol.rtol * rv.abs();
+        if diff.is_nan() || diff > allowed {
+            ok = false;
+        }
+        let excess = if diff.is_nan() {
+            f64::INFINITY
+        } else {
+            diff - allowed
+        };
+        if excess > worst_excess {
+            worst_excess = excess;
+            worst = k;
+        }
+        max_abs = max_abs.max(diff);
+        if *rv != 0.0 {
+            let rel = diff / rv.abs();
+            max_rel = Some(max_rel.map_or(rel, |m: f64| m.max(rel)));
+        }
+    }
+    (ok, max_abs, max_rel, unravel(worst as u64, &r.shape))
+}
+
+/// Reads a suite's `suite.json`.
+pub fn read_suite(dir: &Path) -> Result<Suite, ConformanceError> {
+    let path = dir.join("suite.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
+    serde_json::from_str(&text).map_err(|e| file_error(&path, format!("not a suite: {e}")))
+}
+
+/// Compares the candidate's outputs in `candidate` with the suite in `dir`.
+pub fn check(dir: &Path, candidate: &Path) -> Result<CheckReport, ConformanceError> {
+    let suite = read_suite(dir)?;
+    let mut comparisons = Vec::new();
+    let mut not_given = Vec::new();
+    for case in &suite.cases {
+        for st in &case.stages {
+            let stage = Stage::from_name(&st.stage).ok_or_else(|| {
+                file_error(
+                    &dir.join("suite.json"),
+                    format!("unknown stage {}", st.stage),
+                )
+            })?;
+            let given = candidate.join(&case.case).join(stage.name());
+            if !given.is_dir() {
+                not_given.push(format!("{}/{}", case.case, stage.name()));
+                continue;
+            }
+            let reference_dir = stage_dir(dir, &case.case, stage).join("reference");
+            for tol in &st.outputs {
+                let r = npy::read_any(&reference_dir, &tol.output)?;
+                let mut row = Comparison {
+                    case: case.case.clone(),
+                    stage: stage.name().to_string(),
+                    output: tol.output.clone(),
+                    verdict: String::new(),
+                    max_abs: None,
+                    max_rel: None,
+                    worst_index: None,
+                    atol: tol.atol,
+                    rtol: tol.rtol,
+                    note: given
+                        .join(format!("{}.npy", tol.output))
+                        .display()
+                        .to_string(),
+                };
+                // The candidate's array may hold NaN (a failure to report, not to refuse).
+                match read_candidate(&given, &tol.output, &r.shape) {
+                    Ok(c) => {
+                        let (ok, max_abs, max_rel, worst) = compare(&c, &r, tol);
+                        row.verdict = if ok { "pass" } else { "fail" }.into();
+                        row.max_abs = Some(max_abs);
+                        row.max_rel = max_rel;
+                        row.worst_index = Some(worst);
+                    }
+                    Err(e) => {
+                        row.verdict = "refused".into();
+                        row.note = e.to_string();
+                    }
+                }
+                comparisons.push(row);
+            }
+        }
+    }
+    let passed = !comparisons.is_empty() && comparisons.iter().all(|c| c.verdict == "pass");
+    Ok(CheckReport {
+        suite: dir.to_path_buf(),
+        candidate: candidate.to_path_buf(),
+        comparisons,
+        not_given,
+        passed,
+    })
+}
+
+/// The candidate's array of the reference's shape; NaN and infinities are kept (compared,
+/// and so failed, rather than refused).
+fn read_candidate(dir: &Path, name: &str, shape: &[u64]) -> Result<Array, npy::ArrayError> {
+    match npy::read(dir, name, &Expect::Exactly(shape.to_vec())) {
+        Err(npy::ArrayError::NotFinite { .. }) => npy::read_unchecked(dir, name, shape),
+        other => other,
+    }
+}
+
+/// The report as text: one line per output.
+pub fn report_text(r: &CheckReport) -> String {
+    let mut s = String::new();
+    let g = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2e}"));
+    s.push_str("case/stage/output: verdict, max |c − r|, max |c − r|/|r|, atol, rtol\n");
+    for c in &r.comparisons {
+        s.push_str(&format!(
+            "{}/{}/{}: {}, {}, {}, {:.1e}, {:.1e}",
+            c.case,
+            c.stage,
+            c.output,
+            c.verdict,
+            g(c.max_abs),
+            g(c.max_rel),
+            c.atol,
+            c.rtol
+        ));
+        if c.verdict == "fail" {
+            s.push_str(&format!(
+                " (worst at {:?})",
+                c.worst_index.clone().unwrap_or_default()
+            ));
+        }
+        if c.verdict == "refused" {
+            s.push_str(&format!(" ({})", c.note));
+        }
+        s.push('\n');
+    }
+    if !r.not_given.is_empty() {
+        s.push_str(&format!("not given: {}\n", r.not_given.join(", ")));
+    }
+    let failed: Vec<String> = r
+        .comparisons
+        .iter()
+        .filter(|c| c.verdict != "pass")
+        .map(|c| format!("{}/{}/{}", c.case, c.stage, c.output))
+        .collect();
+    if r.passed {
+        s.push_str(&format!(
+            "passed: {} outputs within tolerance\n",
+            r.comparisons.len()
+        ));
+    } else if r.comparisons.is_empty() {
+        s.push_str("failed: the candidate gave no stage of the suite\n");
+    } else {
+        s.push_str(&format!("failed: {}\n", failed.join(", ")));
+    }
+    s
+}

@@ -1,0 +1,326 @@
+//! `magbed oracle stage NAME --in DIR --out DIR`: one stage of the coupled step on arrays
+//! (docs/ORACLE.md). The stage runs in a [`Coupled`] assembled from the folder's
+//! `case.toml` on the direct path, its state set from the arrays, through the same methods a
+//! run's sub-step calls ([`Coupled::stage_voidage`], [`Coupled::stage_interpolation`],
+//! [`crate::coupling::fluid_force_composed`]), so its outputs are the run's, bit for bit.
+
+use std::path::{Path, PathBuf};
+
+use super::npy::{self, Array, ArrayError, Expect};
+use crate::Vec3;
+use crate::case::{Case, CaseError};
+use crate::coupling::{CouplingPath, ParticleBoundary, fluid_force_composed};
+use crate::run::coupled::{Coupled, RunError};
+
+/// The stages served.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum Stage {
+    /// Stage 1: the voidage field of a pack.
+    Voidage,
+    /// Stage 2: u, ε and ∇×u at the beads.
+    Interpolation,
+    /// Stage 3: drag, lift and torque on each bead.
+    FluidForces,
+}
+
+impl Stage {
+    /// Every stage, in App. B.2's order.
+    pub const ALL: [Stage; 3] = [Stage::Voidage, Stage::Interpolation, Stage::FluidForces];
+
+    /// The stage's name on the command line and in a suite's folders.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Voidage => "voidage",
+            Stage::Interpolation => "interpolation",
+            Stage::FluidForces => "fluid_forces",
+        }
+    }
+
+    /// The stage of a name.
+    pub fn from_name(name: &str) -> Option<Stage> {
+        Stage::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The input arrays the stage reads (besides `case.toml`).
+    pub fn inputs(self) -> &'static [&'static str] {
+        match self {
+            Stage::Voidage => &["positions"],
+            Stage::Interpolation => &["positions", "u_x", "u_y", "u_z", "eps_old", "eps"],
+            Stage::FluidForces => &[
+                "voidage",
+                "fluid_velocity",
+                "fluid_vorticity",
+                "velocities",
+                "spins",
+            ],
+        }
+    }
+
+    /// The output arrays the stage writes (besides `parameters.json`).
+    pub fn outputs(self) -> &'static [&'static str] {
+        match self {
+            Stage::Voidage => &["eps"],
+            Stage::Interpolation => &["voidage", "fluid_velocity", "fluid_vorticity"],
+            Stage::FluidForces => &["drag", "lift", "torque"],
+        }
+    }
+}
+
+/// Why a stage could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum StageError {
+    /// The folder's `case.toml`.
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    /// An input array.
+    #[error(transparent)]
+    Array(#[from] ArrayError),
+    /// Arrays of different bead counts.
+    #[error(
+        "{path}: array `{array}` has {found} rows; the case's particles.count is {expected} (every per-bead array has one row a bead)"
+    )]
+    Beads {
+        /// The file.
+        path: PathBuf,
+        /// The array.
+        array: String,
+        /// Its rows.
+        found: u64,
+        /// The case's bead count.
+        expected: usize,
+    },
+    /// The stage itself (a model's range, a bead outside the column, a crowded cell).
+    #[error("stage {stage}: {source}")]
+    Run {
+        /// The stage.
+        stage: &'static str,
+        /// The error.
+        source: RunError,
+    },
+    /// The output folder.
+    #[error("{path}: {reason}")]
+    Output {
+        /// The folder or file.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// The case resolved to the numbers the stages use (`parameters.json`, SI units).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Parameters {
+    /// Fluid cells `[LI, LJ, LK]`.
+    pub cells: [usize; 3],
+    /// Cell size `[Δx, Δy, Δz]`, m.
+    pub spacing: [f64; 3],
+    /// Fluid cells per voidage cell along each axis.
+    pub cell_ratio: usize,
+    /// Bead radius, m.
+    pub radius: f64,
+    /// ρf, kg/m³.
+    pub fluid_density: f64,
+    /// μf, Pa·s.
+    pub fluid_viscosity: f64,
+    /// Д (Eq. 5.2-4), 1 without the correction.
+    pub drag_factor: f64,
+    /// Saffman–Mei and Magnus lift on.
+    pub lift: bool,
+    /// Viscous torque on.
+    pub torque: bool,
+    /// `"zero-gradient"` or `"mirror"`.
+    pub particle_boundary: String,
+}
+
+fn run_error(stage: Stage) -> impl Fn(RunError) -> StageError {
+    move |source| StageError::Run {
+        stage: stage.name(),
+        source,
+    }
+}
+
+fn model_error(stage: Stage) -> impl Fn(crate::ModelError) -> StageError {
+    move |e| StageError::Run {
+        stage: stage.name(),
+        source: RunError::from(e),
+    }
+}
+
+/// A stage's run: its coupled bed and what it was given.
+pub struct StageRun {
+    /// The case read.
+    pub case: Case,
+    /// The bed assembled from it on the direct path.
+    pub coupled: Coupled,
+    /// Its resolved parameters.
+    pub parameters: Parameters,
+}
+
+/// The parameters of `coupled` (assembled from `case`).
+pub fn parameters(case: &Case, coupled: &Coupled) -> Parameters {
+    let g = coupled.fluid.grid;
+    let forces = coupled.config().forces;
+    Parameters {
+        cells: g.cells,
+        spacing: g.spacing,
+        cell_ratio: coupled.config().cell_ratio,
+        radius: case.particles.radius,
+        fluid_density: coupled.fluid.config.fluid.rho_f,
+        fluid_viscosity: coupled.fluid.config.fluid.mu_f,
+        drag_factor: forces.drag_factor,
+        lift: forces.lift,
+        torque: forces.torque,
+        particle_boundary: match coupled.config().particle_boundary {
+            ParticleBoundary::ZeroGradient => "zero-gradient",
+            ParticleBoundary::Mirror => "mirror",
+        }
+        .to_string(),
+    }
+}
+
+fn vectors(a: &Array) -> Vec<Vec3> {
+    a.data
+        .chunks_exact(3)
+        .map(|c| Vec3::new(c[0], c[1], c[2]))
+        .collect()
+}
+
+fn flat(v: &[Vec3]) -> Vec<f64> {
+    v.iter().flat_map(|x| [x[0], x[1], x[2]]).collect()
+}
+
+fn per_bead(dir: &Path, name: &str, width: Option<u64>, n: usize) -> Result<Array, StageError> {
+    let expect = Expect::Rows(width.into_iter().collect());
+    let a = npy::read(dir, name, &expect)?;
+    if a.shape[0] != n as u64 {
+        return Err(StageError::Beads {
+            path: dir.join(format!("{name}.npy")),
+            array: name.to_string(),
+            found: a.shape[0],
+            expected: n,
+        });
+    }
+    Ok(a)
+}
+
+fn field(dir: &Path, name: &str, dims: [usize; 3]) -> Result<Array, StageError> {
+    let expect = Expect::Exactly(dims.iter().map(|&n| n as u64).collect());
+    Ok(npy::read(dir, name, &expect)?)
+}
+
+/// Reads `input/case.toml`, assembles its bed on the direct path with the beads at
+/// `input/positions.npy` (where the stage reads positions) and checks the bead counts.
+pub fn assemble(stage: Stage, input: &Path) -> Result<StageRun, StageError> {
+    let mut case = Case::from_toml_file(&input.join("case.toml"))?;
+    case.method.coupling_path = CouplingPath::Direct;
+    let n = case.particles.count;
+    let positions = if stage.inputs().contains(&"positions") {
+        vectors(&per_bead(input, "positions", Some(3), n)?)
+    } else {
+        // The stage reads no positions: the beads anywhere inside the column.
+        let c = &case.column;
+        vec![Vec3::new(c.width, c.height, c.depth) * 0.5; n]
+    };
+    let coupled = crate::run::case_run::assemble(&case, positions).map_err(run_error(stage))?;
+    let parameters = parameters(&case, &coupled);
+    Ok(StageRun {
+        case,
+        coupled,
+        parameters,
+    })
+}
+
+/// Runs `stage` on the folder `input`; returns its outputs by name, in
+/// [`Stage::outputs`]' order, and the resolved parameters.
+pub fn evaluate(
+    stage: Stage,
+    input: &Path,
+) -> Result<(Vec<(String, Array)>, Parameters), StageError> {
+    let mut run = assemble(stage, input)?;
+    let n = run.case.particles.count;
+    let c = &mut run.coupled;
+    let grid = c.fluid.grid;
+    let out = match stage {
+        Stage::Voidage => {
+            let (eps, _) = c.stage_voidage().map_err(run_error(stage))?;
+            vec![("eps".to_string(), Array::new(&eps.dims, eps.data.clone()))]
+        }
+        Stage::Interpolation => {
+            for (d, name) in ["u_x", "u_y", "u_z"].into_iter().enumerate() {
+                c.fluid.state.u[d].data = field(input, name, grid.face_dims(d))?.data;
+            }
+            c.fluid.state.eps.data = field(input, "eps_old", grid.cell_dims())?.data;
+            let mut eps = c.fluid.state.eps.clone();
+            eps.data = field(input, "eps", grid.cell_dims())?.data;
+            let beads = c.stage_interpolation(&eps).map_err(run_error(stage))?;
+            let eps: Vec<f64> = beads.iter().map(|b| b.voidage).collect();
+            let u: Vec<Vec3> = beads.iter().map(|b| b.velocity).collect();
+            let curl: Vec<Vec3> = beads.iter().map(|b| b.vorticity).collect();
+            vec![
+                ("voidage".to_string(), Array::new(&[n], eps)),
+                ("fluid_velocity".to_string(), Array::new(&[n, 3], flat(&u))),
+                (
+                    "fluid_vorticity".to_string(),
+                    Array::new(&[n, 3], flat(&curl)),
+                ),
+            ]
+        }
+        Stage::FluidForces => {
+            let eps = per_bead(input, "voidage", None, n)?.data;
+            let u = vectors(&per_bead(input, "fluid_velocity", Some(3), n)?);
+            let curl = vectors(&per_bead(input, "fluid_vorticity", Some(3), n)?);
+            let v = vectors(&per_bead(input, "velocities", Some(3), n)?);
+            let omega = vectors(&per_bead(input, "spins", Some(3), n)?);
+            let model = c.config().forces;
+            let fluid = c.fluid.config.fluid;
+            let d_p = 2.0 * run.case.particles.radius;
+            let (mut drag, mut lift, mut torque) = (Vec::new(), Vec::new(), Vec::new());
+            for i in 0..n {
+                let f = fluid_force_composed(
+                    &model, &fluid, d_p, eps[i], u[i], curl[i], v[i], omega[i],
+                )
+                .map_err(model_error(stage))?;
+                drag.push(f.drag);
+                lift.push(f.lift);
+                torque.push(f.torque);
+            }
+            vec![
+                ("drag".to_string(), Array::new(&[n, 3], flat(&drag))),
+                ("lift".to_string(), Array::new(&[n, 3], flat(&lift))),
+                ("torque".to_string(), Array::new(&[n, 3], flat(&torque))),
+            ]
+        }
+    };
+    Ok((out, run.parameters))
+}
+
+/// The text of `parameters.json` (pretty JSON, fields in a fixed order, a final newline).
+pub fn parameters_json(p: &Parameters) -> String {
+    let mut s = serde_json::to_string_pretty(p).expect("parameters serialise");
+    s.push('\n');
+    s
+}
+
+/// `magbed oracle stage`: [`evaluate`], then the outputs and `parameters.json` into
+/// `output` (created); returns the files written.
+pub fn run(stage: Stage, input: &Path, output: &Path) -> Result<Vec<PathBuf>, StageError> {
+    let (arrays, parameters) = evaluate(stage, input)?;
+    std::fs::create_dir_all(output).map_err(|e| StageError::Output {
+        path: output.to_path_buf(),
+        reason: format!("cannot create the folder: {e}"),
+    })?;
+    let mut files = Vec::new();
+    for (name, a) in &arrays {
+        npy::write(output, name, a)?;
+        files.push(output.join(format!("{name}.npy")));
+    }
+    let p = output.join("parameters.json");
+    std::fs::write(&p, parameters_json(&parameters)).map_err(|e| StageError::Output {
+        path: p.clone(),
+        reason: e.to_string(),
+    })?;
+    files.push(p);
+    Ok(files)
+}
