@@ -131,7 +131,7 @@ fn the_suite_written_twice_is_the_same_bytes_and_its_reference_passes() {
     assert!(ok, "{text}");
     assert_eq!(
         report["comparisons"].as_array().unwrap().len(),
-        15,
+        21,
         "{text}"
     );
 
@@ -150,7 +150,7 @@ fn the_suite_written_twice_is_the_same_bytes_and_its_reference_passes() {
         "{text}"
     );
     assert_eq!(
-        report["comparisons"][12]["worst_index"],
+        report["comparisons"][18]["worst_index"],
         serde_json::json!([1, 1]),
         "{text}"
     );
@@ -218,11 +218,16 @@ fn the_numpy_candidate_passes_and_its_wrong_variant_fails_on_the_drag() {
     python_candidate(&py, &suite, &good, &[]);
     let (ok, text, report) = check(&suite, &good);
     assert!(ok, "{text}");
-    // It gives the voidage and the fluid forces; the interpolation is not given.
+    // It gives the voidage and the fluid forces; the interpolation and the reaction are not
+    // given.
     assert_eq!(report["comparisons"].as_array().unwrap().len(), 9, "{text}");
     assert_eq!(
         report["not_given"],
-        serde_json::json!(["straddling/interpolation", "random_coarse/interpolation"])
+        serde_json::json!([
+            "straddling/interpolation",
+            "random_coarse/interpolation",
+            "random_coarse/reaction"
+        ])
     );
 
     let wrong = dir("python-wrong");

@@ -6,7 +6,8 @@
 //! (`dt_ratio = 1`), on the direct path, advanced 5 fluid steps from its start. From that
 //! state S (positions, velocities, spins, u) one more fluid step runs stage 1 (voidage) on
 //! S's positions, stage 2 (interpolation) on S's velocities and the new voidage, stage 3
-//! hands `drag + lift` and the torque to the engine as its external force and torque. The
+//! hands `drag + lift` and the torque to the engine as its external force and torque, and
+//! stage 5 gives the reactions to the fluid's nodes (its particle force after the step). The
 //! oracle is given S as .npy files (stage by stage, each stage's inputs the previous one's
 //! outputs) through the `magbed` binary. Tolerance: none — the same code on the same
 //! numbers, the .npy files carrying every f64's bits; a difference of one bit fails.
@@ -92,6 +93,8 @@ fn each_stage_from_the_oracle_is_the_runs_own_bit_for_bit() {
     let eps_old = run.fluid.state.eps.clone();
     run.fluid_step().unwrap();
     let eps_run = run.fluid.state.eps.clone();
+    let (force_run, coefficient_run) =
+        (run.fluid.state.force.clone(), run.fluid.state.drag.clone());
     let (f_ext, t_ext) = {
         let (f, t) = run.engine.external_mut();
         (f.to_vec(), t.to_vec())
@@ -161,6 +164,35 @@ fn each_stage_from_the_oracle_is_the_runs_own_bit_for_bit() {
     assert!(drag.iter().any(|&d| d.abs() > 1e-7), "no drag");
     assert!(lifted > 0, "no lift");
     assert!(torque.iter().any(|&t| t != 0.0), "no torque");
+    // Stage 5: the reactions of those forces on the fluid's nodes, as the fluid received them.
+    let (rin, rout) = (root.join("reaction/in"), root.join("reaction/out"));
+    write_case(&rin, &case);
+    npy::write(&rin, "positions", &vectors(&x)).unwrap();
+    for name in ["drag", "lift"] {
+        npy::write(&rin, name, &npy::read_any(&fout, name).unwrap()).unwrap();
+    }
+    for name in ["voidage", "fluid_velocity"] {
+        npy::write(&rin, name, &npy::read_any(&iout, name).unwrap()).unwrap();
+    }
+    npy::write(&rin, "velocities", &vectors(&v)).unwrap();
+    stage("reaction", &rin, &rout);
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        let f = npy::read_any(&rout, &format!("force_{axis}")).unwrap();
+        assert_eq!(f.shape, force_run[d].dims.map(|n| n as u64).to_vec());
+        assert_eq!(
+            bits(&f.data),
+            bits(&force_run[d].data),
+            "stage 5: force_{axis} differs"
+        );
+        assert!(f.data.iter().any(|&q| q != 0.0), "no reaction along {axis}");
+        let k = npy::read_any(&rout, &format!("coefficient_{axis}")).unwrap();
+        assert_eq!(
+            bits(&k.data),
+            bits(&coefficient_run[d].data),
+            "coefficient_{axis}"
+        );
+    }
+
     // parameters.json resolves the case: Д of 60 A (Eq. 5.2-4 with Б = 0.58, Table 5.1).
     let p: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fout.join("parameters.json")).unwrap())

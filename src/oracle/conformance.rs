@@ -351,7 +351,7 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
         .collect();
     out.push(Planned {
         name: "random_coarse",
-        description: "60 beads at seeded random places in a 4 × 8 × 4-cell column with 10 mm voidage cells (cell_ratio 2); seeded random fields; the fluid forces from the interpolation's reference outputs and seeded random bead velocities and spins, with lift.".into(),
+        description: "60 beads at seeded random places in a 4 × 8 × 4-cell column with 10 mm voidage cells (cell_ratio 2); seeded random fields; the fluid forces from the interpolation's reference outputs and seeded random bead velocities and spins, with lift; the reactions of those forces on the fluid's nodes (zero-gradient boundary: the ghosts' shares folded in).".into(),
         case,
         stages: vec![
             (Stage::Voidage, vec![("positions".into(), vectors_array(&x))]),
@@ -373,6 +373,7 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
                     ("spins".into(), vectors_array(&omega)),
                 ],
             ),
+            (Stage::Reaction, vec![]),
         ],
     });
 
@@ -439,6 +440,11 @@ fn tolerance(stage: Stage, output: &str, scale: f64) -> Tolerance {
             1e-12,
             "closed forms through pow, exp, log10 and square roots, each within a few ulp in any libm: a few tens of ulp in all (an independent NumPy implementation agrees to 1e-15); the absolute part, 1e-12 of the array's largest magnitude, covers components that vanish in the reference",
         ),
+        (Stage::Reaction, _) => t(
+            1e-12 * scale.max(f64::MIN_POSITIVE),
+            1e-12,
+            "sums over the beads around a node of trilinear weights times forces (or coefficients): each term exact to a few ulp, the sum to a few ulp of the largest term times the number of beads (tens); 1e-12 of the array's largest magnitude, absolute and relative",
+        ),
     }
 }
 
@@ -467,15 +473,19 @@ pub fn write(dir: &Path) -> Result<Suite, ConformanceError> {
     for p in planned()? {
         let case_toml = crate::run::checkpoint::case_toml(&p.case);
         let mut stages = Vec::new();
-        let mut previous: Vec<(String, Array)> = Vec::new();
+        // Every array of the case's earlier stages, inputs and reference outputs, by name:
+        // a later stage's inputs not given are taken from them (the chain a sub-step runs).
+        let mut previous: std::collections::BTreeMap<String, Array> = Default::default();
         for (st, mut inputs) in p.stages {
-            // The fluid forces of a case with an interpolation read its reference outputs.
-            if st == Stage::FluidForces {
-                for (name, a) in &previous {
-                    if !inputs.iter().any(|(n, _)| n == name) {
-                        inputs.push((name.clone(), a.clone()));
-                    }
+            for name in st.inputs() {
+                if !inputs.iter().any(|(n, _)| n == name)
+                    && let Some(a) = previous.get(*name)
+                {
+                    inputs.push((name.to_string(), a.clone()));
                 }
+            }
+            for (name, a) in &inputs {
+                previous.insert(name.clone(), a.clone());
             }
             let base = stage_dir(dir, p.name, st);
             let input = base.join("input");
@@ -498,7 +508,9 @@ pub fn write(dir: &Path) -> Result<Suite, ConformanceError> {
                 let scale = a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 tolerances.push(tolerance(st, name, scale));
             }
-            previous = outputs;
+            for (name, a) in outputs {
+                previous.insert(name, a);
+            }
             stages.push(SuiteStage {
                 stage: st.name().to_string(),
                 outputs: tolerances,

@@ -2,7 +2,8 @@
 //! (docs/ORACLE.md). The stage runs in a [`Coupled`] assembled from the folder's
 //! `case.toml` on the direct path, its state set from the arrays, through the same methods a
 //! run's sub-step calls ([`Coupled::stage_voidage`], [`Coupled::stage_interpolation`],
-//! [`crate::coupling::fluid_force_composed`]), so its outputs are the run's, bit for bit.
+//! [`crate::coupling::fluid_force_composed`], [`Coupled::stage_reaction`]), so its outputs
+//! are the run's, bit for bit.
 
 use std::path::{Path, PathBuf};
 
@@ -10,7 +11,7 @@ use super::npy::{self, Array, ArrayError, Expect};
 use crate::Vec3;
 use crate::case::{Case, CaseError};
 use crate::coupling::{CouplingPath, ParticleBoundary, fluid_force_composed};
-use crate::run::coupled::{Coupled, RunError};
+use crate::run::coupled::{Coupled, ReactionInput, RunError};
 
 /// The stages served.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum, serde::Serialize)]
@@ -23,11 +24,18 @@ pub enum Stage {
     Interpolation,
     /// Stage 3: drag, lift and torque on each bead.
     FluidForces,
+    /// Stage 5: the beads' reactions on the fluid's momentum nodes.
+    Reaction,
 }
 
 impl Stage {
     /// Every stage, in App. B.2's order.
-    pub const ALL: [Stage; 3] = [Stage::Voidage, Stage::Interpolation, Stage::FluidForces];
+    pub const ALL: [Stage; 4] = [
+        Stage::Voidage,
+        Stage::Interpolation,
+        Stage::FluidForces,
+        Stage::Reaction,
+    ];
 
     /// The stage's name on the command line and in a suite's folders.
     pub fn name(self) -> &'static str {
@@ -35,6 +43,7 @@ impl Stage {
             Stage::Voidage => "voidage",
             Stage::Interpolation => "interpolation",
             Stage::FluidForces => "fluid_forces",
+            Stage::Reaction => "reaction",
         }
     }
 
@@ -55,6 +64,14 @@ impl Stage {
                 "velocities",
                 "spins",
             ],
+            Stage::Reaction => &[
+                "positions",
+                "drag",
+                "lift",
+                "voidage",
+                "fluid_velocity",
+                "velocities",
+            ],
         }
     }
 
@@ -64,6 +81,14 @@ impl Stage {
             Stage::Voidage => &["eps"],
             Stage::Interpolation => &["voidage", "fluid_velocity", "fluid_vorticity"],
             Stage::FluidForces => &["drag", "lift", "torque"],
+            Stage::Reaction => &[
+                "force_x",
+                "force_y",
+                "force_z",
+                "coefficient_x",
+                "coefficient_y",
+                "coefficient_z",
+            ],
         }
     }
 }
@@ -215,6 +240,10 @@ fn field(dir: &Path, name: &str, dims: [usize; 3]) -> Result<Array, StageError> 
 pub fn assemble(stage: Stage, input: &Path) -> Result<StageRun, StageError> {
     let mut case = Case::from_toml_file(&input.join("case.toml"))?;
     case.method.coupling_path = CouplingPath::Direct;
+    if stage == Stage::Reaction {
+        // One sub-step's reactions: the fluid step of one particle step.
+        case.control.dt_ratio = 1;
+    }
     let n = case.particles.count;
     let positions = if stage.inputs().contains(&"positions") {
         vectors(&per_bead(input, "positions", Some(3), n)?)
@@ -291,6 +320,40 @@ pub fn evaluate(
                 ("lift".to_string(), Array::new(&[n, 3], flat(&lift))),
                 ("torque".to_string(), Array::new(&[n, 3], flat(&torque))),
             ]
+        }
+        Stage::Reaction => {
+            let x = vectors(&per_bead(input, "positions", Some(3), n)?);
+            let drag = vectors(&per_bead(input, "drag", Some(3), n)?);
+            let lift = vectors(&per_bead(input, "lift", Some(3), n)?);
+            let eps = per_bead(input, "voidage", None, n)?.data;
+            let u = vectors(&per_bead(input, "fluid_velocity", Some(3), n)?);
+            let v = vectors(&per_bead(input, "velocities", Some(3), n)?);
+            let beads: Vec<ReactionInput> = (0..n)
+                .map(|i| ReactionInput {
+                    position: x[i],
+                    drag: drag[i],
+                    lift: lift[i],
+                    fluid_velocity: u[i],
+                    velocity: v[i],
+                    voidage: eps[i],
+                })
+                .collect();
+            c.stage_reaction(&beads).map_err(run_error(stage))?;
+            let s = &c.fluid.state;
+            let mut out = Vec::new();
+            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+                out.push((
+                    format!("force_{axis}"),
+                    Array::new(&s.force[d].dims, s.force[d].data.clone()),
+                ));
+            }
+            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+                out.push((
+                    format!("coefficient_{axis}"),
+                    Array::new(&s.drag[d].dims, s.drag[d].data.clone()),
+                ));
+            }
+            out
         }
     };
     Ok((out, run.parameters))

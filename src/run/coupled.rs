@@ -35,6 +35,7 @@ use crate::particles::{Engine, EngineSnapshot, ParticleError};
 use crate::{ModelError, Vec3};
 
 mod stages;
+pub use stages::{FluidAtBead, ReactionInput};
 use stages::{SubStep, Tally};
 
 /// Why a coupled step stopped.

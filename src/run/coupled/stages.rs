@@ -439,3 +439,78 @@ impl Coupled {
             .collect())
     }
 }
+
+/// One bead's part in stage 5 (`magbed oracle stage reaction`): its fluid forces and the
+/// slip they came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReactionInput {
+    /// Where the bead is, m.
+    pub position: Vec3,
+    /// Its drag, N.
+    pub drag: Vec3,
+    /// Its lift, N.
+    pub lift: Vec3,
+    /// The fluid velocity u at it, m/s.
+    pub fluid_velocity: Vec3,
+    /// Its velocity v, m/s.
+    pub velocity: Vec3,
+    /// ε at it.
+    pub voidage: f64,
+}
+
+impl Coupled {
+    /// Stage 5 of the direct path for one sub-step, and the hand-over to the fluid's
+    /// equations: each bead's reaction `−(drag + lift)` given to the nodes around it in bead
+    /// order (with the implicit drag `K v − F_L` and `K = |F_D|/|u − v|`), then the sum
+    /// divided by `DTRATIO` and, with the zero-gradient boundary, the ghosts' shares folded
+    /// onto the nodes they read: the fluid's particle force (`fluid.state.force`, N) and
+    /// implicit drag coefficients (`fluid.state.drag`, kg/s). The beads are placed at the
+    /// inputs' positions first.
+    pub fn stage_reaction(&mut self, beads: &[ReactionInput]) -> Result<(), RunError> {
+        let x: Vec<Vec3> = beads.iter().map(|b| b.position).collect();
+        self.engine.set_positions(&x)?;
+        self.begin_fluid_step();
+        let sub = SubStep {
+            implicit_drag: self.config.implicit_drag,
+            implicit_particles: false,
+            dt_over_m: 0.0,
+        };
+        let fluid = self.fluid.config.fluid;
+        let d_p = 2.0 * self.radius;
+        let factor = self.config.forces.drag_factor;
+        let mut tally = Tally::default();
+        for b in beads {
+            let at = self.lattices.stencils(b.position);
+            // Re_p as stage 3 has it, for the linearised exchange this stage also records.
+            let re_p = crate::drag::drag_force(
+                &fluid,
+                d_p,
+                b.voidage,
+                b.fluid_velocity,
+                b.velocity,
+                factor,
+            )?
+            .re_p;
+            let f = FluidForce {
+                drag: b.drag,
+                lift: b.lift,
+                re_p,
+                ..FluidForce::default()
+            };
+            let slip_k = slip_and_coefficient(b.fluid_velocity, b.velocity, b.drag);
+            give_reaction(
+                &mut tally,
+                &sub,
+                &mut self.accumulated,
+                &mut self.exchange,
+                &at,
+                b.velocity,
+                b.voidage,
+                &f,
+                slip_k,
+            )?;
+        }
+        self.reaction_to_fluid();
+        Ok(())
+    }
+}
