@@ -7,7 +7,8 @@
 //! state S (positions, velocities, spins, u) one more fluid step runs stage 1 (voidage) on
 //! S's positions, stage 2 (interpolation) on S's velocities and the new voidage, stage 3
 //! hands `drag + lift` and the torque to the engine as its external force and torque, and
-//! stage 5 gives the reactions to the fluid's nodes (its particle force after the step). The
+//! stage 5 gives the reactions to the fluid's nodes (its particle force after the step),
+//! stage 6 is the fluid's step (its p and u after it). The
 //! oracle is given S as .npy files (stage by stage, each stage's inputs the previous one's
 //! outputs) through the `magbed` binary. Tolerance: none — the same code on the same
 //! numbers, the .npy files carrying every f64's bits; a difference of one bit fails.
@@ -91,10 +92,21 @@ fn each_stage_from_the_oracle_is_the_runs_own_bit_for_bit() {
     );
     let u = run.fluid.state.u.clone();
     let eps_old = run.fluid.state.eps.clone();
+    let p_old = run.fluid.state.p.clone();
+    let clock = [
+        run.fluid.state.time,
+        run.fluid.state.step_origin,
+        run.fluid.state.steps as f64,
+    ];
     run.fluid_step().unwrap();
     let eps_run = run.fluid.state.eps.clone();
     let (force_run, coefficient_run) =
         (run.fluid.state.force.clone(), run.fluid.state.drag.clone());
+    let (u_run, p_run, time_run) = (
+        run.fluid.state.u.clone(),
+        run.fluid.state.p.clone(),
+        run.fluid.state.time,
+    );
     let (f_ext, t_ext) = {
         let (f, t) = run.engine.external_mut();
         (f.to_vec(), t.to_vec())
@@ -192,6 +204,39 @@ fn each_stage_from_the_oracle_is_the_runs_own_bit_for_bit() {
             "coefficient_{axis}"
         );
     }
+
+    // Stage 6: the fluid step from S's fields with the new voidage and those reactions.
+    let (sin, sout) = (root.join("step/in"), root.join("step/out"));
+    write_case(&sin, &case);
+    let put = |name: &str, f: &magbed::fluid::Field| {
+        npy::write(&sin, name, &Array::new(&f.dims, f.data.clone())).unwrap()
+    };
+    put("p", &p_old);
+    put("eps", &eps_run);
+    put("eps_old", &eps_old);
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        put(&format!("u_{axis}"), &u[d]);
+        put(&format!("force_{axis}"), &force_run[d]);
+        put(&format!("coefficient_{axis}"), &coefficient_run[d]);
+    }
+    npy::write(&sin, "clock", &Array::new(&[3], clock.to_vec())).unwrap();
+    stage("fluid_step", &sin, &sout);
+    let p = npy::read_any(&sout, "p").unwrap();
+    assert_eq!(bits(&p.data), bits(&p_run.data), "stage 6: p differs");
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        let ud = npy::read_any(&sout, &format!("u_{axis}")).unwrap();
+        assert_eq!(
+            bits(&ud.data),
+            bits(&u_run[d].data),
+            "stage 6: u_{axis} differs"
+        );
+    }
+    let c = npy::read_any(&sout, "clock").unwrap();
+    assert_eq!(c.data[0].to_bits(), time_run.to_bits(), "stage 6: the time");
+    assert!(
+        bits(&p.data) != bits(&p_old.data),
+        "the step changed nothing"
+    );
 
     // parameters.json resolves the case: Д of 60 A (Eq. 5.2-4 with Б = 0.58, Table 5.1).
     let p: serde_json::Value =

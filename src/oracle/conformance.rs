@@ -440,6 +440,11 @@ fn tolerance(stage: Stage, output: &str, scale: f64) -> Tolerance {
             1e-12,
             "closed forms through pow, exp, log10 and square roots, each within a few ulp in any libm: a few tens of ulp in all (an independent NumPy implementation agrees to 1e-15); the absolute part, 1e-12 of the array's largest magnitude, covers components that vanish in the reference",
         ),
+        (Stage::FluidStep, _) => t(
+            0.0,
+            0.0,
+            "not in the suite: a fluid step's iterative solves need a stated convergence bound first",
+        ),
         (Stage::Reaction, _) => t(
             1e-12 * scale.max(f64::MIN_POSITIVE),
             1e-12,

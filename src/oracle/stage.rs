@@ -26,15 +26,18 @@ pub enum Stage {
     FluidForces,
     /// Stage 5: the beads' reactions on the fluid's momentum nodes.
     Reaction,
+    /// Stage 6: one fluid step (SIMPLE) with the particles' force and coefficients.
+    FluidStep,
 }
 
 impl Stage {
     /// Every stage, in App. B.2's order.
-    pub const ALL: [Stage; 4] = [
+    pub const ALL: [Stage; 5] = [
         Stage::Voidage,
         Stage::Interpolation,
         Stage::FluidForces,
         Stage::Reaction,
+        Stage::FluidStep,
     ];
 
     /// The stage's name on the command line and in a suite's folders.
@@ -44,6 +47,7 @@ impl Stage {
             Stage::Interpolation => "interpolation",
             Stage::FluidForces => "fluid_forces",
             Stage::Reaction => "reaction",
+            Stage::FluidStep => "fluid_step",
         }
     }
 
@@ -72,6 +76,7 @@ impl Stage {
                 "fluid_velocity",
                 "velocities",
             ],
+            Stage::FluidStep => &FLUID_STEP_INPUTS,
         }
     }
 
@@ -89,9 +94,26 @@ impl Stage {
                 "coefficient_y",
                 "coefficient_z",
             ],
+            Stage::FluidStep => &["p", "u_x", "u_y", "u_z", "clock"],
         }
     }
 }
+
+const FLUID_STEP_INPUTS: [&str; 13] = [
+    "p",
+    "u_x",
+    "u_y",
+    "u_z",
+    "eps",
+    "eps_old",
+    "force_x",
+    "force_y",
+    "force_z",
+    "coefficient_x",
+    "coefficient_y",
+    "coefficient_z",
+    "clock",
+];
 
 /// Why a stage could not run.
 #[derive(Debug, thiserror::Error)]
@@ -353,6 +375,47 @@ pub fn evaluate(
                     Array::new(&s.drag[d].dims, s.drag[d].data.clone()),
                 ));
             }
+            out
+        }
+        Stage::FluidStep => {
+            let s = &mut c.fluid.state;
+            s.p.data = field(input, "p", grid.cell_dims())?.data;
+            s.eps.data = field(input, "eps", grid.cell_dims())?.data;
+            s.eps_old.data = field(input, "eps_old", grid.cell_dims())?.data;
+            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+                let dims = grid.face_dims(d);
+                s.u[d].data = field(input, &format!("u_{axis}"), dims)?.data;
+                s.force[d].data = field(input, &format!("force_{axis}"), dims)?.data;
+                s.drag[d].data = field(input, &format!("coefficient_{axis}"), dims)?.data;
+            }
+            let clock = npy::read(input, "clock", &Expect::Exactly(vec![3]))?.data;
+            let steps = clock[2];
+            if steps < 0.0 || steps.fract() != 0.0 || steps > 2f64.powi(53) {
+                return Err(StageError::Array(ArrayError::Shape {
+                    path: input.join("clock.npy"),
+                    array: "clock".into(),
+                    found: vec![3],
+                    expected: format!(
+                        "[time, step_origin, steps] with steps a whole number ≥ 0, not {steps}"
+                    ),
+                }));
+            }
+            (s.time, s.step_origin, s.steps) = (clock[0], clock[1], steps as u64);
+            c.fluid
+                .step()
+                .map_err(|e| run_error(stage)(RunError::from(e)))?;
+            let s = &c.fluid.state;
+            let mut out = vec![("p".to_string(), Array::new(&s.p.dims, s.p.data.clone()))];
+            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+                out.push((
+                    format!("u_{axis}"),
+                    Array::new(&s.u[d].dims, s.u[d].data.clone()),
+                ));
+            }
+            out.push((
+                "clock".to_string(),
+                Array::new(&[3], vec![s.time, s.step_origin, s.steps as f64]),
+            ));
             out
         }
     };
