@@ -106,9 +106,14 @@ collect() {
 }
 
 report() {
-    "$BIN" sweep status "$RUNS" > "$KEEP/status.txt" || true
-    "$BIN" sweep report "$RUNS"
+    # status and report read what the runs wrote: the work tree's magbed (the runs' own
+    # binary is RUNS/bin's)
+    (cd "$ROOT" && cargo build --release --bin magbed)
+    now=${CARGO_TARGET_DIR:-$ROOT/target}/release/magbed
+    "$now" sweep status "$RUNS" > "$KEEP/status.txt" || true
+    "$now" sweep report "$RUNS"
     cp "$RUNS"/report/* "$KEEP/"
+    cp "$KEEP/report.csv" "$ROOT/validation/results/campaign.csv"
 }
 
 case $what in

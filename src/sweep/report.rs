@@ -136,6 +136,10 @@ pub struct Row {
     pub height_ratio_se: Option<f64>,
     /// The steady-bed model's `(1 − ε_meas)/(1 − ε_model)`.
     pub height_ratio_model: Option<f64>,
+    /// `(1 − ε_meas)/(1 − ε_interior)`: the height the bed would have at its interior's
+    /// voidage, away from the floor and the free surface (the 95 % height also counts the
+    /// denser floor and the spread of the surface).
+    pub height_ratio_interior: Option<f64>,
 }
 
 /// The report: its rows and its summary figures.
@@ -317,6 +321,7 @@ pub fn row(folder: &Path) -> Result<Option<Row>, SweepError> {
         height_ratio_se: voidage_height
             .and_then(|e| e.se.map(|se| ratio(e.mean) * se / (1.0 - e.mean))),
         height_ratio_model: voidage_model.map(ratio),
+        height_ratio_interior: voidage_interior.map(|e| ratio(e.mean)),
         voidage_height,
         voidage_interior,
         voidage_probe,
@@ -363,14 +368,20 @@ pub struct Headline {
     pub model_corrected_within: usize,
     /// The model's largest over-expansion without the correction.
     pub model_largest_over_expansion: Option<(f64, String)>,
+    /// The same two figures from the interior's voidage
+    /// ([`Row::height_ratio_interior`]).
+    pub interior_corrected_within: usize,
+    /// The largest over-expansion from the interior's voidage.
+    pub interior_largest_over_expansion: Option<(f64, String)>,
 }
 
-/// The [`Headline`] of the rows of `section` (the first seed of each condition only).
+/// The [`Headline`] of the rows of `section` (the first seed of each condition only; runs
+/// that have not reached their end time left out).
 pub fn headline(rows: &[Row], section: &str) -> Headline {
     let mut seen: Vec<(String, bool)> = Vec::new();
     let chosen: Vec<&Row> = rows
         .iter()
-        .filter(|r| r.section == section)
+        .filter(|r| r.section == section && !r.partial)
         .filter(|r| {
             let key = (r.case.clone(), r.correction);
             let first = !seen.contains(&key);
@@ -407,6 +418,11 @@ pub fn headline(rows: &[Row], section: &str) -> Headline {
             .filter(|r| r.correction && within(r, |r| r.height_ratio_model))
             .count(),
         model_largest_over_expansion: largest(|r| r.height_ratio_model),
+        interior_corrected_within: chosen
+            .iter()
+            .filter(|r| r.correction && within(r, |r| r.height_ratio_interior))
+            .count(),
+        interior_largest_over_expansion: largest(|r| r.height_ratio_interior),
     }
 }
 
@@ -448,6 +464,7 @@ pub fn csv_text(report: &Report) -> Result<String, SweepError> {
         "height_ratio",
         "height_ratio_se",
         "height_ratio_model",
+        "height_ratio_interior",
     ];
     let err = |e: csv::Error| SweepError::Data {
         path: PathBuf::from("report.csv"),
@@ -488,6 +505,7 @@ pub fn csv_text(report: &Report) -> Result<String, SweepError> {
             opt(r.height_ratio),
             opt(r.height_ratio_se),
             opt(r.height_ratio_model),
+            opt(r.height_ratio_interior),
         ])
         .map_err(err)?;
     }
@@ -521,7 +539,7 @@ pub fn markdown(report: &Report) -> String {
     let mut md = String::from("# Sweep report\n\n");
     let _ = writeln!(
         md,
-        "Window means over each run's last window; ± the standard error of the mean by block averaging (the largest over block lengths of 1, 2, 4, … rows leaving at least {MIN_BLOCKS} blocks). Height ratio `(1 − ε_meas)/(1 − ε_height)`: the simulated bed's height over the experiment's (above 1: higher). Drift: the window's second half's mean height minus its first half's, over the mean. A run marked *partial* has not reached its end time.\n"
+        "Window means over each run's last window; ± the standard error of the mean by block averaging (the largest over block lengths of 1, 2, 4, … rows leaving at least {MIN_BLOCKS} blocks). Height ratio `(1 − ε_meas)/(1 − ε_height)`: the simulated bed's height over the experiment's (above 1: higher); the interior's, `(1 − ε_meas)/(1 − ε_interior)`, the same at the voidage of the bed away from its floor and surface (the 95 % height also counts the denser floor and the spread of the surface). Drift: the window's second half's mean height minus its first half's, over the mean. A run marked *partial* has not reached its end time.\n"
     );
     let mut sections: Vec<String> = report.rows.iter().map(|r| r.section.clone()).collect();
     // The reduced section (the campaign) first.
@@ -532,19 +550,26 @@ pub fn markdown(report: &Report) -> String {
         let _ = writeln!(md, "## {section} section\n");
         let _ = writeln!(
             md,
-            "- with the correction: {} of {} conditions within {:.0} % of the measured bed height (the steady-bed model: {} of them);",
+            "- with the correction: {} of {} completed conditions within {:.0} % of the measured bed height ({} from the interior's voidage; the steady-bed model: {} of them);",
             h.corrected_within,
             h.corrected,
             100.0 * AGREEMENT,
+            h.interior_corrected_within,
             h.model_corrected_within
         );
         match (&h.largest_over_expansion, &h.model_largest_over_expansion) {
             (Some((v, c)), model) => {
                 let _ = writeln!(
                     md,
-                    "- without it ({} runs with a field): the largest over-expansion {} at {c}{}.\n",
+                    "- without it ({} runs with a field): the largest over-expansion {} at {c}{}{}.\n",
                     h.uncorrected,
                     pct(*v),
+                    h.interior_largest_over_expansion
+                        .as_ref()
+                        .map_or(String::new(), |(i, ic)| format!(
+                            " (from the interior's voidage {} at {ic})",
+                            pct(*i)
+                        )),
                     model.as_ref().map_or(String::new(), |(m, mc)| format!(
                         " (the steady-bed model: {} at {mc})",
                         pct(*m)
@@ -614,12 +639,12 @@ pub fn markdown(report: &Report) -> String {
     }
     let _ = writeln!(
         md,
-        "## Runs\n\n| job | status | simulated s | ε measured | ε model | ε height | ε interior | ε probe | carried | drift | height ratio | model's |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "## Runs\n\n| job | status | simulated s | ε measured | ε model | ε height | ε interior | ε probe | carried | drift | height ratio | interior's | model's |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in &report.rows {
         let _ = writeln!(
             md,
-            "| {} | {}{} | {} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {}{} | {} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.job,
             r.status,
             if r.partial { " (partial)" } else { "" },
@@ -632,6 +657,8 @@ pub fn markdown(report: &Report) -> String {
             f4(&r.weight_carried),
             r.height_drift.map_or("–".into(), pct),
             r.height_ratio.map_or("–".into(), |v| format!("{v:.3}")),
+            r.height_ratio_interior
+                .map_or("–".into(), |v| format!("{v:.3}")),
             r.height_ratio_model
                 .map_or("–".into(), |v| format!("{v:.3}")),
         );
