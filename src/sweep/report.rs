@@ -564,12 +564,10 @@ pub fn markdown(report: &Report) -> String {
                     "- without it ({} runs with a field): the largest over-expansion {} at {c}{}{}.\n",
                     h.uncorrected,
                     pct(*v),
-                    h.interior_largest_over_expansion
-                        .as_ref()
-                        .map_or(String::new(), |(i, ic)| format!(
-                            " (from the interior's voidage {} at {ic})",
-                            pct(*i)
-                        )),
+                    h.interior_largest_over_expansion.as_ref().map_or(
+                        String::new(),
+                        |(i, ic)| format!(" (from the interior's voidage {} at {ic})", pct(*i))
+                    ),
                     model.as_ref().map_or(String::new(), |(m, mc)| format!(
                         " (the steady-bed model: {} at {mc})",
                         pct(*m)
@@ -877,15 +875,17 @@ pub fn write(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, SweepError> {
     };
     written.push(put("report.csv", &csv_text(report)?)?);
     written.push(put("report.md", &markdown(report))?);
+    // The pictures show the runs that reached their end time.
+    let done: Vec<Row> = report.rows.iter().filter(|r| !r.partial).cloned().collect();
     let path = out.join("parity.png");
-    draw_parity(&report.rows, &path).map_err(fail(&path))?;
+    draw_parity(&done, &path).map_err(fail(&path))?;
     written.push(path);
     for (correction, name) in [
         (true, "height_error_corrected.png"),
         (false, "height_error_uncorrected.png"),
     ] {
         let path = out.join(name);
-        draw_height_error(&report.rows, correction, &path).map_err(fail(&path))?;
+        draw_height_error(&done, correction, &path).map_err(fail(&path))?;
         written.push(path);
     }
     Ok(written)
