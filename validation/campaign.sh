@@ -3,6 +3,7 @@
 # machine through GNU parallel, resumable across sessions and machines.
 #
 #   sh validation/campaign.sh            # all of it: build, plan, settle, run, collect, report
+#   sh validation/campaign.sh extend     # carry on the runs whose bed still drifts (> 1 %)
 #   sh validation/campaign.sh collect    # copy the completed runs into validation/results/campaign/
 #   sh validation/campaign.sh report     # collect, then the report into validation/results/campaign/
 #
@@ -88,6 +89,28 @@ run() {
     nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/joblog_$1.txt" < "$RUNS/jobs_$1.txt"
 }
 
+extend() {
+    # Runs whose bed height still drifts more than DRIFT (default 0.01) across the window go
+    # on from their last checkpoint by STEP s (default 4), up to MAX_TIME s (default 24),
+    # until they hold still: VALIDATION's "long enough that the bed height drifts ≤ 1 %".
+    drift=${DRIFT:-0.01}
+    step=${STEP:-4}
+    max=${MAX_TIME:-24}
+    while :; do
+        "$BIN" sweep report "$RUNS" > /dev/null
+        awk -F, -v d="$drift" -v s="$step" -v m="$max" -v runs="$RUNS" -v bin="$BIN" '
+            NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
+            ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 {
+                printf "%s %s/%s %.6g\n", bin, runs, $1, $12 + s
+            }' "$RUNS/report/report.csv" | while read -r exe dir to; do
+            ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+            [ -n "$ck" ] && echo "exec $exe run --restart $ck --end-time $to"
+        done > "$RUNS/extend_jobs.txt"
+        [ -s "$RUNS/extend_jobs.txt" ] || break
+        nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/joblog_extend.txt" < "$RUNS/extend_jobs.txt" || true
+    done
+}
+
 collect() {
     mkdir -p "$KEEP/runs"
     for dir in "$RUNS"/*/; do
@@ -124,12 +147,16 @@ case $what in
         settle reduced
         run reduced || true   # a failed run is reported by status and report, not fatal
         collect
+        extend
+        collect
         settle full           # the full section last: its bed alone settles for about 30 min
         run full || true
+        extend
         collect
         report
         ;;
     collect) collect ;;
+    extend) extend; collect ;;
     report) collect; report ;;
-    *) echo "campaign.sh: expected no argument, collect or report, not $what" >&2; exit 2 ;;
+    *) echo "campaign.sh: expected no argument, extend, collect or report, not $what" >&2; exit 2 ;;
 esac
