@@ -266,8 +266,7 @@ fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, RunError> {
         mu_f: case.fluid.viscosity,
     };
     let c = &case.column;
-    let extent = Vec3::new(c.width, c.height, c.depth);
-    let domain = Domain::new(Vec3::zeros(), extent)?;
+    let domain = column_domain(case)?;
     let m = species.mass();
     let law = |cp: &crate::case::ContactParameters, m_eff: f64| {
         ContactLaw::from_restitution(cp.k_n, cp.k_t, cp.restitution, cp.friction, m_eff)
@@ -686,48 +685,101 @@ fn bed_height_of(run: &Coupled, case: &Case) -> Result<f64, RunError> {
     bed_height_95(run.engine.state().positions(), case)
 }
 
-/// Sectors of the run's radial map: out to 8 r_p (four diameters, the "multiples of the
-/// particle radius" of Fig. E.2), 32 radial sectors of r_p/4 and 18 polar sectors of 10°.
+/// The run's radial map reaches 8 r_p (four diameters, the "multiples of the particle
+/// radius" of Fig. E.2).
+pub const RADIAL_EXTENT_RP: f64 = 8.0;
+
+/// Sectors of the run's radial map: out to [`RADIAL_EXTENT_RP`], 32 radial sectors of r_p/4
+/// and 18 polar sectors of 10°.
 fn radial_map(case: &Case) -> Result<RadialMap, RunError> {
-    Ok(RadialMap::new(8.0 * case.particles.radius, 32, 18)?)
+    radial_map_of(case, RADIAL_EXTENT_RP)
 }
 
-/// Adds the present frame to the run's radial map if `output.radial_start` is reached: the
-/// polar axis is the applied field (y without a field), the box the bed (the column up to
-/// its present bed height), so the number density is the bed's and no centre sits within
-/// r_max of a wall, the floor or the bed's surface.
+/// A radial map of the case's beads out to `extent_rp` particle radii, in radial sectors of
+/// r_p/4 (so `4 extent_rp` of them; `extent_rp` a positive multiple of 1/4) and 18 polar
+/// sectors of 10°: the run's sectors ([`RADIAL_EXTENT_RP`]) or any other reach.
+pub fn radial_map_of(case: &Case, extent_rp: f64) -> Result<RadialMap, RunError> {
+    let n_r = 4.0 * extent_rp;
+    if !(n_r.is_finite() && n_r >= 1.0 && n_r.fract() == 0.0 && n_r <= 1e6) {
+        return Err(RunError::Setup(format!(
+            "the radial map's extent must be a positive multiple of 1/4 particle radius (sectors of r_p/4), not {extent_rp}"
+        )));
+    }
+    Ok(RadialMap::new(
+        extent_rp * case.particles.radius,
+        n_r as usize,
+        18,
+    )?)
+}
+
+/// The polar axis of the case's radial map: the applied field b0, or y without a field.
+pub fn radial_axis(case: &Case) -> Vec3 {
+    let b0 = Vec3::from(case.magnetic_field.b0);
+    if case.magnetic_field.enabled && b0.norm() > 0.0 {
+        b0
+    } else {
+        Vec3::y()
+    }
+}
+
+/// Adds the beads at `positions` (m) as one frame of the case's radial map: the polar axis
+/// [`radial_axis`], the box the bed (the column `domain` up to the beads' 95 % bed height,
+/// [`bed_height_95`]), so the number density is the bed's and no centre sits within r_max of
+/// a wall, the floor or the bed's surface. A run adds its frames so; `magbed radial` adds a
+/// checkpoint's beads so.
+pub fn add_radial_frame_of(
+    map: &mut RadialMap,
+    positions: &[Vec3],
+    case: &Case,
+    domain: &Domain,
+) -> Result<(), RunError> {
+    let mut hi = domain.hi;
+    let height = bed_height_95(positions, case)?;
+    if height > domain.lo.y {
+        hi.y = height.min(domain.hi.y);
+    }
+    map.add_frame(positions, radial_axis(case), domain.lo, hi)?;
+    Ok(())
+}
+
+/// The column of the case as the particle engine's domain (`build`'s): from the origin to
+/// (width, height, depth), m.
+pub fn column_domain(case: &Case) -> Result<Domain, RunError> {
+    let c = &case.column;
+    Ok(Domain::new(
+        Vec3::zeros(),
+        Vec3::new(c.width, c.height, c.depth),
+    )?)
+}
+
+/// Adds the present frame to the run's radial map if `output.radial_start` is reached
+/// ([`add_radial_frame_of`]).
 fn add_radial_frame(run: &Coupled, case: &Case, c: &mut RunCounters) -> Result<(), RunError> {
     if run.fluid.state.time < case.output.radial_start - 1e-12 {
         return Ok(());
     }
-    let b0 = Vec3::from(case.magnetic_field.b0);
-    let axis = if case.magnetic_field.enabled && b0.norm() > 0.0 {
-        b0
-    } else {
-        Vec3::y()
-    };
     let domain = run.engine.config().domain;
-    let mut hi = domain.hi;
-    let height = bed_height_of(run, case)?;
-    if height > domain.lo.y {
-        hi.y = height.min(domain.hi.y);
-    }
-    c.radial
-        .add_frame(run.engine.state().positions(), axis, domain.lo, hi)?;
-    Ok(())
+    add_radial_frame_of(&mut c.radial, run.engine.state().positions(), case, &domain)
 }
 
-/// Writes `radial_map.csv` (atomically): one row per sector, `r_lo`, `r_hi` (in particle
-/// radii), `theta_lo`, `theta_hi` (degrees from the field axis), the mean neighbour count
-/// per particle (App. E's map) and the count normalised by the sector volume and the bed's
-/// number density (1 for a random bed; docs/DEVIATIONS.md R-8).
+/// Writes `radial_map.csv` of the run's map (atomically; [`write_radial_map_of`]); nothing
+/// for a map without centres.
 fn write_radial_map(map: &RadialMap, out: &Path) -> Result<(), RunError> {
     if map.centres == 0 {
         return Ok(());
     }
+    write_radial_map_of(map, RADIAL_EXTENT_RP, out)
+}
+
+/// Writes `radial_map.csv` into the folder `out` (atomically): one row per sector, `r_lo`,
+/// `r_hi` (in particle radii, the map reaching `extent_rp`), `theta_lo`, `theta_hi`
+/// (degrees from the field axis), the mean neighbour count per particle (App. E's map) and
+/// the count normalised by the sector volume and the bed's number density (1 for a random
+/// bed; docs/DEVIATIONS.md R-8).
+pub fn write_radial_map_of(map: &RadialMap, extent_rp: f64, out: &Path) -> Result<(), RunError> {
     let (counts, density) = (map.mean_counts(), map.density());
     let mut text = String::from("r_lo_rp,r_hi_rp,theta_lo_deg,theta_hi_deg,mean_count,density\n");
-    let dr = 8.0 / map.n_r as f64;
+    let dr = extent_rp / map.n_r as f64;
     let dt = 180.0 / map.n_theta as f64;
     for ir in 0..map.n_r {
         for it in 0..map.n_theta {
