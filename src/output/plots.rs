@@ -122,7 +122,7 @@ pub fn write_all(run: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let radial = run.join("radial_map.csv");
     if radial.is_file() {
         let path = dir.join("radial_map.png");
-        draw_radial(&Table::read(&radial)?, &radial, &path)?;
+        draw_radial_map(&radial, &path)?;
         written.push(path);
     }
     Ok(written)
@@ -251,6 +251,13 @@ fn draw_probe(t: &Table, csv: &Path, path: &Path) -> Result<(), PlotError> {
         root.present()
     };
     draw().map_err(fail(path))
+}
+
+/// Draws the radial map of the file `csv` (a `radial_map.csv`, of a run or of `magbed
+/// radial`) into the PNG `path`: a polar heat map of the normalised density, r in particle
+/// radii, the field axis vertical and marked, with a colour bar.
+pub fn draw_radial_map(csv: &Path, path: &Path) -> Result<(), PlotError> {
+    draw_radial(&Table::read(csv)?, csv, path)
 }
 
 fn draw_radial(t: &Table, csv: &Path, path: &Path) -> Result<(), PlotError> {
