@@ -222,6 +222,92 @@ impl RadialMap {
     }
 }
 
+impl RadialMap {
+    /// Frames accumulated.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Adds the frames of `other`, a map of the same sectors (the same `r_max`, `n_r`,
+    /// `n_theta`), as if they had been added to this one: the counts and centres summed, the
+    /// frames' number densities carried over.
+    pub fn merge(&mut self, other: &RadialMap) -> Result<()> {
+        if other.r_max != self.r_max || other.n_r != self.n_r || other.n_theta != self.n_theta {
+            return Err(ModelError::OutOfRange {
+                model: "App. E radial distribution map",
+                quantity: "sectors",
+                value: other.r_max,
+                allowed: "a map of the same r_max and sectors",
+            });
+        }
+        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
+            *a += b;
+        }
+        self.centres += other.centres;
+        self.density_sum += other.density_sum;
+        self.frames += other.frames;
+        Ok(())
+    }
+
+    /// The normalised density ([`Self::density`]) of a region of the map: the sectors whose
+    /// mid-radius lies in `r` (m) and whose mid-angle lies in one of `theta` (radians from
+    /// the axis), as one region — its neighbours over the neighbours a random bed would put
+    /// in its volume, i.e. the sectors' densities averaged with their volumes as weights.
+    /// `None` if no sector lies in it or the map has no centres.
+    pub fn region_density(
+        &self,
+        r: std::ops::Range<f64>,
+        theta: &[std::ops::Range<f64>],
+    ) -> Option<f64> {
+        if self.centres == 0 || self.frames == 0 {
+            return None;
+        }
+        let dr = self.r_max / self.n_r as f64;
+        let dt = PI / self.n_theta as f64;
+        let (mut count, mut volume) = (0u64, 0.0);
+        for ir in 0..self.n_r {
+            if !r.contains(&((ir as f64 + 0.5) * dr)) {
+                continue;
+            }
+            for it in 0..self.n_theta {
+                let mid = (it as f64 + 0.5) * dt;
+                if theta.iter().any(|t| t.contains(&mid)) {
+                    count += self.counts[ir * self.n_theta + it];
+                    volume += self.sector_volume(ir, it);
+                }
+            }
+        }
+        if volume == 0.0 {
+            return None;
+        }
+        let n = self.density_sum / self.frames as f64;
+        Some(count as f64 / (self.centres as f64 * n * volume))
+    }
+
+    /// The chain signature of a bed of beads of radius `r_p` (m): in the contact shell
+    /// 1.75 r_p ≤ r < 2.5 r_p, the normalised density within 30° of the axis at either end
+    /// (θ < 30° or θ > 150°) over the density within 60°–120° of it ([`Self::region_density`]
+    /// of each). Beads chained along the axis give well above 1, beads side by side across it
+    /// below 1, an isotropic bed 1. `None` if the map has no centres, does not reach the
+    /// shell, or finds no neighbour across the axis.
+    pub fn chain_signature(&self, r_p: f64) -> Option<f64> {
+        let (along, across) = self.chain_densities(r_p)?;
+        (across > 0.0).then(|| along / across)
+    }
+
+    /// The two densities of [`Self::chain_signature`]: (along the axis, across it).
+    pub fn chain_densities(&self, r_p: f64) -> Option<(f64, f64)> {
+        if r_p.is_nan() || r_p <= 0.0 || self.r_max < 2.5 * r_p * (1.0 - 1e-12) {
+            return None;
+        }
+        let shell = 1.75 * r_p..2.5 * r_p;
+        let deg = |a: f64, b: f64| a.to_radians()..b.to_radians();
+        let along = self.region_density(shell.clone(), &[deg(0.0, 30.0), deg(150.0, 180.0)])?;
+        let across = self.region_density(shell, &[deg(60.0, 120.0)])?;
+        Some((along, across))
+    }
+}
+
 /// One frame of [`RadialMap::add_frame`]: what counting a pair needs.
 struct Frame<'a> {
     positions: &'a [Vec3],
