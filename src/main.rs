@@ -57,6 +57,21 @@ enum Command {
         /// The run folder (holding timeseries.csv).
         run_dir: PathBuf,
     },
+    /// App. E's radial distribution map of a run's checkpoints (each one frame, all of one
+    /// case), with the axis and box of the run's own map but a chosen reach: writes
+    /// OUT/radial_map.csv, OUT/radial_map.png and OUT/radial_summary.json (with the chain
+    /// signature: the contact shell's density along the field over across it).
+    Radial {
+        /// The checkpoints (.mbck) of one case.
+        checkpoints: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// The map's reach in particle radii (radial sectors of r_p/4; at least 2.5, a
+        /// multiple of 0.25).
+        #[arg(long, value_name = "R", default_value_t = 8.0)]
+        extent: f64,
+    },
     /// Print an embedded case as commented TOML, to start a case of one's own from
     /// (`magbed case default > my_case.toml`), or the reference of every case key.
     Case {
@@ -282,6 +297,11 @@ fn main() -> ExitCode {
             timeline,
         } => check(&file, particlex, timeline.as_deref()),
         Command::Plot { run_dir } => plot_run(&run_dir),
+        Command::Radial {
+            checkpoints,
+            out,
+            extent,
+        } => radial(&checkpoints, extent, &out),
         Command::Case { which } => {
             say(match which {
                 EmbeddedCase::Default => magbed::case::DEFAULT_TOML.to_string(),
@@ -844,6 +864,13 @@ fn sweep(action: SweepAction) -> Result<(), Failure> {
 }
 
 /// Draws the pictures of the run folder `dir` and says where they went.
+fn radial(checkpoints: &[PathBuf], extent: f64, out: &std::path::Path) -> Result<(), String> {
+    let summary =
+        magbed::run::radial::write_radial(checkpoints, extent, out).map_err(|e| e.to_string())?;
+    say(&format!("{}; written to {}", summary.line(), out.display()));
+    Ok(())
+}
+
 fn plot_run(dir: &std::path::Path) -> Result<(), String> {
     let written = magbed::output::plots::write_all(dir).map_err(|e| e.to_string())?;
     for path in written {

@@ -7,6 +7,8 @@
 //! - [`case_run`]: a case file turned into a coupled bed, run to its end with VTK frames, a
 //!   CSV time series and a JSON summary, checkpoints and restarts.
 //! - [`checkpoint`]: the checkpoint file (complete state, format version, case hash).
+//! - [`radial`]: the radial map of a run's checkpoints (`magbed radial`), its chain
+//!   signature.
 //! - [`settle`]: the case's beads poured into the liquid at rest and settled into a bed
 //!   file (`magbed settle`).
 //! - [`folder`]: the output folder (another run's outputs refused or cleared, a restart's
@@ -19,6 +21,7 @@ pub mod checkpoint;
 pub mod coupled;
 pub mod folder;
 pub mod invariants;
+pub mod radial;
 pub mod settle;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
