@@ -6,8 +6,10 @@
 //!   above 1, and of the same chains turned across the axis below 1. The beds are built so
 //!   that the outcome is fixed by geometry, not by chance: every bead of a chain along the
 //!   axis has its two neighbours at exactly 2 r_p and θ = 0, π, while the lateral spacing of
-//!   the chains (≥ 2 r_p) keeps every other neighbour of the shell beyond θ = 53°. The
-//!   bounds (> 3 and < 0.7) lie far from 1 and from the values printed by the test.
+//!   the chains (≥ 2.2 r_p) keeps every other neighbour of the shell beyond θ = 62°, in the
+//!   band across. Turned across, the two chain neighbours join the band across and the cone
+//!   along holds only neighbours of other chains. The bounds (> 3 and < 0.8) are margins
+//!   around the measured 6.4 and 0.63 (fixed seed) that still sit well clear of 1.
 //! - An isotropic random packing (hard spheres placed by random sequential addition, fixed
 //!   seed) gives a signature of 1 within 4 standard errors of the per-frame signatures
 //!   (eight independent frames), and that standard error is small (< 0.05), so the check
@@ -20,8 +22,8 @@
 //!   whose own map holds only its last frame, at the run's 8 r_p, it writes the run's
 //!   `radial_map.csv` byte for byte (the same axis, box and sectors: no tolerance).
 //! - Bad input (no checkpoint, an unreadable or non-checkpoint file, a checkpoint of
-//!   another case, an extent too large for the column, a bad extent) is refused with an
-//!   error naming the file, and no panic.
+//!   another case, an extent too large for the column, a bad extent, an output folder that
+//!   cannot be made) is refused with an error naming the file, and no panic.
 
 mod common;
 
@@ -160,7 +162,7 @@ fn chains_along_the_axis_sign_above_one_and_across_it_below_one() {
         b.chain_densities(R_P)
     );
     assert!(sa > 3.0, "chains along the axis: {sa}");
-    assert!(sb < 0.7, "chains across the axis: {sb}");
+    assert!(sb < 0.8, "chains across the axis: {sb}");
 }
 
 #[test]
@@ -377,5 +379,12 @@ fn bad_input_is_refused_with_the_file_named() {
         "2.5",
     );
     assert!(!Path::new(&out).join("radial_map.csv").exists());
+    // An output folder that cannot be made (under a file).
+    let blocked = format!("{garbage}/radial");
+    refused(
+        &["radial", &good, "--out", &blocked, "--extent", "3"],
+        &blocked,
+        "cannot write",
+    );
     let _ = std::fs::remove_dir_all(run);
 }

@@ -92,7 +92,16 @@ pub enum RadialError {
         /// What failed.
         source: RunError,
     },
-    /// An output could not be written.
+    /// `radial_map.csv` could not be written (the error names the file).
+    #[error("{0}")]
+    Map(RunError),
+    /// `radial_map.png` could not be drawn (the error names the file).
+    #[error("{0}")]
+    Plot(#[from] crate::plot::PlotError),
+    /// `radial_summary.json` could not be written (the error names the file).
+    #[error("{0}")]
+    Write(#[from] crate::output::OutputError),
+    /// The folder could not be made, or the summary not serialised.
     #[error("{path}: cannot write: {reason}")]
     Output {
         /// The file or folder.
@@ -299,14 +308,14 @@ pub fn write_radial(
         move |e: String| RadialError::Output { path, reason: e }
     };
     std::fs::create_dir_all(out).map_err(|e| output(out)(e.to_string()))?;
-    write_radial_map_of(&map, extent_rp, out).map_err(|e| output(out)(e.to_string()))?;
-    let png = out.join("radial_map.png");
-    crate::output::plots::draw_radial_map(&out.join("radial_map.csv"), &png)
-        .map_err(|e| output(&png)(e.reason))?;
+    write_radial_map_of(&map, extent_rp, out).map_err(RadialError::Map)?;
+    crate::output::plots::draw_radial_map(
+        &out.join("radial_map.csv"),
+        &out.join("radial_map.png"),
+    )?;
     let json_path = out.join("radial_summary.json");
     let json =
         serde_json::to_string_pretty(&summary).map_err(|e| output(&json_path)(e.to_string()))?;
-    crate::output::write_atomically(&json_path, format!("{json}\n").as_bytes())
-        .map_err(|e| output(&json_path)(e.to_string()))?;
+    crate::output::write_atomically(&json_path, format!("{json}\n").as_bytes())?;
     Ok(summary)
 }
