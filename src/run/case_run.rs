@@ -45,7 +45,8 @@
 //!   rows the Eq. 5.1-2 slope is fitted on (the time series' `probe_gradient`);
 //! - `radial_map.csv` — App. E's radial distribution map of the bed (neighbours around
 //!   each bead by distance and angle from the field), accumulated at every frame from
-//!   `output.radial_start`;
+//!   `output.radial_start` (not written if no bead lies 8 r_p inside the bed; `magbed
+//!   radial`, [`crate::run::radial`], maps a run's checkpoints with a shorter reach);
 //! - `final_bed.txt` — the bed at the end (Particle-X's WRITEPARTLOC), a bed file that
 //!   `method.initial_positions = { kind = "file", path = ... }` starts another run from;
 //! - `summary.json` — the final figures and the throughput (particle-steps per second), the
