@@ -4,6 +4,7 @@
 #
 #   sh validation/campaign.sh            # all of it: build, plan, settle, run, collect, report
 #   sh validation/campaign.sh extend     # carry on the runs whose bed still drifts (> 1 %)
+#   sh validation/campaign.sh appendix_e # App. E's maps at 8 LPM from the runs' checkpoints
 #   sh validation/campaign.sh collect    # copy the completed runs into validation/results/campaign/
 #   sh validation/campaign.sh report     # collect, then the report into validation/results/campaign/
 #
@@ -111,6 +112,42 @@ extend() {
     done
 }
 
+appendix_e() {
+    # App. E at 8 LPM, every current, with the correction: the radial map of each run's last
+    # checkpoints (the window's last seconds) out to 4 r_p (8 r_p does not fit between the
+    # reduced section's z-walls), its polar picture and the chain signature against B0.
+    # Needs the checkpoints, so it runs where the runs ran; the kept maps stay.
+    (cd "$ROOT" && cargo build --release --bin magbed)
+    now=${CARGO_TARGET_DIR:-$ROOT/target}/release/magbed
+    out=$KEEP/appendix_e
+    mkdir -p "$out"
+    for dir in "$RUNS"/reduced_8LPM_*A_on; do
+        job=$(basename "$dir")
+        [ -f "$out/$job/radial_summary.json" ] && continue
+        grep -q '"status": *"completed"' "$dir/summary.json" 2>/dev/null || continue
+        set -- "$dir"/checkpoints/*.mbck
+        [ -f "$1" ] || continue
+        "$now" radial "$@" --out "$out/$job" --extent 4
+    done
+    {
+        echo "job,current_a,b0_t,frames,signature,signature_se,along,across"
+        for f in "$out"/reduced_8LPM_*A_on/radial_summary.json; do
+            [ -f "$f" ] || continue
+            job=$(basename "$(dirname "$f")")
+            amps=$(echo "$job" | sed 's/reduced_8LPM_\([0-9]*\)A_on/\1/')
+            b0=$(sed -n 's/^b0 = \[[^,]*, *\([^,]*\),.*/\1/p' "$RUNS/$job/case.toml" 2>/dev/null || true)
+            awk -v job="$job" -v a="$amps" -v b="$b0" '
+                /"frames"/ { gsub(/[ ,]/, "", $2); fr = $2 }
+                /"along"/ { gsub(/[ ,]/, "", $2); al = $2 }
+                /"across"/ { gsub(/[ ,]/, "", $2); ac = $2 }
+                /"ratio"/ { gsub(/[ ,]/, "", $2); r = $2 }
+                /"standard_error"/ { gsub(/[ ,]/, "", $2); se = $2 }
+                END { printf "%s,%s,%s,%s,%s,%s,%s,%s\n", job, a, b, fr, r, se, al, ac }
+            ' FS=: "$f"
+        done | sort -t, -k2 -n
+    } > "$out/signature.csv"
+}
+
 collect() {
     mkdir -p "$KEEP/runs"
     for dir in "$RUNS"/*/; do
@@ -149,6 +186,7 @@ case $what in
         collect
         extend
         collect
+        appendix_e
         settle full           # the full section last: its bed alone settles for about 30 min
         run full || true
         extend
@@ -157,6 +195,7 @@ case $what in
         ;;
     collect) collect ;;
     extend) extend; collect ;;
+    appendix_e) appendix_e ;;
     report) collect; report ;;
-    *) echo "campaign.sh: expected no argument, extend, collect or report, not $what" >&2; exit 2 ;;
+    *) echo "campaign.sh: expected no argument, extend, appendix_e, collect or report, not $what" >&2; exit 2 ;;
 esac
