@@ -4,8 +4,14 @@
 //!   computing the voidage, interpolating the fluid to the particles, applying the fluid's
 //!   forces and advancing the particle engine, with the particles' reaction accumulated for
 //!   the fluid; then the averaged reaction and one SIMPLE step of the fluid.
-//! - [`case_run`]: a case file turned into a coupled bed, run to its end with VTK frames, a
-//!   CSV time series and a JSON summary, checkpoints and restarts.
+//! - [`assemble`]: a case turned into a coupled bed (the bed it starts from, the engine, the
+//!   fluid, the coupling) and the measures of a bed a run reports (its 95 % height, the
+//!   voidage of that height and of the interior).
+//! - [`case_run`]: the run's loop: to its end time with frames, time series, summary,
+//!   checkpoints, restarts and signals.
+//! - [`records`]: what a run records: the time series' rows, the summary, progress.
+//! - [`frames`]: what a run writes with its frames: VTK frames, the probe's profile, App. E's
+//!   radial map.
 //! - [`checkpoint`]: the checkpoint file (complete state, format version, case hash).
 //! - [`radial`]: the radial map of a run's checkpoints (`magbed radial`), its chain
 //!   signature.
@@ -16,12 +22,15 @@
 //! - [`invariants`]: the run-time checks (solid volume, momentum exchange, containment,
 //!   finite fields).
 
+pub mod assemble;
 pub mod case_run;
 pub mod checkpoint;
 pub mod coupled;
 pub mod folder;
+pub mod frames;
 pub mod invariants;
 pub mod radial;
+pub mod records;
 pub mod settle;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
