@@ -274,6 +274,26 @@ fn branch_rows() -> Vec<(f64, Vec3, Vec3, Vec3, Vec3)> {
     ]
 }
 
+/// The interpolation stage of beads at `x` in the fields `u`, `eps_old` and `eps`.
+fn interpolation_stage(
+    x: &[Vec3],
+    [ux, uy, uz]: [Array; 3],
+    eps_old: Array,
+    eps: Array,
+) -> (Stage, Vec<(String, Array)>) {
+    (
+        Stage::Interpolation,
+        vec![
+            ("positions".into(), vectors_array(x)),
+            ("u_x".into(), ux),
+            ("u_y".into(), uy),
+            ("u_z".into(), uz),
+            ("eps_old".into(), eps_old),
+            ("eps".into(), eps),
+        ],
+    )
+}
+
 /// A case's stages with their input arrays (by name) before the references are computed.
 struct Planned {
     name: &'static str,
@@ -299,17 +319,7 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
         case,
         stages: vec![
             (Stage::Voidage, vec![("positions".into(), vectors_array(&x))]),
-            (
-                Stage::Interpolation,
-                vec![
-                    ("positions".into(), vectors_array(&x)),
-                    ("u_x".into(), ux),
-                    ("u_y".into(), uy),
-                    ("u_z".into(), uz),
-                    ("eps_old".into(), eps_old),
-                    ("eps".into(), eps),
-                ],
-            ),
+            interpolation_stage(&x, [ux, uy, uz], eps_old, eps),
         ],
     });
 
@@ -355,17 +365,7 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
         case,
         stages: vec![
             (Stage::Voidage, vec![("positions".into(), vectors_array(&x))]),
-            (
-                Stage::Interpolation,
-                vec![
-                    ("positions".into(), vectors_array(&x)),
-                    ("u_x".into(), ux),
-                    ("u_y".into(), uy),
-                    ("u_z".into(), uz),
-                    ("eps_old".into(), eps_old),
-                    ("eps".into(), eps),
-                ],
-            ),
+            interpolation_stage(&x, [ux, uy, uz], eps_old, eps),
             (
                 Stage::FluidForces,
                 vec![
@@ -576,15 +576,6 @@ pub struct CheckReport {
     pub passed: bool,
 }
 
-fn unravel(mut flat: u64, shape: &[u64]) -> Vec<u64> {
-    let mut index = vec![0; shape.len()];
-    for (slot, &n) in index.iter_mut().zip(shape).rev() {
-        *slot = flat % n.max(1);
-        flat /= n.max(1);
-    }
-    index
-}
-
 fn compare(c: &Array, r: &Array, tol: &Tolerance) -> (bool, f64, Option<f64>, Vec<u64>) {
     let mut ok = true;
     let (mut max_abs, mut max_rel) = (0.0f64, None::<f64>);
@@ -610,7 +601,7 @@ fn compare(c: &Array, r: &Array, tol: &Tolerance) -> (bool, f64, Option<f64>, Ve
             max_rel = Some(max_rel.map_or(rel, |m: f64| m.max(rel)));
         }
     }
-    (ok, max_abs, max_rel, unravel(worst as u64, &r.shape))
+    (ok, max_abs, max_rel, npy::unravel(worst as u64, &r.shape))
 }
 
 /// Reads a suite's `suite.json`.

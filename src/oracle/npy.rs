@@ -137,7 +137,8 @@ impl Expect {
     }
 }
 
-fn unravel(mut flat: u64, shape: &[u64]) -> Vec<u64> {
+/// The multi-index of the `flat`-th element of an array of `shape` in C order.
+pub(crate) fn unravel(mut flat: u64, shape: &[u64]) -> Vec<u64> {
     let mut index = vec![0; shape.len()];
     for (slot, &n) in index.iter_mut().zip(shape).rev() {
         *slot = flat % n.max(1);
