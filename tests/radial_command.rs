@@ -32,6 +32,8 @@ use std::process::Command;
 
 use magbed::Vec3;
 use magbed::analysis::RadialMap;
+use magbed::particles::Domain;
+use magbed::particles::state::random_without_overlap;
 use magbed::run::checkpoint::{self, Checkpoint};
 use magbed::run::radial::signature;
 use magbed::run::{Quiet, RunOptions, run_with};
@@ -94,48 +96,13 @@ fn chains_along_y(seed: u64) -> Vec<Vec3> {
 }
 
 /// Hard spheres of radius r_p placed at random in the cube (random sequential addition, no
-/// overlap) up to a solid fraction of about 0.3: a packing with no preferred direction.
+/// overlap, the library's `random_without_overlap`, centres anywhere in the cube) up to a
+/// solid fraction of about 0.3: a packing with no preferred direction.
 fn random_packing(seed: u64) -> Vec<Vec3> {
-    let mut rng = XorShift(seed);
     let side = SIDE * R_P;
     let target = (0.3 * side.powi(3) / (4.0 / 3.0 * std::f64::consts::PI * R_P.powi(3))) as usize;
-    // Cells of side 2 r_p: an overlapping bead is in the same or an adjacent cell.
-    let n = (SIDE / 2.0) as usize;
-    let mut cells: Vec<Vec<Vec3>> = vec![Vec::new(); n * n * n];
-    let cell = |p: &Vec3| -> [usize; 3] {
-        std::array::from_fn(|k| ((p[k] / (2.0 * R_P)) as usize).min(n - 1))
-    };
-    let mut positions = Vec::new();
-    let mut attempts = 0;
-    while positions.len() < target && attempts < 2_000_000 {
-        attempts += 1;
-        let p = Vec3::new(rng.next() * side, rng.next() * side, rng.next() * side);
-        let c = cell(&p);
-        let mut free = true;
-        'search: for dz in -1i64..=1 {
-            for dy in -1i64..=1 {
-                for dx in -1i64..=1 {
-                    let q = [c[0] as i64 + dx, c[1] as i64 + dy, c[2] as i64 + dz];
-                    if q.iter().any(|&v| v < 0 || v >= n as i64) {
-                        continue;
-                    }
-                    let k = (q[2] as usize * n + q[1] as usize) * n + q[0] as usize;
-                    if cells[k]
-                        .iter()
-                        .any(|o| (o - p).norm_squared() < (2.0 * R_P).powi(2))
-                    {
-                        free = false;
-                        break 'search;
-                    }
-                }
-            }
-        }
-        if free {
-            cells[(c[2] * n + c[1]) * n + c[0]].push(p);
-            positions.push(p);
-        }
-    }
-    positions
+    let region = Domain::new(Vec3::repeat(-R_P), Vec3::repeat(side + R_P)).unwrap();
+    random_without_overlap(&region, target, 2.0 * R_P, seed).unwrap()
 }
 
 #[test]
