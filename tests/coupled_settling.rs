@@ -26,11 +26,17 @@ use magbed::coupling::FluidForceModel;
 use magbed::fluid::{FluidConfig, FluidSolver, FluidState, Grid, Inlet};
 use magbed::particles::{Domain, Engine, EngineConfig, ParticleState};
 use magbed::properties::{Fluid, Particle};
-use magbed::run::{Coupled, CoupledConfig};
+use magbed::run::{Coupled, CoupledConfig, RunError};
 
 fn bed(implicit_drag: bool) -> Coupled {
+    parts(Vec3::new(0.02, 0.08, 0.02), 50, implicit_drag).unwrap()
+}
+
+/// The bead of the test in a particle domain from the origin to `hi`, coupled to the 4 × 16
+/// × 4 grid of 5 mm cells (0.02 × 0.08 × 0.02 m) with `dt_ratio` particle steps per 0.01 s.
+fn parts(hi: Vec3, dt_ratio: usize, implicit_drag: bool) -> Result<Coupled, RunError> {
     let species = Particle::thesis();
-    let domain = Domain::new(Vec3::zeros(), Vec3::new(0.02, 0.08, 0.02)).unwrap();
+    let domain = Domain::new(Vec3::zeros(), hi).unwrap();
     let mut config = EngineConfig::thesis(&species, domain).unwrap();
     config.fluid = Some(Fluid::water());
     let state = ParticleState::at_rest(species, vec![Vec3::new(0.0101, 0.0712, 0.0098)]).unwrap();
@@ -52,7 +58,7 @@ fn bed(implicit_drag: bool) -> Coupled {
         engine,
         fluid,
         CoupledConfig {
-            dt_ratio: 50,
+            dt_ratio,
             cell_ratio: 1,
             forces,
             implicit_drag,
@@ -61,7 +67,36 @@ fn bed(implicit_drag: bool) -> Coupled {
             path: Default::default(),
         },
     )
-    .unwrap()
+}
+
+#[test]
+fn parts_that_do_not_fit_are_refused_with_their_evidence() {
+    // The particle domain 1 mm shorter than the grid along y: the axis and both extents.
+    match parts(Vec3::new(0.02, 0.079, 0.02), 50, false).map(|_| ()) {
+        Err(RunError::DomainMismatch {
+            axis: 1,
+            extent,
+            lo,
+            hi,
+        }) => {
+            // 16 cells of 5 mm, as the grid sums them (to round-off of the product).
+            assert!((extent - 0.08).abs() < 1e-15, "{extent}");
+            assert_eq!((lo, hi), (0.0, 0.079));
+        }
+        other => panic!("{other:?}"),
+    }
+    // The thesis's particle step 2·10⁻⁴ s × 49 is not the fluid's 0.01 s; 0 sub-steps never is.
+    for dt_ratio in [49, 0] {
+        let e = parts(Vec3::new(0.02, 0.08, 0.02), dt_ratio, false)
+            .err()
+            .expect("refused");
+        assert!(
+            matches!(e, RunError::StepMismatch { particle_dt, dt_ratio: given, fluid_dt }
+                if (particle_dt, given, fluid_dt) == (2e-4, dt_ratio, 0.01)),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("DTRATIO"), "{e}");
+    }
 }
 
 /// Di Felice drag on a resting sphere at slip w and voidage ε, written out (Eqs. 2.2-10..12).

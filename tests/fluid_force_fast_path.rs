@@ -29,7 +29,8 @@
 //! sweep that also counts that every branch was reached.
 
 use magbed::coupling::particle_forces::{
-    FluidForce, FluidForceInputs, FluidForceModel, LANES, fluid_force, fluid_forces_isa,
+    BeadInFluid, FluidForce, FluidForceInputs, FluidForceModel, LANES, fluid_force,
+    fluid_forces_isa,
 };
 use magbed::drag::drag_force;
 use magbed::kernels::Isa;
@@ -153,11 +154,21 @@ struct Input {
     omega: Vec3,
 }
 
+impl Input {
+    fn bead(&self) -> BeadInFluid {
+        BeadInFluid {
+            eps: self.eps,
+            u: self.u,
+            curl_u: self.curl_u,
+            v: self.v,
+            omega: self.omega,
+        }
+    }
+}
+
 /// Compares `fluid_force` with [`reference`] on `x`; returns the reference's result.
 fn check(x: &Input) -> std::result::Result<Result<FluidForce>, String> {
-    let new = fluid_force(
-        &x.model, &x.fluid, x.d_p, x.eps, x.u, x.curl_u, x.v, x.omega,
-    );
+    let new = fluid_force(&x.model, &x.fluid, x.d_p, &x.bead());
     let old = reference(
         &x.model, &x.fluid, x.d_p, x.eps, x.u, x.curl_u, x.v, x.omega,
     );
@@ -631,11 +642,7 @@ fn fluid_forces_of_a_block_equal_fluid_force_lane_by_lane_for_every_isa() {
         // What fluid_force gives lane by lane: all results, or the first error.
         let want: Result<Vec<FluidForce>> = lanes[..n]
             .iter()
-            .map(|x| {
-                fluid_force(
-                    &x.model, &x.fluid, x.d_p, x.eps, x.u, x.curl_u, x.v, x.omega,
-                )
-            })
+            .map(|x| fluid_force(&x.model, &x.fluid, x.d_p, &x.bead()))
             .collect();
         for &isa in &isas {
             let mut out = [FluidForce::default(); LANES];

@@ -9,7 +9,7 @@
 //! factor of the thesis's strongest field is `1 − 0.56 Б^0.62` with its Б (Eq. 2.3-13).
 
 use magbed::Vec3;
-use magbed::coupling::{FluidForceModel, drag_factor_for_field, fluid_force};
+use magbed::coupling::{BeadInFluid, FluidForceModel, drag_factor_for_field, fluid_force};
 use magbed::drag::{DragCorrection, drag_force};
 use magbed::properties::{Fluid, Particle};
 use magbed::torque::ViscousTorque;
@@ -32,11 +32,13 @@ fn uniform_flow_gives_drag_only() {
         &model(0.8),
         &w,
         D,
-        0.7,
-        u,
-        Vec3::zeros(),
-        Vec3::zeros(),
-        Vec3::zeros(),
+        &BeadInFluid {
+            eps: 0.7,
+            u,
+            curl_u: Vec3::zeros(),
+            v: Vec3::zeros(),
+            omega: Vec3::zeros(),
+        },
     )
     .unwrap();
     let exact = drag_force(&w, D, 0.7, u, Vec3::zeros(), 0.8).unwrap();
@@ -60,11 +62,13 @@ fn spinning_bead_in_still_water_gets_the_viscous_torque() {
             &model(1.0),
             &w,
             D,
-            1.0,
-            Vec3::zeros(),
-            Vec3::zeros(),
-            Vec3::zeros(),
-            spin,
+            &BeadInFluid {
+                eps: 1.0,
+                u: Vec3::zeros(),
+                curl_u: Vec3::zeros(),
+                v: Vec3::zeros(),
+                omega: spin,
+            },
         )
         .unwrap();
         let exact = law.torque(&w, D, spin).unwrap();
@@ -86,11 +90,13 @@ fn lift_outside_mei_range_is_skipped_and_counted() {
         &model(1.0),
         &w,
         D,
-        0.8,
-        u,
-        curl,
-        Vec3::zeros(),
-        Vec3::zeros(),
+        &BeadInFluid {
+            eps: 0.8,
+            u,
+            curl_u: curl,
+            v: Vec3::zeros(),
+            omega: Vec3::zeros(),
+        },
     )
     .unwrap();
     assert!(!inside.lift_skipped && inside.lift.norm() > 0.0);
@@ -99,11 +105,13 @@ fn lift_outside_mei_range_is_skipped_and_counted() {
         &model(1.0),
         &w,
         D,
-        0.8,
-        u,
-        curl * 100.0,
-        Vec3::zeros(),
-        Vec3::zeros(),
+        &BeadInFluid {
+            eps: 0.8,
+            u,
+            curl_u: curl * 100.0,
+            v: Vec3::zeros(),
+            omega: Vec3::zeros(),
+        },
     )
     .unwrap();
     assert!(outside.lift_skipped);

@@ -22,6 +22,7 @@ mod common;
 use magbed::analysis::packing::packing_figures;
 use magbed::case::{Case, InitialPositions};
 use magbed::particles::state::{format_bed, parse_bed};
+use magbed::run::RunError;
 use magbed::run::settle::{SettleOptions, settle, settling_case};
 use magbed::{Vec3, run};
 
@@ -223,45 +224,64 @@ fn settling_closes_the_inlet_and_pours_at_random() {
 
 #[test]
 fn settle_refuses_options_out_of_range_and_reports_an_unsettled_bed() {
+    // Each refusal is a typed error carrying its evidence (the option and the value, the
+    // time and the energy reached, the densities), and its message says the same.
     let case = pour_case();
     let base = std::path::Path::new(".");
     let error = |case: &Case, o: SettleOptions| match settle(case, base, &o, None, &mut |_| {}) {
         Ok(_) => panic!("settled against {o:?}"),
-        Err(e) => e.to_string(),
+        Err(e) => e,
     };
     let bad = |o: SettleOptions| error(&case, o);
     let d = SettleOptions::default();
-    assert!(
-        bad(SettleOptions {
-            tolerance: 0.0,
-            ..d.clone()
-        })
-        .contains("tolerance 0")
-    );
-    assert!(
-        bad(SettleOptions {
-            hold: 0,
-            ..d.clone()
-        })
-        .contains("hold")
-    );
-    assert!(
-        bad(SettleOptions {
-            max_time: f64::NAN,
-            ..d.clone()
-        })
-        .contains("max time NaN")
-    );
+    let option = |e: &RunError| match e {
+        RunError::BadOption { option, value, .. } => (*option, value.clone()),
+        other => panic!("{other:?}"),
+    };
+    let e = bad(SettleOptions {
+        tolerance: 0.0,
+        ..d.clone()
+    });
+    assert_eq!(option(&e), ("settle tolerance", "0".to_string()));
+    assert!(e.to_string().contains("tolerance 0"), "{e}");
+    let e = bad(SettleOptions {
+        hold: 0,
+        ..d.clone()
+    });
+    assert_eq!(option(&e), ("settle hold", "0".to_string()));
+    let e = bad(SettleOptions {
+        max_time: f64::NAN,
+        ..d.clone()
+    });
+    assert_eq!(option(&e), ("settle max time", "NaN s".to_string()));
+    assert!(e.to_string().contains("max time NaN"), "{e}");
     // Two fluid steps are not enough for beads that start 0.05 m up to come to rest.
     let e = bad(SettleOptions {
         max_time: 0.02,
         ..d.clone()
     });
-    assert!(e.contains("not at rest after 0.02 s"), "{e}");
+    match &e {
+        RunError::NotSettled {
+            time,
+            kinetic,
+            tolerance,
+        } => {
+            // 2 fluid steps of 0.01 s; the time is a sum of steps, so to round-off.
+            assert!((time - 0.02).abs() < 1e-12, "{e}");
+            assert!(kinetic > tolerance && *tolerance == d.tolerance, "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(e.to_string().contains("not at rest after 0.02 s"), "{e}");
     let mut floating = case.clone();
     floating.particles.density = 990.0;
     let e = error(&floating, d.clone());
-    assert!(e.contains("do not settle"), "{e}");
+    assert!(
+        matches!(e, RunError::Buoyant { particle_density, fluid_density, .. }
+            if particle_density == 990.0 && fluid_density == case.fluid.density),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("do not settle"), "{e}");
 }
 
 #[test]

@@ -24,7 +24,8 @@ pub use fluid_fields::{
     StencilBlock, VoidageMap,
 };
 pub use particle_forces::{
-    FluidForce, FluidForceModel, drag_factor_for_field, fluid_force, fluid_force_composed,
+    BeadInFluid, FluidForce, FluidForceModel, drag_factor_for_field, fluid_force,
+    fluid_force_composed,
 };
 pub use path::CouplingPath;
 pub use trilinear::{Lattice, Stencil};

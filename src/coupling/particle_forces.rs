@@ -86,12 +86,27 @@ impl FluidForce {
     }
 }
 
+/// One bead in the fluid: what its fluid forces depend on besides the model, the liquid and
+/// the bead's diameter (stage 2's interpolation and the bead's own motion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeadInFluid {
+    /// Voidage ε at the bead's centre, 0 < ε ≤ 1.
+    pub eps: f64,
+    /// Interstitial fluid velocity u at the centre, m/s.
+    pub u: Vec3,
+    /// Its vorticity ∇×u at the centre, 1/s.
+    pub curl_u: Vec3,
+    /// The bead's velocity v, m/s.
+    pub v: Vec3,
+    /// The bead's spin ω, rad/s.
+    pub omega: Vec3,
+}
+
 /// The fluid's forces and torque on a particle.
 ///
 /// * `fluid` — ρf (kg/m³), μf (Pa·s); `d_p` — particle diameter, m
-/// * `eps` — voidage at the particle, 0 < ε ≤ 1
-/// * `u` — interstitial fluid velocity at the particle, m/s; `curl_u` — its vorticity, 1/s
-/// * `v`, `omega` — the particle's velocity (m/s) and spin (rad/s)
+/// * `bead` — ε at the particle (0 < ε ≤ 1), the interstitial fluid velocity u there (m/s)
+///   and its vorticity (1/s), the particle's velocity (m/s) and spin (rad/s)
 ///
 /// The result (every bit) and the error are those of composing the sub-models
 /// ([`drag_force`], [`saffman_mei`], [`magnus()`], [`rotation_reynolds`],
@@ -105,21 +120,16 @@ impl FluidForce {
 /// `#[inline]`: inlined into a caller's loop over the beads, the call's argument and result
 /// copies go away; inlining changes no floating-point operation (Rust neither contracts nor
 /// reassociates them).
-#[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn fluid_force(
     model: &FluidForceModel,
     fluid: &Fluid,
     d_p: f64,
-    eps: f64,
-    u: Vec3,
-    curl_u: Vec3,
-    v: Vec3,
-    omega: Vec3,
+    bead: &BeadInFluid,
 ) -> Result<FluidForce> {
-    match straight_path(model, fluid, d_p, eps, u, curl_u, v, omega) {
+    match straight_path(model, fluid, d_p, bead) {
         Some(f) => Ok(f),
-        None => composed(model, fluid, d_p, eps, u, curl_u, v, omega),
+        None => composed(model, fluid, d_p, bead),
     }
 }
 
@@ -130,18 +140,23 @@ pub fn fluid_force(
 /// units and ranges as [`fluid_force`], which gives the same bits and errors by its straight
 /// path (`tests/fluid_force_fast_path.rs`); this is the direct coupling path's call
 /// ([`crate::coupling::CouplingPath::Direct`]).
-#[allow(clippy::too_many_arguments)]
 pub fn fluid_force_composed(
     model: &FluidForceModel,
     fluid: &Fluid,
     d_p: f64,
-    eps: f64,
-    u: Vec3,
-    curl_u: Vec3,
-    v: Vec3,
-    omega: Vec3,
+    bead: &BeadInFluid,
 ) -> Result<FluidForce> {
-    composed(model, fluid, d_p, eps, u, curl_u, v, omega)
+    composed(model, fluid, d_p, bead)
+}
+
+/// [`BeadInFluid`] as [`lane`] reads it: the vectors as plain arrays.
+#[derive(Debug, Clone, Copy)]
+struct LaneBead {
+    eps: f64,
+    u: [f64; 3],
+    curl_u: [f64; 3],
+    v: [f64; 3],
+    omega: [f64; 3],
 }
 
 /// One particle's result from [`lane`]: the fields of [`FluidForce`] as plain numbers, and
@@ -174,18 +189,16 @@ struct LaneForce {
 /// in [`composed`]'s sums (`0 + F_SL` holds no −0, so adding a left-out +0 Magnus term
 /// changes no bit).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn lane(
-    model: &FluidForceModel,
-    fluid: &Fluid,
-    d_p: f64,
-    lift_on: bool,
-    torque_on: bool,
-    eps: f64,
-    u: [f64; 3],
-    curl_u: [f64; 3],
-    v: [f64; 3],
-    omega: [f64; 3],
+    (model, fluid, d_p): (&FluidForceModel, &Fluid, f64),
+    (lift_on, torque_on): (bool, bool),
+    LaneBead {
+        eps,
+        u,
+        curl_u,
+        v,
+        omega,
+    }: LaneBead,
 ) -> LaneForce {
     let mut ok = AllHold::new();
     let zero = [0.0; 3];
@@ -287,29 +300,23 @@ fn lane(
 
 /// [`lane`] for the scalar [`fluid_force`]: `None` where the straight path does not hold.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn straight_path(
     model: &FluidForceModel,
     fluid: &Fluid,
     d_p: f64,
-    eps: f64,
-    u: Vec3,
-    curl_u: Vec3,
-    v: Vec3,
-    omega: Vec3,
+    bead: &BeadInFluid,
 ) -> Option<FluidForce> {
     let a = |w: Vec3| [w.x, w.y, w.z];
     let f = lane(
-        model,
-        fluid,
-        d_p,
-        model.lift,
-        model.torque,
-        eps,
-        a(u),
-        a(curl_u),
-        a(v),
-        a(omega),
+        (model, fluid, d_p),
+        (model.lift, model.torque),
+        LaneBead {
+            eps: bead.eps,
+            u: a(bead.u),
+            curl_u: a(bead.curl_u),
+            v: a(bead.v),
+            omega: a(bead.omega),
+        },
     );
     f.ok.then(|| f.into_force())
 }
@@ -398,7 +405,6 @@ pub fn fluid_forces(
 
 /// [`fluid_forces`] compiled for the instruction set `isa` (an unsupported one falls back to
 /// [`Isa::Baseline`]); every version gives the same bits.
-#[allow(clippy::too_many_arguments)]
 pub fn fluid_forces_isa(
     isa: Isa,
     model: &FluidForceModel,
@@ -428,11 +434,13 @@ pub fn fluid_forces_isa(
                 model,
                 fluid,
                 d_p,
-                inputs.eps[l],
-                a(&inputs.u),
-                a(&inputs.curl_u),
-                a(&inputs.v),
-                a(&inputs.omega),
+                &BeadInFluid {
+                    eps: inputs.eps[l],
+                    u: a(&inputs.u),
+                    curl_u: a(&inputs.curl_u),
+                    v: a(&inputs.v),
+                    omega: a(&inputs.omega),
+                },
             )?
         };
     }
@@ -539,16 +547,15 @@ fn block_with<const LIFT: bool, const TORQUE: bool>(
     for l in 0..n.min(LANES) {
         let at = |w: &[[f64; LANES]; 3]| [w[0][l], w[1][l], w[2][l]];
         let f = lane(
-            model,
-            fluid,
-            d_p,
-            LIFT,
-            TORQUE,
-            x.eps[l],
-            at(&x.u),
-            at(&x.curl_u),
-            at(&x.v),
-            at(&x.omega),
+            (model, fluid, d_p),
+            (LIFT, TORQUE),
+            LaneBead {
+                eps: x.eps[l],
+                u: at(&x.u),
+                curl_u: at(&x.curl_u),
+                v: at(&x.v),
+                omega: at(&x.omega),
+            },
         );
         for k in 0..3 {
             out.drag[k][l] = f.drag[k];
@@ -566,17 +573,19 @@ fn block_with<const LIFT: bool, const TORQUE: bool>(
 /// inputs [`straight_path`] leaves to it, which gives the sub-models' errors.
 #[cold]
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
 fn composed(
     model: &FluidForceModel,
     fluid: &Fluid,
     d_p: f64,
-    eps: f64,
-    u: Vec3,
-    curl_u: Vec3,
-    v: Vec3,
-    omega: Vec3,
+    bead: &BeadInFluid,
 ) -> Result<FluidForce> {
+    let BeadInFluid {
+        eps,
+        u,
+        curl_u,
+        v,
+        omega,
+    } = *bead;
     let d = drag_force(fluid, d_p, eps, u, v, model.drag_factor)?;
     let mut out = FluidForce {
         drag: d.force,

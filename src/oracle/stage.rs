@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use super::npy::{self, Array, ArrayError, Expect};
 use crate::Vec3;
 use crate::case::{Case, CaseError};
-use crate::coupling::{CouplingPath, ParticleBoundary, fluid_force_composed};
+use crate::coupling::{BeadInFluid, CouplingPath, ParticleBoundary, fluid_force_composed};
 use crate::run::coupled::{Coupled, ReactionInput, RunError};
 
 /// The stages served.
@@ -329,10 +329,15 @@ pub fn evaluate(
             let d_p = 2.0 * run.case.particles.radius;
             let (mut drag, mut lift, mut torque) = (Vec::new(), Vec::new(), Vec::new());
             for i in 0..n {
-                let f = fluid_force_composed(
-                    &model, &fluid, d_p, eps[i], u[i], curl[i], v[i], omega[i],
-                )
-                .map_err(model_error(stage))?;
+                let bead = BeadInFluid {
+                    eps: eps[i],
+                    u: u[i],
+                    curl_u: curl[i],
+                    v: v[i],
+                    omega: omega[i],
+                };
+                let f =
+                    fluid_force_composed(&model, &fluid, d_p, &bead).map_err(model_error(stage))?;
                 drag.push(f.drag);
                 lift.push(f.lift);
                 torque.push(f.torque);

@@ -27,11 +27,10 @@ pub fn build(case: &Case, base: &Path) -> Result<Coupled, RunError> {
     if let Some(v) = bed.velocities {
         let st = coupled.engine.state_mut();
         if v.len() != st.len() {
-            return Err(RunError::Setup(format!(
-                "the bed file gives {} velocities for {} beads",
-                v.len(),
-                st.len()
-            )));
+            return Err(RunError::BedVelocities {
+                velocities: v.len(),
+                beads: st.len(),
+            });
         }
         st.velocities_mut().copy_from_slice(&v);
     }

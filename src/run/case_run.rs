@@ -178,10 +178,11 @@ impl Series {
                     .map_err(err)?;
                 let len = file.metadata().map_err(err)?.len();
                 if len < bytes {
-                    return Err(RunError::Setup(format!(
-                        "{}: {len} bytes, but the checkpoint was written when it had {bytes}; restart into the run's own output folder",
-                        path.display()
-                    )));
+                    return Err(RunError::SeriesShorter {
+                        path: path.clone(),
+                        len,
+                        recorded: bytes,
+                    });
                 }
                 file.set_len(bytes).map_err(err)?;
                 file.seek(SeekFrom::End(0)).map_err(err)?;
@@ -299,9 +300,11 @@ pub fn run_with(
     if let Some(every) = options.checkpoint_every
         && !(every.is_finite() && every > 0.0)
     {
-        return Err(RunError::Setup(format!(
-            "checkpoint interval {every} s: must be a finite number of seconds > 0"
-        )));
+        return Err(RunError::BadOption {
+            option: "checkpoint interval",
+            value: format!("{every} s"),
+            allowed: "must be a finite number of seconds > 0",
+        });
     }
     std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
     let every = options.checkpoint_every.unwrap_or(f64::INFINITY);
@@ -497,12 +500,12 @@ pub fn run_with(
                 ));
             }
             if let Some((s, t)) = stiffest_exchange
-                && !matches!(
+                && matches!(
                     e,
-                    RunError::Interrupted { .. }
-                        | RunError::Output(_)
-                        | RunError::Checkpoint(_)
-                        | RunError::Setup(_)
+                    RunError::Particles(_)
+                        | RunError::Fluid(_)
+                        | RunError::Model(_)
+                        | RunError::Invariant(_)
                 )
             {
                 message.push_str(&format!("; {}", exchange_note(&s, t)));
@@ -564,8 +567,10 @@ pub fn run_with(
         inputs: SummaryInputs::of(case),
         units: summary_units(),
     };
-    let mut json =
-        serde_json::to_string_pretty(&summary).map_err(|e| RunError::Setup(e.to_string()))?;
+    let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Serialise {
+        what: "the summary",
+        reason: e.to_string(),
+    })?;
     json.push('\n');
     let written = crate::output::write_atomically(&out.join("summary.json"), json.as_bytes());
     // A run that failed reports its own error (its summary may be what could not be written:

@@ -50,9 +50,125 @@ pub enum RunError {
     /// A model function refused its input (e.g. a cell's voidage out of range).
     #[error("{0}")]
     Model(#[from] ModelError),
-    /// The parts do not fit together.
-    #[error("setup: {0}")]
-    Setup(String),
+    /// An option of a run, a settling or a map is out of its range.
+    #[error("{option} {value}: {allowed}")]
+    BadOption {
+        /// The option, as the command line or the API names it.
+        option: &'static str,
+        /// The value given, as written.
+        value: String,
+        /// What the option allows.
+        allowed: &'static str,
+    },
+    /// The fluid grid and the particle domain do not cover the same box.
+    #[error(
+        "the fluid grid covers [0, {extent}] m along axis {axis}, the particle domain [{lo}, {hi}] m"
+    )]
+    DomainMismatch {
+        /// The axis, 0 = x, 1 = y (the column's), 2 = z.
+        axis: usize,
+        /// The grid's extent along it, m.
+        extent: f64,
+        /// The particle domain's bounds along it, m.
+        lo: f64,
+        /// Upper bound, m.
+        hi: f64,
+    },
+    /// The particle step times `DTRATIO` is not the fluid step (App. B.2), or `DTRATIO` is 0.
+    #[error(
+        "particle step {particle_dt} s × DTRATIO {dt_ratio} must equal the fluid step {fluid_dt} s (DTRATIO ≥ 1)"
+    )]
+    StepMismatch {
+        /// The particle engine's step, s.
+        particle_dt: f64,
+        /// Particle sub-steps per fluid step.
+        dt_ratio: usize,
+        /// The fluid's step, s.
+        fluid_dt: f64,
+    },
+    /// The four staggered lattices do not share their six 1-D bases.
+    #[error("the staggered lattices do not share their 1-D bases")]
+    LatticeBases,
+    /// A field given to the run (a stage's voidage, a snapshot's field) has other dimensions
+    /// than the grid's.
+    #[error("{what} has dimensions {found:?} ({values} values), the grid needs {expected:?}")]
+    FieldShape {
+        /// Which field, and from where.
+        what: String,
+        /// Its dimensions.
+        found: [usize; 3],
+        /// The values it holds.
+        values: usize,
+        /// The grid's dimensions for it.
+        expected: [usize; 3],
+    },
+    /// A bed file gives velocities for another number of beads than its positions.
+    #[error("the bed file gives {velocities} velocities for {beads} beads")]
+    BedVelocities {
+        /// Velocities given.
+        velocities: usize,
+        /// Beads in the bed.
+        beads: usize,
+    },
+    /// A snapshot's clock is not finite.
+    #[error("snapshot: time {time} (counted as {step_origin} + {steps} fluid steps)")]
+    SnapshotClock {
+        /// The snapshot's time, s.
+        time: f64,
+        /// The time its step count starts from, s.
+        step_origin: f64,
+        /// Fluid steps since then.
+        steps: u64,
+    },
+    /// A restart's time series is shorter than when its checkpoint was written: the restart
+    /// is into another folder's series.
+    #[error(
+        "{}: {len} bytes, but the checkpoint was written when it had {recorded}; restart into the run's own output folder",
+        path.display()
+    )]
+    SeriesShorter {
+        /// The time series file.
+        path: std::path::PathBuf,
+        /// Its length now, bytes.
+        len: u64,
+        /// Its length when the checkpoint was written, bytes.
+        recorded: u64,
+    },
+    /// Beads no heavier than the liquid (or no gravity): a bed cannot settle.
+    #[error(
+        "beads of {particle_density} kg/m³ in a liquid of {fluid_density} kg/m³ under |g| = {g} m/s² do not settle"
+    )]
+    Buoyant {
+        /// ρ_p, kg/m³.
+        particle_density: f64,
+        /// ρ_f, kg/m³.
+        fluid_density: f64,
+        /// |g|, m/s².
+        g: f64,
+    },
+    /// A settling bed still moves at its time limit.
+    #[error(
+        "the bed is not at rest after {time} s: its kinetic energy per bead is {kinetic:.3e} m g' d_p, above the tolerance {tolerance:e} (raise settle's --max-time, or its --tolerance)"
+    )]
+    NotSettled {
+        /// Simulated time reached, s.
+        time: f64,
+        /// Kinetic energy per bead in units of m g' d_p.
+        kinetic: f64,
+        /// The tolerance it had to fall below, same units.
+        tolerance: f64,
+    },
+    /// A case derived from the given one (the settling's) fails the case checks.
+    #[error("{0}")]
+    Case(Box<crate::case::CaseError>),
+    /// A state or summary could not be serialised.
+    #[error("{what} could not be serialised: {reason}")]
+    Serialise {
+        /// What was being serialised.
+        what: &'static str,
+        /// The serialiser's reason.
+        reason: String,
+    },
     /// An output file could not be written (which file, the operating system's reason).
     #[error("output: {0}")]
     Output(#[from] crate::output::OutputError),
@@ -72,6 +188,12 @@ pub enum RunError {
         /// Fluid steps completed.
         fluid_step: usize,
     },
+}
+
+impl From<crate::case::CaseError> for RunError {
+    fn from(e: crate::case::CaseError) -> Self {
+        RunError::Case(Box::new(e))
+    }
 }
 
 /// The coupling settings.
@@ -221,8 +343,10 @@ impl CoupledSnapshot {
     ///
     /// `summary.json`'s `state_sha256` and `bench_coupled`'s printed digest are this.
     pub fn sha256(&self) -> Result<String, RunError> {
-        let bytes = postcard::to_stdvec(self)
-            .map_err(|e| RunError::Setup(format!("the state could not be serialised: {e}")))?;
+        let bytes = postcard::to_stdvec(self).map_err(|e| RunError::Serialise {
+            what: "the state",
+            reason: e.to_string(),
+        })?;
         Ok(super::sha256_hex(&bytes))
     }
 }
@@ -302,21 +426,21 @@ impl Coupled {
         for a in 0..3 {
             let extent = g.cells[a] as f64 * g.spacing[a];
             if domain.lo[a].abs() > 1e-12 || (domain.hi[a] - extent).abs() > 1e-9 * extent {
-                return Err(RunError::Setup(format!(
-                    "the fluid grid covers [0, {extent}] m along axis {a}, the particle domain [{}, {}] m",
-                    domain.lo[a], domain.hi[a]
-                )));
+                return Err(RunError::DomainMismatch {
+                    axis: a,
+                    extent,
+                    lo: domain.lo[a],
+                    hi: domain.hi[a],
+                });
             }
         }
-        if config.dt_ratio == 0 {
-            return Err(RunError::Setup("DTRATIO must be at least 1".into()));
-        }
         let dt_fluid = engine.config().dt * config.dt_ratio as f64;
-        if (dt_fluid - fluid.config.dt).abs() > 1e-12 * dt_fluid {
-            return Err(RunError::Setup(format!(
-                "particle step × DTRATIO = {dt_fluid} s, but the fluid step is {} s",
-                fluid.config.dt
-            )));
+        if config.dt_ratio == 0 || (dt_fluid - fluid.config.dt).abs() > 1e-12 * dt_fluid {
+            return Err(RunError::StepMismatch {
+                particle_dt: engine.config().dt,
+                dt_ratio: config.dt_ratio,
+                fluid_dt: fluid.config.dt,
+            });
         }
         let radius = engine.state().species().radius();
         let voidage = VoidageMap::new(&g, config.cell_ratio)?;
@@ -324,9 +448,8 @@ impl Coupled {
         let vorticity = [0, 1, 2].map(|_| Field::new(g.cell_dims(), 0.0));
         let exchange = Field::new(g.cell_dims(), 0.0);
         let u_view = [0, 1, 2].map(|d| Field::new(g.face_dims(d), 0.0));
-        let lattices = SharedStencils::new(&FluidLattices::new(&g)).ok_or_else(|| {
-            RunError::Setup("the staggered lattices do not share their 1-D bases".into())
-        })?;
+        let lattices =
+            SharedStencils::new(&FluidLattices::new(&g)).ok_or(RunError::LatticeBases)?;
         let mut run = Coupled {
             lattices,
             centred: CentredFields::new(&g),
@@ -387,19 +510,20 @@ impl Coupled {
         .chain((0..3).map(|d| ("drag", &now.drag[d], &f.drag[d])));
         for (name, a, b) in pairs {
             if a.dims != b.dims || b.data.len() != b.dims.iter().product::<usize>() {
-                return Err(RunError::Setup(format!(
-                    "snapshot: fluid field {name} has dimensions {:?} ({} values), the grid needs {:?}",
-                    b.dims,
-                    b.data.len(),
-                    a.dims
-                )));
+                return Err(RunError::FieldShape {
+                    what: format!("the snapshot's fluid field {name}"),
+                    found: b.dims,
+                    values: b.data.len(),
+                    expected: a.dims,
+                });
             }
         }
         if !f.time.is_finite() || !f.step_origin.is_finite() {
-            return Err(RunError::Setup(format!(
-                "snapshot: time {} (counted as {} + {} fluid steps)",
-                f.time, f.step_origin, f.steps
-            )));
+            return Err(RunError::SnapshotClock {
+                time: f.time,
+                step_origin: f.step_origin,
+                steps: f.steps,
+            });
         }
         self.engine.restore(&snap.engine)?;
         self.fluid.state.clone_from(&snap.fluid);

@@ -34,9 +34,11 @@ pub(super) fn radial_map(case: &Case) -> Result<RadialMap, RunError> {
 pub fn radial_map_of(case: &Case, extent_rp: f64) -> Result<RadialMap, RunError> {
     let n_r = 4.0 * extent_rp;
     if !(n_r.is_finite() && n_r >= 1.0 && n_r.fract() == 0.0 && n_r <= 1e6) {
-        return Err(RunError::Setup(format!(
-            "the radial map's extent must be a positive multiple of 1/4 particle radius (sectors of r_p/4), not {extent_rp}"
-        )));
+        return Err(RunError::BadOption {
+            option: "the radial map's extent",
+            value: format!("{extent_rp} r_p"),
+            allowed: "a positive multiple of 1/4 particle radius (sectors of r_p/4)",
+        });
     }
     Ok(RadialMap::new(
         extent_rp * case.particles.radius,

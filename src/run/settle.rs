@@ -154,7 +154,7 @@ fn kinetic_ratio(run: &Coupled, case: &Case) -> f64 {
 ///
 /// Errors: the options out of range, a case whose beads sink nowhere (gravity no heavier
 /// than the liquid), any error of the coupled run, and a bed not at rest by
-/// `max_time` ([`RunError::Setup`] with the energy it still had).
+/// `max_time` ([`RunError::NotSettled`] with the energy it still had).
 pub fn settle(
     case: &Case,
     base: &Path,
@@ -163,34 +163,39 @@ pub fn settle(
     progress: &mut dyn FnMut(&SettleStep),
 ) -> Result<(Coupled, SettleReport), RunError> {
     if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
-        return Err(RunError::Setup(format!(
-            "settle tolerance {}: must be a finite number > 0",
-            options.tolerance
-        )));
+        return Err(RunError::BadOption {
+            option: "settle tolerance",
+            value: options.tolerance.to_string(),
+            allowed: "must be a finite number > 0",
+        });
     }
     if options.hold == 0 {
-        return Err(RunError::Setup("settle hold: at least 1 fluid step".into()));
+        return Err(RunError::BadOption {
+            option: "settle hold",
+            value: "0".into(),
+            allowed: "at least 1 fluid step",
+        });
     }
     if !(options.max_time.is_finite() && options.max_time > 0.0) {
-        return Err(RunError::Setup(format!(
-            "settle max time {} s: must be a finite number of seconds > 0",
-            options.max_time
-        )));
+        return Err(RunError::BadOption {
+            option: "settle max time",
+            value: format!("{} s", options.max_time),
+            allowed: "must be a finite number of seconds > 0",
+        });
     }
     let g = Vec3::from(case.gravity.g).norm();
     if !(g > 0.0 && case.particles.density > case.fluid.density) {
-        return Err(RunError::Setup(format!(
-            "beads of {} kg/m³ in a liquid of {} kg/m³ under |g| = {g} m/s² do not settle",
-            case.particles.density, case.fluid.density
-        )));
+        return Err(RunError::Buoyant {
+            particle_density: case.particles.density,
+            fluid_density: case.fluid.density,
+            g,
+        });
     }
     let mut settling = settling_case(case, options.fill_height);
     if let Some(path) = &options.from {
         settling.method.initial_positions = InitialPositions::File { path: path.clone() };
     }
-    settling
-        .validate("settle")
-        .map_err(|e| RunError::Setup(e.to_string()))?;
+    settling.validate("settle")?;
     let started = Instant::now();
     let mut run = build(&settling, base)?;
     let dt = run.fluid.config.dt;
@@ -237,10 +242,11 @@ pub fn settle(
             break;
         }
         if time >= options.max_time - 0.5 * dt {
-            return Err(RunError::Setup(format!(
-                "the bed is not at rest after {time} s: its kinetic energy per bead is {kinetic:.3e} m g' d_p, above the tolerance {:e} (raise settle's --max-time, or its --tolerance)",
-                options.tolerance
-            )));
+            return Err(RunError::NotSettled {
+                time,
+                kinetic,
+                tolerance: options.tolerance,
+            });
         }
     }
     let st = run.engine.state();

@@ -15,7 +15,7 @@
 use crate::Vec3;
 use crate::coupling::particle_forces::{FluidForceInputs, LANES, fluid_forces};
 use crate::coupling::{
-    FluidForce, FluidStencils, ParticleBoundary, Reactions, Stencil, StencilBlock,
+    BeadInFluid, FluidForce, FluidStencils, ParticleBoundary, Reactions, Stencil, StencilBlock,
     fluid_force_composed,
 };
 use crate::fluid::Field;
@@ -54,11 +54,7 @@ pub(super) struct Tally {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct BeadFluid {
     at: FluidStencils,
-    eps: f64,
-    u: Vec3,
-    curl_u: Vec3,
-    v: Vec3,
-    omega: Vec3,
+    bead: BeadInFluid,
 }
 
 /// The fluid's action on one bead (stage 3 of the direct path): the forces, the slip
@@ -311,15 +307,17 @@ impl Coupled {
                 let at = self.lattices.stencils(*x);
                 BeadFluid {
                     at,
-                    eps: at.centred(eps).clamp(f64::MIN_POSITIVE, 1.0),
-                    u: at.velocity(u_read),
-                    curl_u: Vec3::new(
-                        at.centred(&curl[0]),
-                        at.centred(&curl[1]),
-                        at.centred(&curl[2]),
-                    ),
-                    v: *v,
-                    omega: *omega,
+                    bead: BeadInFluid {
+                        eps: at.centred(eps).clamp(f64::MIN_POSITIVE, 1.0),
+                        u: at.velocity(u_read),
+                        curl_u: Vec3::new(
+                            at.centred(&curl[0]),
+                            at.centred(&curl[1]),
+                            at.centred(&curl[2]),
+                        ),
+                        v: *v,
+                        omega: *omega,
+                    },
                 }
             })
             .collect()
@@ -337,17 +335,8 @@ impl Coupled {
         let d_p = 2.0 * self.radius;
         let mut out = Vec::with_capacity(beads.len());
         for (i, b) in beads.iter().enumerate() {
-            let f = fluid_force_composed(
-                &self.config.forces,
-                &fluid,
-                d_p,
-                b.eps,
-                b.u,
-                b.curl_u,
-                b.v,
-                b.omega,
-            )?;
-            let slip_k = slip_and_coefficient(b.u, b.v, f.drag);
+            let f = fluid_force_composed(&self.config.forces, &fluid, d_p, &b.bead)?;
+            let slip_k = slip_and_coefficient(b.bead.u, b.bead.v, f.drag);
             let x = self.engine.state().positions()[i];
             hand_to_engine(
                 &mut self.engine,
@@ -355,7 +344,7 @@ impl Coupled {
                 &mut tally.explicit_drag,
                 i,
                 x,
-                b.u,
+                b.bead.u,
                 &f,
                 slip_k,
             );
@@ -384,8 +373,8 @@ impl Coupled {
                 &mut self.accumulated,
                 &mut self.exchange,
                 &b.at,
-                b.v,
-                b.eps,
+                b.bead.v,
+                b.bead.eps,
                 &f.f,
                 (f.slip, f.k),
             )?;
@@ -421,10 +410,12 @@ impl Coupled {
     /// and the fluid read at each bead in order.
     pub fn stage_interpolation(&mut self, eps: &Field) -> Result<Vec<FluidAtBead>, RunError> {
         if eps.dims != self.fluid.state.eps.dims {
-            return Err(RunError::Setup(format!(
-                "the voidage has dimensions {:?}, the grid's cells {:?}",
-                eps.dims, self.fluid.state.eps.dims
-            )));
+            return Err(RunError::FieldShape {
+                what: "the stage's voidage".into(),
+                found: eps.dims,
+                values: eps.data.len(),
+                expected: self.fluid.state.eps.dims,
+            });
         }
         self.begin_fluid_step();
         self.fluid.state.eps.clone_from(eps);
@@ -432,9 +423,9 @@ impl Coupled {
             .interpolate_direct()
             .iter()
             .map(|b| FluidAtBead {
-                voidage: b.eps,
-                velocity: b.u,
-                vorticity: b.curl_u,
+                voidage: b.bead.eps,
+                velocity: b.bead.u,
+                vorticity: b.bead.curl_u,
             })
             .collect())
     }
