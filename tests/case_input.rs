@@ -15,7 +15,7 @@
 use std::path::Path;
 
 use magbed::case::particlex::read_input;
-use magbed::case::{Case, CaseError, Event, EventKind, Timeline, Variable};
+use magbed::case::{Case, CaseError, Event, EventKind, Place, Timeline, Variable};
 
 fn fixture(path: &str) -> String {
     let full = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
@@ -60,14 +60,16 @@ fn the_sample_input_reads_the_same_both_ways() {
 #[test]
 fn sample_timeline_ramps_the_inlet_factor() {
     let t = Case::thesis_sample().timeline();
-    let f = |time: f64| t.value(Variable::InletFactor, time, 1.0);
+    let schedule = t.inlet_schedule("the sample").unwrap();
+    let f = |time: f64| schedule.value(time);
     assert_eq!(f(0.0), 0.0);
     // 300 · 0.05² − 2000 · 0.05³ = 0.75 − 0.25 = 0.5.
     assert!((f(0.05) - 0.5).abs() < 1e-12);
     assert!((f(0.1) - 1.0).abs() < 1e-12);
     assert_eq!(f(5.0), 1.0);
-    // Beyond the last event the base value holds.
-    assert_eq!(t.value(Variable::InletFactor, 61.0, 0.7), 0.7);
+    // Beyond the last event (1 until 60 s) the factor is 1 by default, not the event's law.
+    assert_eq!(f(61.0), 1.0);
+    assert_eq!(schedule.pieces.len(), 2);
     assert_eq!(t, Timeline::thesis());
 }
 
@@ -82,6 +84,10 @@ fn the_eight_event_types() {
         parameters,
     };
     let t = 2.0;
+    let place = Place {
+        file: "t.toml".into(),
+        line: None,
+    };
     let cases = [
         (ev(EventKind::Constant, vec![0.4]), 0.4),
         (ev(EventKind::Linear, vec![0.5, 0.25]), 0.5 + 0.25 * t),
@@ -108,7 +114,12 @@ fn the_eight_event_types() {
         ),
     ];
     for (e, expected) in cases {
-        assert!((e.value(t) - expected).abs() < 1e-12, "{:?}", e.kind);
+        let law = e.law(&place).unwrap();
+        assert!(
+            (law.value(t, e.start, e.end) - expected).abs() < 1e-12,
+            "{:?}",
+            e.kind
+        );
         assert_eq!(
             EventKind::from_particlex(&e.kind.particlex_name().to_lowercase()),
             Some(e.kind)
@@ -118,7 +129,19 @@ fn the_eight_event_types() {
     let mut off = ev(EventKind::Constant, vec![0.4]);
     off.active = false;
     let tl = Timeline { events: vec![off] };
-    assert_eq!(tl.value(Variable::InletFactor, 2.0, 1.0), 1.0);
+    let schedule = tl.inlet_schedule("t.toml").unwrap();
+    assert!(schedule.pieces.is_empty());
+    assert_eq!(schedule.value(2.0), 1.0);
+    // An event with another number of parameters than its type takes is refused, naming the
+    // file, the key and what is allowed.
+    let wrong = Timeline {
+        events: vec![ev(EventKind::Cubic, vec![1.0, 2.0])],
+    };
+    let e = wrong.inlet_schedule("t.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("t.toml") && e.contains("PARAMETERS") && e.contains("4 finite numbers"),
+        "{e}"
+    );
 }
 
 /// The expected error of a bad fixture: its first line after `# expect:` or `! expect:`.
@@ -269,7 +292,12 @@ fn the_fluid_inlet_follows_the_case_timeline() {
     use magbed::fluid::InletFactor;
     // App. B.5 read as a timeline and the fluid solver's closed-form ramp 3s² − 2s³,
     // s = t/0.1 s, are the same function (300t² − 2000t³ = 3s² − 2s³): round-off apart.
-    let from_case = InletFactor::Timeline(Case::thesis_sample().timeline());
+    let from_case = InletFactor::Schedule(
+        Case::thesis_sample()
+            .timeline()
+            .inlet_schedule("the sample")
+            .unwrap(),
+    );
     let ramp = InletFactor::CubicRamp { t_ramp: 0.1 };
     for t in [0.0, 0.013, 0.05, 0.0999, 0.1, 0.5, 30.0] {
         assert!((from_case.at(t) - ramp.at(t)).abs() < 1e-12, "t = {t}");

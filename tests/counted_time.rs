@@ -75,7 +75,9 @@ fn an_event_on_a_step_boundary_applies_at_that_step() {
             constant(0.3, 0.3, 2.0),
         ],
     };
-    let mut s = solver(InletFactor::Timeline(timeline));
+    let mut s = solver(InletFactor::Schedule(
+        timeline.inlet_schedule("the test's timeline").unwrap(),
+    ));
     for n in 1..=31_u64 {
         s.step().unwrap();
         let want = match n {

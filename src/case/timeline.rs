@@ -24,6 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::{CaseError, Place};
+use crate::fluid::schedule::{InletSchedule, Law, Piece};
 
 /// The function of time an event follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -170,26 +171,28 @@ impl Event {
         Ok(())
     }
 
-    /// The event's value at time `t`, s (meaningful for `start ≤ t ≤ end`).
-    pub fn value(&self, t: f64) -> f64 {
+    /// The event's law with its parameters, for the fluid's schedule
+    /// ([`crate::fluid::schedule::Law`], which holds the formulas of the module's table);
+    /// the event checked first ([`Event::validate`], `place` naming where it was read).
+    pub fn law(&self, place: &Place) -> Result<Law, CaseError> {
+        self.validate(place)?;
         let p = &self.parameters;
-        match self.kind {
-            EventKind::Constant => p[0],
-            EventKind::Linear => p[0] + p[1] * t,
-            EventKind::LinearTwoPoint => {
-                let span = self.end - self.start;
-                if span > 0.0 {
-                    p[0] + (p[1] - p[0]) * (t - self.start) / span
-                } else {
-                    p[1]
-                }
-            }
-            EventKind::Quadratic => p[0] + t * (p[1] + t * p[2]),
-            EventKind::Cubic => p[0] + t * (p[1] + t * (p[2] + t * p[3])),
-            EventKind::Exponential => p[0] + p[1] * (p[2] * t).exp(),
-            EventKind::Power => p[0] + p[1] * t.powf(p[2]),
-            EventKind::Sine => p[0] + p[1] * (p[2] + p[3] * t).sin(),
-        }
+        let arr = |n: usize| -> [f64; 4] {
+            let mut a = [0.0; 4];
+            a[..n].copy_from_slice(&p[..n]);
+            a
+        };
+        let a = arr(self.kind.parameter_count());
+        Ok(match self.kind {
+            EventKind::Constant => Law::Constant(a[0]),
+            EventKind::Linear => Law::Linear([a[0], a[1]]),
+            EventKind::LinearTwoPoint => Law::LinearTwoPoint([a[0], a[1]]),
+            EventKind::Quadratic => Law::Quadratic([a[0], a[1], a[2]]),
+            EventKind::Cubic => Law::Cubic(a),
+            EventKind::Exponential => Law::Exponential([a[0], a[1], a[2]]),
+            EventKind::Power => Law::Power([a[0], a[1], a[2]]),
+            EventKind::Sine => Law::Sine(a),
+        })
     }
 }
 
@@ -226,13 +229,27 @@ impl Timeline {
         }
     }
 
-    /// The value of `var` at time `t`: the last active event covering t, else `base`.
-    pub fn value(&self, var: Variable, t: f64, base: f64) -> f64 {
-        self.events
+    /// The inlet factor's schedule for the fluid: the active `INLETFACTOR` events in file
+    /// order, each checked ([`Event::law`]; `file` names the source in errors). Where several
+    /// cover a time the last wins; outside them all the factor is 1.
+    pub fn inlet_schedule(&self, file: &str) -> Result<InletSchedule, CaseError> {
+        let place = Place {
+            file: file.to_string(),
+            line: None,
+        };
+        let pieces = self
+            .events
             .iter()
-            .rev()
-            .find(|e| e.active && e.var == var && e.start <= t && t <= e.end)
-            .map_or(base, |e| e.value(t))
+            .filter(|e| e.active && e.var == Variable::InletFactor)
+            .map(|e| {
+                Ok(Piece {
+                    start: e.start,
+                    end: e.end,
+                    law: e.law(&place)?,
+                })
+            })
+            .collect::<Result<_, CaseError>>()?;
+        Ok(InletSchedule { pieces })
     }
 
     /// Reads Particle-X's timeline format (App. B.5): `BEGIN EVENT` … `END EVENT` blocks of

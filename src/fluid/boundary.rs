@@ -45,8 +45,9 @@ pub enum InletFactor {
         /// Ramp duration T, s.
         t_ramp: f64,
     },
-    /// A case's timeline (App. B.5): the `INLETFACTOR` events, 1 outside them.
-    Timeline(crate::case::Timeline),
+    /// A schedule of laws in time (App. B.5's timeline, [`super::schedule`]), 1 outside
+    /// its pieces.
+    Schedule(super::schedule::InletSchedule),
 }
 
 impl InletFactor {
@@ -54,9 +55,7 @@ impl InletFactor {
     pub fn at(&self, t: f64) -> f64 {
         match *self {
             InletFactor::Constant(c) => c,
-            InletFactor::Timeline(ref timeline) => {
-                timeline.value(crate::case::Variable::InletFactor, t, 1.0)
-            }
+            InletFactor::Schedule(ref schedule) => schedule.value(t),
             InletFactor::CubicRamp { t_ramp } => {
                 if t <= 0.0 {
                     0.0

@@ -17,6 +17,7 @@
 //! * [`pressure`] — Table 4.4, the mass residual (Eq. 4.2-19, K-2) and Eq. 4.2-14..16;
 //! * [`sor`] — successive over-relaxation with cap and tolerances;
 //! * [`boundary`] — inlet, outlet, walls, voidage, K-3 [`boundary::Formulation`];
+//! * [`schedule`] — the inlet factor in time (App. B.5), built by the case reader;
 //! * [`simple`] — one SIMPLE pass per fluid step (outer passes optional).
 //!
 //! [`FluidSolver`] validates its inputs (ranges, NaNs, array shapes) on every step; the
@@ -33,6 +34,7 @@ pub mod grid;
 pub mod interpolate;
 pub mod momentum;
 pub mod pressure;
+pub mod schedule;
 pub mod simple;
 pub mod sor;
 

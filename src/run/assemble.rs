@@ -257,7 +257,7 @@ pub(crate) fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, Run
     };
     let mut inlet = Inlet::uniform(&grid, c.u_inlet);
     if !case.timeline.is_empty() {
-        inlet.factor = InletFactor::Timeline(case.timeline());
+        inlet.factor = InletFactor::Schedule(case.timeline().inlet_schedule("the case")?);
     }
     let solver = FluidSolver::new(
         grid,
