@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use super::coupled::{Coupled, CoupledConfig, RunError};
-use super::frames::*;
+
 use crate::Vec3;
 use crate::analysis::bed_height;
 use crate::case::{Case, InitialPositions};
@@ -178,6 +178,16 @@ pub fn dense_start_warning(case: &Case, voidage: f64) -> Option<String> {
                 "the close-packed start has a voidage of {voidage:.3}, below random close packing ({RANDOM_CLOSE_PACKING_VOIDAGE}): a crystal is denser and stiffer than any settled bed; `magbed settle` pours and settles the case's beads into a bed file for method.initial_positions = {{ kind = \"file\" }}"
             )
         })
+}
+
+/// The column of the case as the particle engine's domain (`build`'s): from the origin to
+/// (width, height, depth), m.
+pub fn column_domain(case: &Case) -> Result<Domain, RunError> {
+    let c = &case.column;
+    Ok(Domain::new(
+        Vec3::zeros(),
+        Vec3::new(c.width, c.height, c.depth),
+    )?)
 }
 
 /// The coupled bed of a case with the particles at `positions` (m), at rest.

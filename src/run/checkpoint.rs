@@ -27,8 +27,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::case_run::SeriesRow;
-use super::coupled::CoupledSnapshot;
+use super::records::SeriesRow;
+use super::snapshot::CoupledSnapshot;
 use crate::analysis::RadialMap;
 use crate::case::Case;
 

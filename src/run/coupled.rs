@@ -26,175 +26,20 @@
 
 use std::time::{Duration, Instant};
 
+use crate::Vec3;
 use crate::coupling::{
     CentredFields, CouplingPath, FluidForceModel, FluidLattices, Reactions, SharedStencils,
     VoidageMap,
 };
-use crate::fluid::{Field, FluidError, FluidSolver, FluidState, StepReport};
-use crate::particles::{Engine, EngineSnapshot, ParticleError};
-use crate::{ModelError, Vec3};
+use crate::fluid::{Field, FluidSolver, StepReport};
+use crate::particles::Engine;
+
+pub use super::error::RunError;
+pub use super::snapshot::CoupledSnapshot;
 
 mod stages;
 pub use stages::{FluidAtBead, ReactionInput};
 use stages::{SubStep, Tally};
-
-/// Why a coupled step stopped.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RunError {
-    /// The particle engine stopped (a particle left the column, a NaN, …).
-    #[error("particles: {0}")]
-    Particles(#[from] ParticleError),
-    /// The fluid solver stopped (not converged, a NaN at a node, …).
-    #[error("fluid: {0}")]
-    Fluid(#[from] FluidError),
-    /// A model function refused its input (e.g. a cell's voidage out of range).
-    #[error("{0}")]
-    Model(#[from] ModelError),
-    /// An option of a run, a settling or a map is out of its range.
-    #[error("{option} {value}: {allowed}")]
-    BadOption {
-        /// The option, as the command line or the API names it.
-        option: &'static str,
-        /// The value given, as written.
-        value: String,
-        /// What the option allows.
-        allowed: &'static str,
-    },
-    /// The fluid grid and the particle domain do not cover the same box.
-    #[error(
-        "the fluid grid covers [0, {extent}] m along axis {axis}, the particle domain [{lo}, {hi}] m"
-    )]
-    DomainMismatch {
-        /// The axis, 0 = x, 1 = y (the column's), 2 = z.
-        axis: usize,
-        /// The grid's extent along it, m.
-        extent: f64,
-        /// The particle domain's bounds along it, m.
-        lo: f64,
-        /// Upper bound, m.
-        hi: f64,
-    },
-    /// The particle step times `DTRATIO` is not the fluid step (App. B.2), or `DTRATIO` is 0.
-    #[error(
-        "particle step {particle_dt} s × DTRATIO {dt_ratio} must equal the fluid step {fluid_dt} s (DTRATIO ≥ 1)"
-    )]
-    StepMismatch {
-        /// The particle engine's step, s.
-        particle_dt: f64,
-        /// Particle sub-steps per fluid step.
-        dt_ratio: usize,
-        /// The fluid's step, s.
-        fluid_dt: f64,
-    },
-    /// The four staggered lattices do not share their six 1-D bases.
-    #[error("the staggered lattices do not share their 1-D bases")]
-    LatticeBases,
-    /// A field given to the run (a stage's voidage, a snapshot's field) has other dimensions
-    /// than the grid's.
-    #[error("{what} has dimensions {found:?} ({values} values), the grid needs {expected:?}")]
-    FieldShape {
-        /// Which field, and from where.
-        what: String,
-        /// Its dimensions.
-        found: [usize; 3],
-        /// The values it holds.
-        values: usize,
-        /// The grid's dimensions for it.
-        expected: [usize; 3],
-    },
-    /// A bed file gives velocities for another number of beads than its positions.
-    #[error("the bed file gives {velocities} velocities for {beads} beads")]
-    BedVelocities {
-        /// Velocities given.
-        velocities: usize,
-        /// Beads in the bed.
-        beads: usize,
-    },
-    /// A snapshot's clock is not finite.
-    #[error("snapshot: time {time} (counted as {step_origin} + {steps} fluid steps)")]
-    SnapshotClock {
-        /// The snapshot's time, s.
-        time: f64,
-        /// The time its step count starts from, s.
-        step_origin: f64,
-        /// Fluid steps since then.
-        steps: u64,
-    },
-    /// A restart's time series is shorter than when its checkpoint was written: the restart
-    /// is into another folder's series.
-    #[error(
-        "{}: {len} bytes, but the checkpoint was written when it had {recorded}; restart into the run's own output folder",
-        path.display()
-    )]
-    SeriesShorter {
-        /// The time series file.
-        path: std::path::PathBuf,
-        /// Its length now, bytes.
-        len: u64,
-        /// Its length when the checkpoint was written, bytes.
-        recorded: u64,
-    },
-    /// Beads no heavier than the liquid (or no gravity): a bed cannot settle.
-    #[error(
-        "beads of {particle_density} kg/m³ in a liquid of {fluid_density} kg/m³ under |g| = {g} m/s² do not settle"
-    )]
-    Buoyant {
-        /// ρ_p, kg/m³.
-        particle_density: f64,
-        /// ρ_f, kg/m³.
-        fluid_density: f64,
-        /// |g|, m/s².
-        g: f64,
-    },
-    /// A settling bed still moves at its time limit.
-    #[error(
-        "the bed is not at rest after {time} s: its kinetic energy per bead is {kinetic:.3e} m g' d_p, above the tolerance {tolerance:e} (raise settle's --max-time, or its --tolerance)"
-    )]
-    NotSettled {
-        /// Simulated time reached, s.
-        time: f64,
-        /// Kinetic energy per bead in units of m g' d_p.
-        kinetic: f64,
-        /// The tolerance it had to fall below, same units.
-        tolerance: f64,
-    },
-    /// A case derived from the given one (the settling's) fails the case checks.
-    #[error("{0}")]
-    Case(Box<crate::case::CaseError>),
-    /// A state or summary could not be serialised.
-    #[error("{what} could not be serialised: {reason}")]
-    Serialise {
-        /// What was being serialised.
-        what: &'static str,
-        /// The serialiser's reason.
-        reason: String,
-    },
-    /// An output file could not be written (which file, the operating system's reason).
-    #[error("output: {0}")]
-    Output(#[from] crate::output::OutputError),
-    /// A run-time invariant does not hold ([`crate::run::invariants`]).
-    #[error("invariant: {0}")]
-    Invariant(#[from] super::invariants::InvariantViolation),
-    /// A checkpoint could not be written, read or used.
-    #[error("checkpoint: {0}")]
-    Checkpoint(#[from] super::checkpoint::CheckpointError),
-    /// A signal (Ctrl-C, SIGTERM) stopped the run after a fluid step.
-    #[error("interrupted by signal {signal} at t = {time} s after fluid step {fluid_step}")]
-    Interrupted {
-        /// The signal number.
-        signal: i32,
-        /// Simulated time reached, s.
-        time: f64,
-        /// Fluid steps completed.
-        fluid_step: usize,
-    },
-}
-
-impl From<crate::case::CaseError> for RunError {
-    fn from(e: crate::case::CaseError) -> Self {
-        RunError::Case(Box::new(e))
-    }
-}
 
 /// The coupling settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -310,44 +155,6 @@ impl DragStiffness {
             crate::integrators::Integrator::Euler => 2.0,
             crate::integrators::Integrator::AdamsBashforth2 => 1.0,
         }
-    }
-}
-
-/// The evolving state of a coupled bed (a checkpoint's content besides the run's own
-/// counters): the particle engine's snapshot and every fluid field of the current and the
-/// previous step. The voidage is in `fluid` (`eps`, `eps_old`); the sub-step accumulators
-/// and the vorticity are recomputed at the start of every fluid step, and the timeline is a
-/// function of `fluid.time`, so nothing else carries over.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct CoupledSnapshot {
-    /// The particles.
-    pub engine: EngineSnapshot,
-    /// The fluid fields and the time.
-    pub fluid: FluidState,
-}
-
-impl CoupledSnapshot {
-    /// The state digest: the SHA-256 (64 lower-case hex digits) of the snapshot's postcard
-    /// bytes, the very payload a checkpoint stores. It covers, bit for bit (postcard writes
-    /// every `f64` as its 8 IEEE-754 bytes, little-endian): the species; every particle's id,
-    /// position, velocity, spin, force, torque, external force and torque, magnetic moment,
-    /// the previous step's accelerations and velocity (AB2), its wall contacts' tangential
-    /// displacements; the contact list with every contact's history, the magnetic neighbour
-    /// list, the Verlet bookkeeping, histories still to be matched after a restart, the step
-    /// count and the last step's report (its contact counts); the fluid's time, step counter,
-    /// pressure, voidage (now and at the previous step), the three velocity components, the
-    /// particles' force and implicit drag coefficient on the fluid. Not covered: the
-    /// per-step implicit drag coefficients the coupling sets before each particle step, the
-    /// sub-step accumulators and the vorticity, which each fluid step recomputes (the
-    /// snapshot's doc). Two states with the same digest restart into the same run.
-    ///
-    /// `summary.json`'s `state_sha256` and `bench_coupled`'s printed digest are this.
-    pub fn sha256(&self) -> Result<String, RunError> {
-        let bytes = postcard::to_stdvec(self).map_err(|e| RunError::Serialise {
-            what: "the state",
-            reason: e.to_string(),
-        })?;
-        Ok(super::sha256_hex(&bytes))
     }
 }
 
@@ -485,7 +292,10 @@ impl Coupled {
 
     /// The digest of the present state, [`CoupledSnapshot::sha256`] of [`Coupled::snapshot`].
     pub fn state_sha256(&self) -> Result<String, RunError> {
-        self.snapshot().sha256()
+        self.snapshot().sha256().map_err(|e| RunError::Serialise {
+            what: "the state",
+            reason: e.to_string(),
+        })
     }
 
     /// [`Coupled::snapshot`] into an existing snapshot, reusing its memory.

@@ -6,6 +6,7 @@ use std::path::Path;
 use super::assemble::*;
 use super::checkpoint::RunCounters;
 use super::coupled::{Coupled, RunError};
+use super::records::SeriesRow;
 use crate::Vec3;
 use crate::analysis::RadialMap;
 use crate::case::Case;
@@ -75,16 +76,6 @@ pub fn add_radial_frame_of(
     }
     map.add_frame(positions, radial_axis(case), domain.lo, hi)?;
     Ok(())
-}
-
-/// The column of the case as the particle engine's domain (`build`'s): from the origin to
-/// (width, height, depth), m.
-pub fn column_domain(case: &Case) -> Result<Domain, RunError> {
-    let c = &case.column;
-    Ok(Domain::new(
-        Vec3::zeros(),
-        Vec3::new(c.width, c.height, c.depth),
-    )?)
 }
 
 /// Adds the present frame to the run's radial map if `output.radial_start` is reached
@@ -292,4 +283,75 @@ pub(super) fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> 
         text.push_str(&format!("{t},{y},{pressure},{p_d},{inside}\n"));
     }
     Ok(text)
+}
+
+/// The row of `timeseries.csv` after a fluid step: what the run measures of its bed and its
+/// fluid then ([`SeriesRow`]'s fields).
+pub(super) fn series_row(
+    run: &Coupled,
+    report: &super::CoupledReport,
+    case: &Case,
+) -> Result<SeriesRow, RunError> {
+    let st = run.engine.state();
+    let c = &case.column;
+    let height = bed_height_of(run, case)?;
+    let voidage = voidage_below(st.len(), st.species().volume(), case, height);
+    let voidage_interior = interior_voidage_below(st.positions(), case, height)?;
+    let centre = probe_pressures(run);
+    let drop = centre[0].1 - centre[centre.len() - 1].1;
+    let rho_f = case.fluid.density;
+    let gmag = Vec3::from(case.gravity.g).norm();
+    // P_d = P − P_h − ρf g (h − y) up to a constant (Eq. 5.1-1, D-11): the slope is all
+    // Eq. 5.1-2 needs.
+    let profile: Vec<(f64, f64)> = centre
+        .iter()
+        .map(|&(y, p)| (y, p + rho_f * gmag * y))
+        .collect();
+    let window = (case.output.probe_window[0], case.output.probe_window[1]);
+    let probe_gradient = crate::bed::pressure::dynamic_pressure_slope(&profile, window).ok();
+    let probe_voidage = probe_gradient.and_then(|slope| {
+        crate::bed::voidage_from_gradient(slope, case.particles.density, rho_f, gmag).ok()
+    });
+    let passes = &report.fluid.passes;
+    let counts = run.engine.last_report().counts;
+    let buoyant_weight =
+        st.len() as f64 * (case.particles.density - rho_f) * st.species().volume() * gmag;
+    let up = -Vec3::from(case.gravity.g) / gmag;
+    let (y_first, y_top) = (centre[0].0, centre[centre.len() - 1].0);
+    let dynamic_drop = drop - rho_f * gmag * (y_top - y_first);
+    let (weight_carried, dp_over_weight) = if buoyant_weight > 0.0 {
+        (
+            -report.force_on_fluid.dot(&up) / buoyant_weight,
+            dynamic_drop * c.width * c.depth / buoyant_weight,
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    Ok(SeriesRow {
+        // As the frames show it (the run's own time is unchanged).
+        time: crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt),
+        inlet_factor: run.fluid.inlet.factor.at(run.fluid.state.time),
+        bed_height: height,
+        voidage_from_height: voidage,
+        pressure_drop: drop,
+        weight_carried,
+        dp_over_weight,
+        probe_voidage,
+        probe_gradient,
+        contacts_pp: counts.particle_particle,
+        contacts_pw: counts.particle_wall,
+        mass_residual: passes.first().map_or(0.0, |p| p.mass_residual),
+        mass_residual_after: passes.last().map_or(0.0, |p| p.mass_residual_after),
+        residual_ux: passes.last().map_or(0.0, |p| p.sor[0].residual),
+        residual_uy: passes.last().map_or(0.0, |p| p.sor[1].residual),
+        residual_uz: passes.last().map_or(0.0, |p| p.sor[2].residual),
+        pc_sweeps: passes.last().map_or(0, |p| p.sor[3].iter),
+        lift_skipped: report.lift_skipped,
+        torque_extrapolated: report.torque_extrapolated,
+        list_rebuilds: report.list_rebuilds,
+        exchange_stiffness: report.explicit_exchange.map(|e| e.value),
+        exchange_voidage: report.explicit_exchange.map(|e| e.voidage),
+        drag_stiffness: report.explicit_drag.map(|d| d.value),
+        voidage_interior,
+    })
 }

@@ -23,77 +23,8 @@
 //! A violated invariant is an [`InvariantViolation`] carrying the numbers.
 
 use super::coupled::{Coupled, CoupledReport};
+pub use super::error::InvariantViolation;
 use crate::fluid::Field;
-
-/// A run-time invariant that does not hold.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum InvariantViolation {
-    /// The solid volume on the voidage grid differs from `N V_p`.
-    #[error(
-        "fluid step {step}: solid volume on the grid {grid:e} m³ differs from N V_p = {expected:e} m³ by {:e} m³ (tolerance {tol:e} m³)",
-        (.grid - .expected).abs()
-    )]
-    SolidVolume {
-        /// Fluid step (count completed).
-        step: usize,
-        /// Solid volume summed over the cells, m³.
-        grid: f64,
-        /// `N V_p`, m³.
-        expected: f64,
-        /// Tolerance, m³.
-        tol: f64,
-    },
-    /// The force the fluid received differs from the force the particles gave.
-    #[error(
-        "fluid step {step}: the fluid received ({}, {}, {}) N from the particles, the particles gave ({}, {}, {}) N (tolerance {tol:e} N per component)",
-        .received[0], .received[1], .received[2], .given[0], .given[1], .given[2]
-    )]
-    MomentumExchange {
-        /// Fluid step.
-        step: usize,
-        /// Σ over momentum CVs, N.
-        received: [f64; 3],
-        /// Σ over particles, N.
-        given: [f64; 3],
-        /// Tolerance per component, N.
-        tol: f64,
-    },
-    /// A particle centre is outside the column.
-    #[error(
-        "fluid step {step}: particle {id} at ({}, {}, {}) m is outside the column",
-        .position[0], .position[1], .position[2]
-    )]
-    Containment {
-        /// Fluid step.
-        step: usize,
-        /// Particle id.
-        id: u32,
-        /// Its position, m.
-        position: [f64; 3],
-    },
-    /// A fluid field is NaN or infinite at a node.
-    #[error("fluid step {step}: fluid field {field} is {value} at node {node:?}")]
-    NonFiniteField {
-        /// Fluid step.
-        step: usize,
-        /// Which field (`p`, `eps`, `eps_old`, `u_x`, …, `force_x`, …).
-        field: &'static str,
-        /// Array node `[i, j, k]` (ghost layer included).
-        node: [usize; 3],
-        /// The value.
-        value: f64,
-    },
-    /// A particle quantity is NaN or infinite.
-    #[error("fluid step {step}: particle {id}: {quantity} is not finite")]
-    NonFiniteParticle {
-        /// Fluid step.
-        step: usize,
-        /// Particle id.
-        id: u32,
-        /// `x`, `v` or `omega`.
-        quantity: &'static str,
-    },
-}
 
 fn first_non_finite(f: &Field) -> Option<([usize; 3], f64)> {
     let n = f.data.iter().position(|x| !x.is_finite())?;

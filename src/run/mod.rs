@@ -26,12 +26,14 @@ pub mod assemble;
 pub mod case_run;
 pub mod checkpoint;
 pub mod coupled;
+pub mod error;
 pub mod folder;
 pub mod frames;
 pub mod invariants;
 pub mod radial;
 pub mod records;
 pub mod settle;
+pub mod snapshot;
 
 pub use case_run::{Progress, Quiet, RunOptions, SeriesRow, Summary, build, run, run_with};
 pub use checkpoint::{Checkpoint, CheckpointError};
