@@ -52,7 +52,9 @@ pub struct ContactList {
 /// seen from the lower id, m.
 pub type HistoryRecord = (u64, Vec3);
 
-fn key(a: u32, b: u32) -> (u64, bool) {
+/// The canonical key of the pair of ids `(a, b)` and whether δ_t as seen from `a` must be
+/// negated to be seen from the lower id.
+pub(crate) fn history_key(a: u32, b: u32) -> (u64, bool) {
     if a < b {
         (((a as u64) << 32) | b as u64, false)
     } else {
@@ -88,7 +90,7 @@ impl ContactList {
                 let d = self.delta_t[k];
                 if d != Vec3::zeros() {
                     let j = self.list.j[k] as usize;
-                    let (key, flip) = key(ids[i], ids[j]);
+                    let (key, flip) = history_key(ids[i], ids[j]);
                     out.push((key, if flip { -d } else { d }));
                 }
             }
@@ -123,7 +125,7 @@ impl ContactList {
             let (a, b) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
             for k in a..b {
                 let j = self.list.j[k] as usize;
-                let (key, flip) = key(ids[i], ids[j]);
+                let (key, flip) = history_key(ids[i], ids[j]);
                 if let Ok(p) = records.binary_search_by_key(&key, |r| r.0) {
                     let d = records[p].1;
                     self.delta_t[k] = if flip { -d } else { d };
@@ -161,6 +163,29 @@ impl ContactList {
                 reason,
             })?;
         Ok(out)
+    }
+
+    /// The listed pairs `(i, j)` (array indices, `i < j`) whose centres at `x` (m) overlap,
+    /// `|x_j − x_i|² < (2r)²` for spheres of radius `r` (m) — the test of
+    /// [`ContactList::apply_isa`], evaluated the same way — with their histories δ_t as seen
+    /// from `i` (m), in list order (`i`, then `j`, ascending). `x` must be the list's
+    /// particles (otherwise the result is empty).
+    pub fn overlapping(&self, x: &[Vec3], r: f64) -> Vec<(usize, usize, Vec3)> {
+        let mut out = Vec::new();
+        if x.len() != self.list.particle_count() {
+            return out;
+        }
+        let d2max = 4.0 * r * r;
+        for (i, xi) in x.iter().enumerate() {
+            let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
+            for p in s..e {
+                let j = self.list.j[p] as usize;
+                if (x[j] - xi).norm_squared() < d2max {
+                    out.push((i, j, self.delta_t[p]));
+                }
+            }
+        }
+        out
     }
 
     /// The tangential histories δ_t (m), one per listed pair in list order.

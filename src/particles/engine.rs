@@ -27,7 +27,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::contacts::{ContactCounts, ContactList, HistoryRecord, apply_walls};
+use super::contacts::{ContactCounts, ContactList, HistoryRecord, apply_walls, history_key};
 use super::magnetic::{
     BedMagnetics, DipoleModel, aligned_dipole_forces, alpha_of, dipole_pair_forces,
     external_forces, interacting_moments_listed, non_interacting_moments,
@@ -380,6 +380,17 @@ impl Engine {
     pub fn phase_times(&self) -> PhaseTimes {
         self.times
     }
+    /// The body force on every particle, N: its weight `m_p g` (Eq. 2.2-4) plus, with a
+    /// fluid, the hydrostatic buoyancy `−V_p ρf g` (Eq. 2.2-5), summed in that order — what a
+    /// step starts each particle's force from before the external force is added.
+    pub fn body_force(&self) -> Vec3 {
+        self.body_force
+    }
+    /// The polarizability `α = χ_e V_p` of the species (m³, Eqs. 2.2-48/2.2-49) with the
+    /// field on, 0 with it off: each non-interacting moment is `α B0/μ0` (Eq. 2.2-50).
+    pub fn polarizability(&self) -> f64 {
+        self.alpha
+    }
     /// The particle-particle contact list with its histories.
     pub fn contacts(&self) -> &ContactList {
         &self.contacts
@@ -387,6 +398,233 @@ impl Engine {
     /// The report of the last step.
     pub fn last_report(&self) -> StepReport {
         self.last
+    }
+
+    /// Keeps the particles in their array order at every later list rebuild
+    /// ([`EngineConfig::sort_on_rebuild`] off). Every sum over contacts and dipole pairs is
+    /// formed in array order (rows `i` ascending, partners `j > i` ascending), so with the order
+    /// kept a step's result depends only on the state, not on when the lists were last sorted:
+    /// what the oracle's DEM stages need (docs/ORACLE.md). The model is unchanged.
+    pub fn keep_order(&mut self) {
+        self.config.sort_on_rebuild = false;
+    }
+
+    /// Sets the contact histories, replacing all of them: `pairs` the tangential springs δ_t
+    /// of particle-particle contacts (Eq. 2.2-33, m), each `(a, b, δ_t)` with `a`, `b` array
+    /// indices and δ_t as seen from `a` (so `(b, a, −δ_t)` is the same history, Eq. 2.2-27,
+    /// 2.2-30); `walls` one row per particle of the springs of its contacts with the six walls
+    /// (m, order of [`Domain::walls`]: x-low, x-high, y-low, y-high, z-low, z-high). Pairs not
+    /// listed have no history. The lists are rebuilt at the next step (or
+    /// [`Engine::contact_forces`]) and the histories carried into them by the particles' ids;
+    /// a history of a pair or wall that does not overlap then is dropped, as in a step.
+    ///
+    /// Errors ([`ModelError::Undefined`], nothing changed): an index out of `0..N`, a pair of a
+    /// particle with itself, a pair given twice (in either order), a non-finite δ_t, or not
+    /// one row of walls per particle.
+    pub fn set_contact_histories(
+        &mut self,
+        pairs: &[(usize, usize, Vec3)],
+        walls: &[[Vec3; 6]],
+    ) -> Result<()> {
+        let n = self.state.len();
+        let bad = |reason: String| -> ParticleError {
+            ModelError::Undefined {
+                model: "contact histories",
+                reason,
+            }
+            .into()
+        };
+        if walls.len() != n {
+            return Err(bad(format!(
+                "{} rows of wall histories for {n} particles",
+                walls.len()
+            )));
+        }
+        let mut records = Vec::with_capacity(pairs.len());
+        for (k, &(a, b, d)) in pairs.iter().enumerate() {
+            if a >= n || b >= n {
+                return Err(bad(format!(
+                    "pair {k}: ({a}, {b}) names a particle beyond the {n} there are"
+                )));
+            }
+            if a == b {
+                return Err(bad(format!("pair {k}: particle {a} with itself")));
+            }
+            if !d.iter().all(|c| c.is_finite()) {
+                return Err(bad(format!("pair {k}: a non-finite history {d:?}")));
+            }
+            let (id_a, id_b) = (self.state.id[a], self.state.id[b]);
+            let (key, flip) = history_key(id_a, id_b);
+            records.push((key, if flip { -d } else { d }, k));
+        }
+        records.sort_unstable_by_key(|r| r.0);
+        if let Some(w) = records.windows(2).find(|w| w[0].0 == w[1].0) {
+            let (p, q) = (pairs[w[0].2], pairs[w[1].2]);
+            return Err(bad(format!(
+                "pairs {} and {} are the same pair ({}, {}) and ({}, {})",
+                w[0].2.min(w[1].2),
+                w[0].2.max(w[1].2),
+                p.0,
+                p.1,
+                q.0,
+                q.1
+            )));
+        }
+        for (i, row) in walls.iter().enumerate() {
+            if let Some(h) = row.iter().find(|h| !h.iter().all(|c| c.is_finite())) {
+                return Err(bad(format!(
+                    "particle {i}: a non-finite wall history {h:?}"
+                )));
+            }
+        }
+        self.invalidate();
+        self.pending = Some(records.into_iter().map(|(key, d, _)| (key, d)).collect());
+        for (i, row) in walls.iter().enumerate() {
+            self.state.wall_delta_t[i] = *row;
+            let mut touch = 0u8;
+            for (w, h) in row.iter().enumerate() {
+                if *h != Vec3::zeros() {
+                    touch |= 1 << w;
+                }
+            }
+            self.state.wall_touch[i] = touch;
+        }
+        Ok(())
+    }
+
+    /// The particle-particle contacts with their tangential springs δ_t (Eq. 2.2-33, m) as
+    /// the contact list holds them after a step or [`Engine::contact_forces`]: every listed
+    /// pair `(i, j)`, `i < j` array indices, whose centres at `x` (m; the positions the
+    /// contacts were evaluated at) overlap, `|x_j − x_i|² < (2 r_p)²` (the engine's own test,
+    /// Eq. 2.2-26), with δ_t as seen from `i`, ordered by `i` then `j`. Empty before the first
+    /// lists are built.
+    pub fn overlapping_contacts(&self, x: &[Vec3]) -> Vec<(usize, usize, Vec3)> {
+        if !self.built || x.len() != self.state.len() {
+            return Vec::new();
+        }
+        let r = self.state.species.radius();
+        self.contacts.overlapping(x, r)
+    }
+
+    /// The contact forces and torques alone (Eqs. 2.2-22 .. 2.2-33), each particle's sum from
+    /// zero (N, N·m), as phase 2 of [`Engine::step`] adds them: the particle-particle
+    /// contacts pair by pair in list order (the reference loop of
+    /// [`ContactList::apply_isa`], `isa = None`, whose bits every blocked version gives), then
+    /// the six walls (if [`EngineConfig::walls`]). The lists are brought up to date first
+    /// as a step does and every contact's history is advanced by Δt as a step advances it;
+    /// the particles do not move and the step count is kept. Returns the forces, the
+    /// torques and the counts. Errors: coincident centres.
+    pub fn contact_forces(&mut self) -> Result<(Vec<Vec3>, Vec<Vec3>, ContactCounts)> {
+        self.refresh_lists();
+        let cfg = self.config;
+        let r = self.state.species.radius();
+        let st = &mut self.state;
+        let n = st.x.len();
+        let (mut force, mut torque) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
+        let (pp, pp_slide) = self.contacts.apply_isa(
+            None,
+            &cfg.law_pp,
+            r,
+            cfg.dt,
+            &st.id,
+            &st.x,
+            &st.v,
+            &st.omega,
+            &mut force,
+            &mut torque,
+        )?;
+        let (pw, pw_slide) = if cfg.walls {
+            apply_walls(
+                &cfg.law_pw,
+                r,
+                cfg.dt,
+                cfg.domain.lo,
+                cfg.domain.hi,
+                &st.x,
+                &st.v,
+                &st.omega,
+                &mut st.wall_delta_t,
+                &mut st.wall_touch,
+                &mut force,
+                &mut torque,
+            )
+        } else {
+            (0, 0)
+        };
+        let counts = ContactCounts {
+            particle_particle: pp,
+            particle_wall: pw,
+            sliding: pp_slide + pw_slide,
+        };
+        Ok((force, torque, counts))
+    }
+
+    /// The magnetic forces alone (Ch. 2.2.9), each particle's sum from zero (N), as phase 2
+    /// of [`Engine::step`] adds them: the moments (A·m², left in the state,
+    /// [`ParticleState::moments`]) from Eq. 2.2-50 or, with interacting dipoles, Eqs. 2.2-43
+    /// and 2.2-49 solved from the present moments; the pair forces of Eq. 2.2-44 over the
+    /// pairs closer than the cutoff; in a non-uniform field Eq. 2.2-6. The lists are brought
+    /// up to date first, as a step does; the particles do not move. With the field off the
+    /// forces are zero. Errors: the interacting solve not converging.
+    pub fn magnetic_forces(&mut self) -> Result<Vec<Vec3>> {
+        self.refresh_lists();
+        let mut force = vec![Vec3::zeros(); self.state.len()];
+        if let Some(mag) = &self.config.magnetics {
+            magnetic_phase(
+                mag,
+                self.alpha,
+                &self.mag_list,
+                &mut self.scratch,
+                &self.state.x,
+                &mut self.state.moment,
+                &mut force,
+            )?;
+        }
+        Ok(force)
+    }
+
+    /// Sets the dipole moments (A·m², one per particle, finite): the starting guess of the
+    /// interacting solve of Eqs. 2.2-43/2.2-49 at the next step (the previous step's moments
+    /// in a run). The non-interacting model (Eq. 2.2-50) recomputes them from the field and
+    /// does not read them. Errors ([`ModelError::Undefined`]): another count, a non-finite
+    /// moment.
+    pub fn set_moments(&mut self, moments: &[Vec3]) -> Result<()> {
+        self.check_rows("moments", moments)?;
+        self.state.moment.copy_from_slice(moments);
+        Ok(())
+    }
+
+    /// Sets the previous step of Adams–Bashforth 2 (Eq. 4.2-23): the accelerations `a`
+    /// (m/s², Eq. 2.2-1), angular accelerations `alpha` (rad/s², Eq. 2.2-2) and velocities
+    /// `v` (m/s) of the step before, one per particle, finite; the next step is then an AB2
+    /// step, not the Euler start. Forward Euler does not read them. Errors
+    /// ([`ModelError::Undefined`], nothing changed): another count, a non-finite value.
+    pub fn set_previous_step(&mut self, a: &[Vec3], alpha: &[Vec3], v: &[Vec3]) -> Result<()> {
+        self.check_rows("previous accelerations", a)?;
+        self.check_rows("previous angular accelerations", alpha)?;
+        self.check_rows("previous velocities", v)?;
+        let st = &mut self.state;
+        st.a_prev.copy_from_slice(a);
+        st.alpha_prev.copy_from_slice(alpha);
+        st.v_prev.copy_from_slice(v);
+        st.has_history = true;
+        Ok(())
+    }
+
+    fn check_rows(&self, what: &str, rows: &[Vec3]) -> Result<()> {
+        let n = self.state.len();
+        let reason = if rows.len() != n {
+            format!("{} {what} for {n} particles", rows.len())
+        } else if let Some(k) = rows.iter().position(|m| !m.iter().all(|c| c.is_finite())) {
+            format!("particle {k}: non-finite {what} {:?}", rows[k])
+        } else {
+            return Ok(());
+        };
+        Err(ModelError::Undefined {
+            model: ENGINE,
+            reason,
+        }
+        .into())
     }
 
     /// Everything of the engine that changes as it steps, for a checkpoint: the
@@ -528,23 +766,30 @@ impl Engine {
         self.build_lists(&records);
     }
 
+    /// Phase 1 of a step: rebuilds the lists (and re-sorts, if configured) when none exist or
+    /// a bead moved more than half the skin since the last build; returns whether it did.
+    fn refresh_lists(&mut self) -> bool {
+        if self.built && !self.verlet.needs_rebuild(&self.state.x) {
+            return false;
+        }
+        // A list that lasted until a bead moved s/2 sizes the next one's skin; lists
+        // dropped for other reasons (new positions, a re-sort) keep the skin.
+        if self.built
+            && let Some(a) = self.config.skin_adapt
+        {
+            self.verlet.skin = a.next(self.verlet.skin, self.verlet.served(), self.config.skin);
+        }
+        self.rebuild();
+        true
+    }
+
     /// Advances the bed by one step Δt (see the module doc for the order of operations).
     /// Errors: [`ParticleError::NonFinite`], [`ParticleError::LeftDomain`], coincident
     /// centres, or a [`ModelError::NotConverged`] of the interacting-dipole solve.
     pub fn step(&mut self) -> Result<StepReport> {
         let t0 = Instant::now();
         let mut report = StepReport::default();
-        if !self.built || self.verlet.needs_rebuild(&self.state.x) {
-            // A list that lasted until a bead moved s/2 sizes the next one's skin; lists
-            // dropped for other reasons (new positions, a re-sort) keep the skin.
-            if self.built
-                && let Some(a) = self.config.skin_adapt
-            {
-                self.verlet.skin = a.next(self.verlet.skin, self.verlet.served(), self.config.skin);
-            }
-            self.rebuild();
-            report.rebuilt = true;
-        }
+        report.rebuilt = self.refresh_lists();
         self.verlet.serve();
         let t1 = Instant::now();
         let cfg = self.config;
@@ -597,50 +842,15 @@ impl Engine {
         };
         let t3 = Instant::now();
         if let Some(mag) = &cfg.magnetics {
-            let uniform = mag.field.is_uniform();
-            match mag.model {
-                DipoleModel::NonInteracting if uniform => {
-                    let m0 = (self.alpha / crate::constants::MU0) * mag.field.b0;
-                    st.moment.iter_mut().for_each(|m| *m = m0);
-                    report.magnetic_pairs = aligned_dipole_forces(
-                        &st.x,
-                        &self.mag_list,
-                        m0,
-                        mag.cutoff,
-                        &mut st.force,
-                    )?;
-                }
-                model => {
-                    // Moments first (from the local applied field, or self-consistently),
-                    // then the general pair kernel of Eq. 2.2-44.
-                    if let DipoleModel::Interacting { tol, max_iter } = model {
-                        let (sweeps, _) = interacting_moments_listed(
-                            &st.x,
-                            &self.mag_list,
-                            mag.cutoff,
-                            &mag.field,
-                            self.alpha,
-                            tol,
-                            max_iter,
-                            &mut st.moment,
-                            &mut self.scratch,
-                        )?;
-                        report.magnetic_sweeps = sweeps;
-                    } else {
-                        non_interacting_moments(&st.x, &mag.field, self.alpha, &mut st.moment);
-                    }
-                    report.magnetic_pairs = dipole_pair_forces(
-                        &st.x,
-                        &st.moment,
-                        &self.mag_list,
-                        mag.cutoff,
-                        &mut st.force,
-                    )?;
-                }
-            }
-            if !uniform {
-                external_forces(&st.moment, &mag.field.gradient, &mut st.force);
-            }
+            (report.magnetic_pairs, report.magnetic_sweeps) = magnetic_phase(
+                mag,
+                self.alpha,
+                &self.mag_list,
+                &mut self.scratch,
+                &st.x,
+                &mut st.moment,
+                &mut st.force,
+            )?;
         }
         let t4 = Instant::now();
         let step_no = self.step + 1;
@@ -735,4 +945,48 @@ impl Engine {
         }
         Ok(self.last)
     }
+}
+
+/// The magnetic phase of a step (Ch. 2.2.9), added to `force` (N): the moments `moment`
+/// (A·m²) of the beads at `x` (m) — Eq. 2.2-50 from the applied field at each centre, or
+/// Eqs. 2.2-43/2.2-49 self-consistently from the present moments as the starting guess —
+/// then the pair forces of Eq. 2.2-44 over the listed pairs within `mag.cutoff` (with all
+/// moments equal and aligned, a uniform field and non-interacting dipoles, the kernel of
+/// [`aligned_dipole_forces`]; else [`dipole_pair_forces`]), then in a non-uniform field the
+/// force of Eq. 2.2-6. `alpha` = χ_e V_p (m³). Returns `(pairs within the cutoff, sweeps of
+/// the interacting solve)`.
+fn magnetic_phase(
+    mag: &BedMagnetics,
+    alpha: f64,
+    mag_list: &NeighbourList,
+    scratch: &mut Vec<Vec3>,
+    x: &[Vec3],
+    moment: &mut [Vec3],
+    force: &mut [Vec3],
+) -> Result<(usize, usize)> {
+    let uniform = mag.field.is_uniform();
+    let mut sweeps = 0;
+    let pairs = match mag.model {
+        DipoleModel::NonInteracting if uniform => {
+            let m0 = (alpha / crate::constants::MU0) * mag.field.b0;
+            moment.iter_mut().for_each(|m| *m = m0);
+            aligned_dipole_forces(x, mag_list, m0, mag.cutoff, force)?
+        }
+        model => {
+            // Moments first (from the local applied field, or self-consistently), then the
+            // general pair kernel of Eq. 2.2-44.
+            if let DipoleModel::Interacting { tol, max_iter } = model {
+                (sweeps, _) = interacting_moments_listed(
+                    x, mag_list, mag.cutoff, &mag.field, alpha, tol, max_iter, moment, scratch,
+                )?;
+            } else {
+                non_interacting_moments(x, &mag.field, alpha, moment);
+            }
+            dipole_pair_forces(x, moment, mag_list, mag.cutoff, force)?
+        }
+    };
+    if !uniform {
+        external_forces(moment, &mag.field.gradient, force);
+    }
+    Ok((pairs, sweeps))
 }

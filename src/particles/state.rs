@@ -274,6 +274,13 @@ impl ParticleState {
     pub fn wall_histories(&self) -> &[[Vec3; 6]] {
         &self.wall_delta_t
     }
+    /// The previous step of Adams–Bashforth 2 (Eq. 4.2-23): the accelerations (m/s²), angular
+    /// accelerations (rad/s²) and velocities (m/s) of the step before, as the last AB2 step
+    /// left them; `None` before the first step. Forward Euler steps do not write them.
+    pub fn previous_step(&self) -> Option<(&[Vec3], &[Vec3], &[Vec3])> {
+        self.has_history
+            .then_some((&self.a_prev[..], &self.alpha_prev[..], &self.v_prev[..]))
+    }
     /// Array index of the particle with permanent id `id` (O(N) search), if present.
     pub fn index_of(&self, id: u32) -> Option<usize> {
         self.id.iter().position(|&k| k == id)
