@@ -406,8 +406,16 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
     Ok(out)
 }
 
-/// The tolerance of each output, scaled by the reference's largest magnitude `scale`.
-fn tolerance(stage: Stage, output: &str, scale: f64) -> Tolerance {
+/// The tolerance of each output, scaled by the reference's largest magnitude `scale`; the DEM
+/// stages' from the case's parameters `p` and the largest magnitudes `scales` of the stage's
+/// outputs by name.
+fn tolerance(
+    stage: Stage,
+    output: &str,
+    scale: f64,
+    p: &stage::Parameters,
+    scales: &std::collections::BTreeMap<String, f64>,
+) -> Tolerance {
     let t = |atol: f64, rtol: f64, why: &str| Tolerance {
         output: output.to_string(),
         atol,
@@ -440,6 +448,9 @@ fn tolerance(stage: Stage, output: &str, scale: f64) -> Tolerance {
             1e-12,
             "closed forms through pow, exp, log10 and square roots, each within a few ulp in any libm: a few tens of ulp in all (an independent NumPy implementation agrees to 1e-15); the absolute part, 1e-12 of the array's largest magnitude, covers components that vanish in the reference",
         ),
+        (Stage::Contacts | Stage::Dipoles | Stage::DemStep, _) => {
+            dem_tolerance(stage, output, scale, p, scales)
+        }
         (Stage::FluidStep, _) => t(
             0.0,
             0.0,
@@ -450,6 +461,86 @@ fn tolerance(stage: Stage, output: &str, scale: f64) -> Tolerance {
             1e-12,
             "sums over the beads around a node of trilinear weights times forces (or coefficients): each term exact to a few ulp, the sum to a few ulp of the largest term times the number of beads (tens); 1e-12 of the array's largest magnitude, absolute and relative",
         ),
+    }
+}
+
+/// The tolerance of an output of a DEM stage (`contacts`, `dipoles`, `dem_step`; the same
+/// output name is the same quantity in each), scaled by its largest magnitude `scale` and,
+/// for the integrated state, by the stage's force and torque `scales`.
+fn dem_tolerance(
+    stage: Stage,
+    output: &str,
+    scale: f64,
+    p: &stage::Parameters,
+    scales: &std::collections::BTreeMap<String, f64>,
+) -> Tolerance {
+    let t = |atol: f64, rtol: f64, why: &str| Tolerance {
+        output: output.to_string(),
+        atol,
+        rtol,
+        why: why.to_string(),
+    };
+    let d = &p.dem;
+    let (pp, pw) = (&d.law_pair, &d.law_wall);
+    // The floor of a contact force's round-off: 1e-12 of k_n·2r (see `force`'s reason).
+    let e_f = 1e-12 * pp.k_n.max(pw.k_n) * 2.0 * p.radius;
+    let e_t = p.radius * e_f;
+    let spring = pp.gamma.max(pw.gamma) * e_f / pp.k_t.min(pw.k_t).max(f64::MIN_POSITIVE);
+    let of = |name: &str| scales.get(name).copied().unwrap_or(0.0);
+    // Errors of the step's force and torque carried into the velocities and spins.
+    let dv = (e_f + 1e-11 * of("force")) * d.dt / d.mass;
+    let dw = (e_t + 1e-11 * of("torque")) * d.dt / d.inertia;
+    match output {
+        "force" if stage != Stage::Dipoles => t(
+            e_f + 1e-11 * scale,
+            1e-11,
+            "each contact's overlap δ_n = 2r − |x_j − x_i| cancels the leading digits of the centre distance, so a distance rounded differently by a few ulp of 2r (4.3e-19 m for these beads) moves k_n δ_n by about 4e-17 N whatever the overlap; the absolute part, 1e-12 of k_n·2r (2.1e-13 N), allows hundreds of such ulp on each of a bead's dozen contacts; the relative 1e-11 (and 1e-11 of the array's largest) covers the products and square roots of the law and the order of summing a bead's contacts, walls, dipoles, body and external forces. magbed's direct path is deterministic: a candidate's differences can only come from such round-off, while a wrong term (a dashpot, the spring's rotation, the Coulomb limit) moves a force by 1e-7 N or more in these cases",
+        ),
+        "force" => t(
+            1e-12 * scale,
+            1e-12,
+            "the closed form of Eq. 2.2-44 per pair (one square root, one division, a few tens of products: a few ulp) summed over the partners within 6 r_p (at most a few tens): 1e-12 relative, and 1e-12 of the largest force absolute for beads whose pair forces cancel (the middle of a chain along the field)",
+        ),
+        "torque" => t(
+            e_t + 1e-11 * scale,
+            1e-11,
+            "r n̂ × F_ct per contact: the force's bounds (see `force`) times r",
+        ),
+        "moments" => t(
+            1e-14 * scale,
+            1e-14,
+            "(α/μ0) B0 at each centre (Eq. 2.2-50): a product of a few numbers, each a few ulp in any order of evaluation",
+        ),
+        "springs" | "wall_springs" => t(
+            spring + 1e-11 * scale,
+            1e-11,
+            "a sticking spring is the old one rotated into the tangent plane plus V_ct Δt (a few ulp); a sliding one is γ|F_n|/k_t, so it carries the normal force's cancellation (see `force`): γ/k_t times its absolute bound, and 1e-11 relative",
+        ),
+        "pairs" => t(
+            0.0,
+            0.0,
+            "bead indices: exact. The pairs whose centres overlap at the positions the contacts are evaluated at, |x_j − x_i|² < (2r)², ordered by i < j; in these cases every pair is at least 1e-7 m (10⁸ ulp) from touching, so the set cannot depend on round-off",
+        ),
+        "velocities" => t(
+            dv + 1e-14 * scale,
+            1e-12,
+            "v' = v + Δt F/m (with the implicit drag divided by 1 + Δt K/m): the force's bounds times Δt/m, plus a few ulp",
+        ),
+        "spins" => t(
+            dw + 1e-14 * scale,
+            1e-12,
+            "ω' = ω + Δt T/I_p: the torque's bounds times Δt/I_p, plus a few ulp",
+        ),
+        "positions" => t(
+            dv * d.dt + 1e-15 * scale,
+            0.0,
+            "x' = x + Δt v': the velocity's bound times Δt, plus a few ulp of the column's size",
+        ),
+        "previous_acceleration" => t(dv / d.dt, 1e-11, "a = F/m_p: the force's bounds over m_p"),
+        "previous_angular_acceleration" => {
+            t(dw / d.dt, 1e-11, "α = T/I_p: the torque's bounds over I_p")
+        }
+        _ => t(0.0, 0.0, "the velocities before the step, copied: exact"),
     }
 }
 
@@ -507,11 +598,18 @@ pub fn write(dir: &Path) -> Result<Suite, ConformanceError> {
                 &input.join("parameters.json"),
                 &stage::parameters_json(&parameters),
             )?;
+            let scales: std::collections::BTreeMap<String, f64> = outputs
+                .iter()
+                .map(|(name, a)| {
+                    let m = a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    (name.clone(), m)
+                })
+                .collect();
             let mut tolerances = Vec::new();
             for (name, a) in &outputs {
                 npy::write(&reference, name, a)?;
                 let scale = a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                tolerances.push(tolerance(st, name, scale));
+                tolerances.push(tolerance(st, name, scale, &parameters, &scales));
             }
             for (name, a) in outputs {
                 previous.insert(name, a);

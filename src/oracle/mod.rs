@@ -15,6 +15,7 @@ use crate::Vec3;
 pub mod bed;
 pub mod collision;
 pub mod conformance;
+mod dem_stage;
 pub mod drag;
 pub mod lift;
 pub mod magnetic;

@@ -24,6 +24,12 @@ pub enum Stage {
     Interpolation,
     /// Stage 3: drag, lift and torque on each bead.
     FluidForces,
+    /// Stage 4, the DEM's contacts: contact forces and torques with their histories.
+    Contacts,
+    /// Stage 4, the DEM's magnetic dipoles: moments and dipole–dipole forces.
+    Dipoles,
+    /// Stage 4: one DEM step (contacts, dipoles, body and external forces, the integrator).
+    DemStep,
     /// Stage 5: the beads' reactions on the fluid's momentum nodes.
     Reaction,
     /// Stage 6: one fluid step (SIMPLE) with the particles' force and coefficients.
@@ -32,10 +38,13 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in App. B.2's order.
-    pub const ALL: [Stage; 5] = [
+    pub const ALL: [Stage; 8] = [
         Stage::Voidage,
         Stage::Interpolation,
         Stage::FluidForces,
+        Stage::Contacts,
+        Stage::Dipoles,
+        Stage::DemStep,
         Stage::Reaction,
         Stage::FluidStep,
     ];
@@ -46,6 +55,9 @@ impl Stage {
             Stage::Voidage => "voidage",
             Stage::Interpolation => "interpolation",
             Stage::FluidForces => "fluid_forces",
+            Stage::Contacts => "contacts",
+            Stage::Dipoles => "dipoles",
+            Stage::DemStep => "dem_step",
             Stage::Reaction => "reaction",
             Stage::FluidStep => "fluid_step",
         }
@@ -56,7 +68,9 @@ impl Stage {
         Stage::ALL.into_iter().find(|s| s.name() == name)
     }
 
-    /// The input arrays the stage reads (besides `case.toml`).
+    /// The input arrays the stage reads (besides `case.toml`); the DEM stages also read
+    /// `moments` with interacting dipoles, and `dem_step` the previous step's arrays with
+    /// Adams–Bashforth 2 (docs/ORACLE.md).
     pub fn inputs(self) -> &'static [&'static str] {
         match self {
             Stage::Voidage => &["positions"],
@@ -68,6 +82,9 @@ impl Stage {
                 "velocities",
                 "spins",
             ],
+            Stage::Contacts => &CONTACT_INPUTS,
+            Stage::Dipoles => &["positions"],
+            Stage::DemStep => &DEM_STEP_INPUTS,
             Stage::Reaction => &[
                 "positions",
                 "drag",
@@ -86,6 +103,19 @@ impl Stage {
             Stage::Voidage => &["eps"],
             Stage::Interpolation => &["voidage", "fluid_velocity", "fluid_vorticity"],
             Stage::FluidForces => &["drag", "lift", "torque"],
+            Stage::Contacts => &["force", "torque", "pairs", "springs", "wall_springs"],
+            Stage::Dipoles => &["force", "moments"],
+            Stage::DemStep => &[
+                "positions",
+                "velocities",
+                "spins",
+                "force",
+                "torque",
+                "moments",
+                "pairs",
+                "springs",
+                "wall_springs",
+            ],
             Stage::Reaction => &[
                 "force_x",
                 "force_y",
@@ -98,6 +128,27 @@ impl Stage {
         }
     }
 }
+
+const CONTACT_INPUTS: [&str; 6] = [
+    "positions",
+    "velocities",
+    "spins",
+    "pairs",
+    "springs",
+    "wall_springs",
+];
+
+const DEM_STEP_INPUTS: [&str; 9] = [
+    "positions",
+    "velocities",
+    "spins",
+    "pairs",
+    "springs",
+    "wall_springs",
+    "external_force",
+    "external_torque",
+    "implicit_drag",
+];
 
 const FLUID_STEP_INPUTS: [&str; 13] = [
     "p",
@@ -137,6 +188,30 @@ pub enum StageError {
         found: u64,
         /// The case's bead count.
         expected: usize,
+    },
+    /// An array of another row count than the one it goes with.
+    #[error("{path}: array `{array}` has {found} rows; expected {expected}")]
+    Rows {
+        /// The file.
+        path: PathBuf,
+        /// The array.
+        array: String,
+        /// Its rows.
+        found: u64,
+        /// What it should have.
+        expected: String,
+    },
+    /// A value outside what the array may hold (a bead index, a coefficient's sign).
+    #[error("{path}: array `{array}` at index {index:?}: {reason}")]
+    Value {
+        /// The file.
+        path: PathBuf,
+        /// The array.
+        array: String,
+        /// The multi-index (or row) of the value.
+        index: Vec<u64>,
+        /// What is wrong with it.
+        reason: String,
     },
     /// The stage itself (a model's range, a bead outside the column, a crowded cell).
     #[error("stage {stage}: {source}")]
@@ -179,6 +254,101 @@ pub struct Parameters {
     pub torque: bool,
     /// `"zero-gradient"` or `"mirror"`.
     pub particle_boundary: String,
+    /// The particle engine's numbers (the DEM stages').
+    pub dem: DemParameters,
+}
+
+/// The particle engine's numbers of a case (SI units), in `parameters.json`'s `dem`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DemParameters {
+    /// Particle time step Δt, s.
+    pub dt: f64,
+    /// `"euler"` (Eq. 4.2-22) or `"adams-bashforth2"` (Eq. 4.2-23).
+    pub integrator: String,
+    /// Bead mass m_p, kg.
+    pub mass: f64,
+    /// Bead moment of inertia I_p = (2/5) m_p r_p², kg·m².
+    pub inertia: f64,
+    /// Gravitational acceleration g, m/s².
+    pub gravity: [f64; 3],
+    /// The body force every bead's force starts from, `m_p g − V_p ρf g` (Eqs. 2.2-4,
+    /// 2.2-5), N.
+    pub body_force: [f64; 3],
+    /// The bead–bead contact law (k_n, k_t N/m; η_n, η_t kg/s from Eq. 2.2-24 with the
+    /// effective mass m_p/2, K-6; γ).
+    pub law_pair: crate::collision::ContactLaw,
+    /// The bead–wall contact law (η from the effective mass m_p).
+    pub law_wall: crate::collision::ContactLaw,
+    /// The column's low corner, m (the walls' planes with `domain_hi`).
+    pub domain_lo: [f64; 3],
+    /// The column's high corner, m.
+    pub domain_hi: [f64; 3],
+    /// Whether the column's six faces are contact walls.
+    pub walls: bool,
+    /// The magnetic model, `None` (null) with the field off or the interparticle force off.
+    pub magnetics: Option<MagneticParameters>,
+}
+
+/// The magnetic numbers of `parameters.json`'s `dem.magnetics` (SI units).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MagneticParameters {
+    /// B0 at `origin`, T.
+    pub b0: [f64; 3],
+    /// The constant gradient `∂B0_a/∂x_b`, row a, T/m.
+    pub gradient: [[f64; 3]; 3],
+    /// The reference point of `b0`, m.
+    pub origin: [f64; 3],
+    /// Centre distance below which two beads interact, m (6 r_p).
+    pub cutoff: f64,
+    /// α = χ_e V_p, m³ (Eqs. 2.2-48, 2.2-49); a moment is `(α/μ0) B`.
+    pub polarizability: f64,
+    /// μ0, T·m/A.
+    pub mu0: f64,
+    /// `"non-interacting"` (Eq. 2.2-50) or `"interacting"` (Eqs. 2.2-43, 2.2-49).
+    pub model: String,
+    /// The interacting solve's relative tolerance (0 for non-interacting).
+    pub tol: f64,
+    /// The interacting solve's sweep cap (0 for non-interacting).
+    pub max_iter: usize,
+}
+
+/// The DEM parameters of `engine`.
+fn dem_parameters(engine: &crate::particles::Engine) -> DemParameters {
+    use crate::particles::DipoleModel;
+    let cfg = engine.config();
+    let sp = engine.state().species();
+    let a3 = |v: Vec3| [v[0], v[1], v[2]];
+    DemParameters {
+        dt: cfg.dt,
+        integrator: cfg.integrator.name().to_string(),
+        mass: sp.mass(),
+        inertia: sp.inertia(),
+        gravity: a3(cfg.gravity),
+        body_force: a3(engine.body_force()),
+        law_pair: cfg.law_pp,
+        law_wall: cfg.law_pw,
+        domain_lo: a3(cfg.domain.lo),
+        domain_hi: a3(cfg.domain.hi),
+        walls: cfg.walls,
+        magnetics: cfg.magnetics.map(|m| {
+            let (model, tol, max_iter) = match m.model {
+                DipoleModel::NonInteracting => ("non-interacting", 0.0, 0),
+                DipoleModel::Interacting { tol, max_iter } => ("interacting", tol, max_iter),
+            };
+            let g = m.field.gradient;
+            MagneticParameters {
+                b0: a3(m.field.b0),
+                gradient: std::array::from_fn(|a| std::array::from_fn(|b| g[(a, b)])),
+                origin: a3(m.field.origin),
+                cutoff: m.cutoff,
+                polarizability: engine.polarizability(),
+                mu0: crate::constants::MU0,
+                model: model.to_string(),
+                tol,
+                max_iter,
+            }
+        }),
+    }
 }
 
 fn run_error(stage: Stage) -> impl Fn(RunError) -> StageError {
@@ -224,22 +394,29 @@ pub fn parameters(case: &Case, coupled: &Coupled) -> Parameters {
             ParticleBoundary::Mirror => "mirror",
         }
         .to_string(),
+        dem: dem_parameters(&coupled.engine),
     }
 }
 
-fn vectors(a: &Array) -> Vec<Vec3> {
+pub(super) fn vectors(a: &Array) -> Vec<Vec3> {
     a.data
         .chunks_exact(3)
         .map(|c| Vec3::new(c[0], c[1], c[2]))
         .collect()
 }
 
-fn flat(v: &[Vec3]) -> Vec<f64> {
+pub(super) fn flat(v: &[Vec3]) -> Vec<f64> {
     v.iter().flat_map(|x| [x[0], x[1], x[2]]).collect()
 }
 
-fn per_bead(dir: &Path, name: &str, width: Option<u64>, n: usize) -> Result<Array, StageError> {
-    let expect = Expect::Rows(width.into_iter().collect());
+/// The array `name` of `dir` of shape `(n, rest...)`, `n` the case's bead count.
+pub(super) fn per_bead(
+    dir: &Path,
+    name: &str,
+    rest: &[u64],
+    n: usize,
+) -> Result<Array, StageError> {
+    let expect = Expect::Rows(rest.to_vec());
     let a = npy::read(dir, name, &expect)?;
     if a.shape[0] != n as u64 {
         return Err(StageError::Beads {
@@ -268,7 +445,7 @@ pub fn assemble(stage: Stage, input: &Path) -> Result<StageRun, StageError> {
     }
     let n = case.particles.count;
     let positions = if stage.inputs().contains(&"positions") {
-        vectors(&per_bead(input, "positions", Some(3), n)?)
+        vectors(&per_bead(input, "positions", &[3], n)?)
     } else {
         // The stage reads no positions: the beads anywhere inside the column.
         let c = &case.column;
@@ -319,11 +496,11 @@ pub fn evaluate(
             ]
         }
         Stage::FluidForces => {
-            let eps = per_bead(input, "voidage", None, n)?.data;
-            let u = vectors(&per_bead(input, "fluid_velocity", Some(3), n)?);
-            let curl = vectors(&per_bead(input, "fluid_vorticity", Some(3), n)?);
-            let v = vectors(&per_bead(input, "velocities", Some(3), n)?);
-            let omega = vectors(&per_bead(input, "spins", Some(3), n)?);
+            let eps = per_bead(input, "voidage", &[], n)?.data;
+            let u = vectors(&per_bead(input, "fluid_velocity", &[3], n)?);
+            let curl = vectors(&per_bead(input, "fluid_vorticity", &[3], n)?);
+            let v = vectors(&per_bead(input, "velocities", &[3], n)?);
+            let omega = vectors(&per_bead(input, "spins", &[3], n)?);
             let model = c.config().forces;
             let fluid = c.fluid.config.fluid;
             let d_p = 2.0 * run.case.particles.radius;
@@ -343,13 +520,16 @@ pub fn evaluate(
                 ("torque".to_string(), Array::new(&[n, 3], flat(&torque))),
             ]
         }
+        Stage::Contacts => super::dem_stage::contacts(&mut c.engine, input)?,
+        Stage::Dipoles => super::dem_stage::dipoles(&mut c.engine, input)?,
+        Stage::DemStep => super::dem_stage::dem_step(&mut c.engine, input)?,
         Stage::Reaction => {
-            let x = vectors(&per_bead(input, "positions", Some(3), n)?);
-            let drag = vectors(&per_bead(input, "drag", Some(3), n)?);
-            let lift = vectors(&per_bead(input, "lift", Some(3), n)?);
-            let eps = per_bead(input, "voidage", None, n)?.data;
-            let u = vectors(&per_bead(input, "fluid_velocity", Some(3), n)?);
-            let v = vectors(&per_bead(input, "velocities", Some(3), n)?);
+            let x = vectors(&per_bead(input, "positions", &[3], n)?);
+            let drag = vectors(&per_bead(input, "drag", &[3], n)?);
+            let lift = vectors(&per_bead(input, "lift", &[3], n)?);
+            let eps = per_bead(input, "voidage", &[], n)?.data;
+            let u = vectors(&per_bead(input, "fluid_velocity", &[3], n)?);
+            let v = vectors(&per_bead(input, "velocities", &[3], n)?);
             let beads: Vec<ReactionInput> = (0..n)
                 .map(|i| ReactionInput {
                     position: x[i],
