@@ -403,7 +403,306 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
         )],
         case,
     });
+
+    // 5.–7. The DEM stages: the suite's case with the default case's field (0.0153 T along
+    //    the flow, non-interacting dipoles) and contact laws.
+    let mut case = base_case("contact_edges", 0, [3, 4, 3], 1);
+    let law = |c: &Case| {
+        let p = &c.collision.pair;
+        (p.k_n, p.k_t, p.friction)
+    };
+    let beads = contact_edges(RADIUS, law(&case));
+    case.particles.count = beads.x.len();
+    let mut rng = SplitMix64::new(2105);
+    out.push(Planned {
+        name: "contact_edges",
+        description: "Contacts placed by hand in a 3 × 4 × 3-cell column of 5 mm: two beads touching at rest (overlap 20 µm, no history); a pair mid-slide (a spring of 1.5 times the Coulomb limit and a slip along it: it slides and the spring is truncated to γ|F_n|/k_t); a pair at rest with an oblique normal and a spring at 0.97 of the limit (it sticks); an old spring out of the tangent plane, rotated back, with normal and tangential slip and spins, given from the pair's second bead; a separated pair and a far pair with springs (dropped); a bead on the wall x = 0 spinning; a bead in the corner on three walls sliding on the floor; a bead on the wall x = a touching another. The field on.".into(),
+        stages: beads.stages(&mut rng, body_force_of(&case)),
+        case,
+    });
+
+    let mut case = base_case("dipole_chain", 0, [3, 6, 3], 1);
+    let beads = dipole_chain(RADIUS);
+    case.particles.count = beads.x.len();
+    let mut rng = SplitMix64::new(2106);
+    out.push(Planned {
+        name: "dipole_chain",
+        description: "Dipoles in the field of 60 A (0.0153 T along y) in a 3 × 6 × 3-cell column of 5 mm: a chain of five beads along the field touching (overlap 1 µm), a bead side by side with its middle 0.3 mm apart, a bead at 45° above its top at 2.2 d_p, and one beyond the cutoff of 6 r_p from all.".into(),
+        stages: beads.stages(&mut rng, body_force_of(&case)),
+        case,
+    });
+
+    let mut case = base_case("contact_pack", 0, [3, 3, 3], 1);
+    let mut rng = SplitMix64::new(2107);
+    let beads = contact_pack(&mut rng, 40, RADIUS, law(&case))?;
+    case.particles.count = beads.x.len();
+    out.push(Planned {
+        name: "contact_pack",
+        description: "40 beads of a close pack compressed by 0.4 % (overlaps about 10 µm, up to 12 contacts a bead) and jittered, seeded velocities and spins, every contact with a seeded spring of 0.2–0.85 or 1.2–2 times its Coulomb limit in a seeded direction (sticking and sliding), and springs of a few pairs that do not touch; the field on.".into(),
+        stages: beads.stages(&mut rng, body_force_of(&case)),
+        case,
+    });
     Ok(out)
+}
+
+// ---------------------------------------------------------------------------------------
+// The DEM cases.
+
+/// The beads of a DEM case: positions (m), velocities (m/s), spins (rad/s), the pair
+/// histories `(a, b, δ_t seen from a)` (m) and the wall histories (m).
+struct Beads {
+    x: Vec<Vec3>,
+    v: Vec<Vec3>,
+    omega: Vec<Vec3>,
+    pairs: Vec<(usize, usize, Vec3)>,
+    walls: Vec<[Vec3; 6]>,
+}
+
+impl Beads {
+    fn new() -> Self {
+        Beads {
+            x: Vec::new(),
+            v: Vec::new(),
+            omega: Vec::new(),
+            pairs: Vec::new(),
+            walls: Vec::new(),
+        }
+    }
+
+    /// Adds a bead; returns its index.
+    fn add(&mut self, x: Vec3, v: Vec3, omega: Vec3) -> usize {
+        self.x.push(x);
+        self.v.push(v);
+        self.omega.push(omega);
+        self.walls.push([Vec3::zeros(); 6]);
+        self.x.len() - 1
+    }
+
+    /// Adds two beads of radius `r` around `c` along the unit `n` overlapping by `overlap`
+    /// (m; negative: a gap), the first at `c − n (r − overlap/2)`; returns their indices.
+    #[allow(clippy::too_many_arguments)]
+    fn pair(
+        &mut self,
+        c: Vec3,
+        n: Vec3,
+        overlap: f64,
+        r: f64,
+        v: [Vec3; 2],
+        omega: [Vec3; 2],
+    ) -> (usize, usize) {
+        let h = r - 0.5 * overlap;
+        let a = self.add(c - h * n, v[0], omega[0]);
+        let b = self.add(c + h * n, v[1], omega[1]);
+        (a, b)
+    }
+
+    /// The contact-history arrays.
+    fn history_arrays(&self) -> Vec<(String, Array)> {
+        let m = self.pairs.len();
+        let ij = self
+            .pairs
+            .iter()
+            .flat_map(|&(a, b, _)| [a as f64, b as f64])
+            .collect();
+        let springs: Vec<Vec3> = self.pairs.iter().map(|p| p.2).collect();
+        let w = self
+            .walls
+            .iter()
+            .flat_map(|row| row.iter().flat_map(|h| [h[0], h[1], h[2]]))
+            .collect();
+        vec![
+            ("pairs".into(), Array::new(&[m, 2], ij)),
+            ("springs".into(), vectors_array(&springs)),
+            (
+                "wall_springs".into(),
+                Array::new(&[self.walls.len(), 6, 3], w),
+            ),
+        ]
+    }
+
+    /// The stages `contacts`, `dipoles` and `dem_step` of these beads, each with every
+    /// input given (so none is taken from an earlier stage's outputs); `dem_step`'s external
+    /// force is `−0.9` of the body force `body` (N) plus a seeded ±1 µN, its torque a seeded
+    /// ±0.1 nN·m, its implicit drag coefficient a seeded 0 … 1 mN·s/m (what a sub-step
+    /// hands over from the fluid).
+    fn stages(&self, rng: &mut SplitMix64, body: Vec3) -> Vec<(Stage, Vec<(String, Array)>)> {
+        let n = self.x.len();
+        let mut state = vec![
+            ("positions".to_string(), vectors_array(&self.x)),
+            ("velocities".to_string(), vectors_array(&self.v)),
+            ("spins".to_string(), vectors_array(&self.omega)),
+        ];
+        state.extend(self.history_arrays());
+        let mut r = || rng.next_f64() - 0.5;
+        let f: Vec<Vec3> = (0..n)
+            .map(|_| -0.9 * body + Vec3::new(r(), r(), r()) * 2e-6)
+            .collect();
+        let t: Vec<Vec3> = (0..n).map(|_| Vec3::new(r(), r(), r()) * 2e-10).collect();
+        let k: Vec<f64> = (0..n).map(|_| 1e-3 * (r() + 0.5)).collect();
+        let mut step = state.clone();
+        step.push(("external_force".into(), vectors_array(&f)));
+        step.push(("external_torque".into(), vectors_array(&t)));
+        step.push(("implicit_drag".into(), Array::new(&[n], k)));
+        vec![
+            (Stage::Contacts, state),
+            (
+                Stage::Dipoles,
+                vec![("positions".into(), vectors_array(&self.x))],
+            ),
+            (Stage::DemStep, step),
+        ]
+    }
+}
+
+/// The body force `m_p g − V_p ρf g` (N) of the suite's beads in `case` (for the external
+/// force that nearly balances it; the reference is computed by the engine).
+fn body_force_of(case: &Case) -> Vec3 {
+    let p = &case.particles;
+    let v = 4.0 / 3.0 * std::f64::consts::PI * p.radius.powi(3);
+    Vec3::from(case.gravity.g) * (v * (p.density - case.fluid.density))
+}
+
+/// `contact_edges`: hand-placed contacts, one per edge of the contact law (see its
+/// description); `law` the pair law's `(k_n, k_t, γ)`.
+fn contact_edges(r: f64, (k_n, k_t, gamma): (f64, f64, f64)) -> Beads {
+    let mm = 1e-3;
+    let z = Vec3::zeros();
+    let at = |x: f64, y: f64, zz: f64| Vec3::new(x * mm, y * mm, zz * mm);
+    // The spring length at the Coulomb limit of a pair at rest with overlap δ: γ k_n δ / k_t.
+    let limit = |delta: f64| gamma * k_n * delta / k_t;
+    let mut b = Beads::new();
+    // Touching beads at rest, overlap 20 µm, no history: the normal spring alone.
+    let (a0, _) = b.pair(at(4.0, 4.0, 4.0), Vec3::x(), 2e-5, r, [z, z], [z, z]);
+    // Mid-slide: a spring of 1.5 times the Coulomb limit and a tangential slip of 0.02 m/s
+    // along it: slides, the spring truncated to γ|F_n|/k_t along the slip.
+    let (p, q) = b.pair(
+        at(11.0, 4.0, 4.0),
+        Vec3::y(),
+        1e-5,
+        r,
+        [Vec3::new(0.01, 0.0, 0.0), Vec3::new(-0.01, 0.0, 0.0)],
+        [z, z],
+    );
+    b.pairs.push((p, q, Vec3::new(1.5 * limit(1e-5), 0.0, 0.0)));
+    // Just below the limit: at rest, an oblique normal, a tangential spring of 0.97 of it:
+    // sticks, the spring kept.
+    let n = Vec3::new(1.0, 1.0, 0.0) / 2f64.sqrt();
+    let (p, q) = b.pair(at(4.0, 10.0, 4.0), n, 1.5e-5, r, [z, z], [z, z]);
+    b.pairs
+        .push((p, q, Vec3::new(0.0, 0.0, 0.97 * limit(1.5e-5))));
+    // An old spring out of the tangent plane (rotated back into it), normal and tangential
+    // relative velocity, both beads spinning; given from the second bead (negated).
+    let n = Vec3::new(0.48, 0.6, 0.64);
+    let t = Vec3::new(0.8, -0.64, 0.0) / (0.8f64.hypot(0.64));
+    let (p, q) = b.pair(
+        at(11.0, 10.0, 4.0),
+        n,
+        1e-5,
+        r,
+        [
+            Vec3::new(0.003, -0.004, 0.001),
+            Vec3::new(-0.002, 0.001, 0.0),
+        ],
+        [Vec3::new(10.0, 0.0, -5.0), Vec3::new(0.0, 8.0, 3.0)],
+    );
+    b.pairs.push((q, p, -(0.5 * limit(1e-5)) * (t + 0.3 * n)));
+    // Separated by 0.1 mm with a spring given: dropped.
+    let (p, q) = b.pair(at(4.0, 16.0, 4.0), Vec3::z(), -1e-4, r, [z, z], [z, z]);
+    b.pairs.push((p, q, Vec3::new(2e-6, 0.0, 0.0)));
+    // A spring given for two far beads: dropped.
+    b.pairs.push((a0, p, Vec3::new(0.0, 1e-6, 0.0)));
+    // On the wall x = 0, overlap 15 µm, sliding down it and spinning, its spring sticking.
+    let w = b.add(
+        at(r / mm - 0.015, 16.0, 11.0),
+        Vec3::new(-0.001, 0.002, 0.0),
+        Vec3::new(0.0, 0.0, 20.0),
+    );
+    b.walls[w][0] = Vec3::new(0.0, 3e-6, 0.0);
+    // In the corner on three walls (x = 0, the floor, z = 0), skidding along x on the floor
+    // with a floor spring of twice the limit: slides on the floor.
+    let c = b.add(
+        Vec3::new(r - 1e-5, r - 2e-5, r - 5e-6),
+        Vec3::new(0.005, 0.0, 0.0),
+        z,
+    );
+    b.walls[c][2] = Vec3::new(2.0 * limit(2e-5), 0.0, 0.0);
+    // On the wall x = 15 mm and touching a bead beside it.
+    let (p, q) = b.pair(
+        Vec3::new(0.015 - r + 1e-5 - (r - 5e-6), 0.016, 0.011),
+        Vec3::x(),
+        1e-5,
+        r,
+        [z, Vec3::new(0.0, 0.0, 0.002)],
+        [z, Vec3::new(5.0, 0.0, 0.0)],
+    );
+    b.walls[q][1] = Vec3::new(0.0, 0.0, 1e-6);
+    b.pairs.push((p, q, Vec3::new(0.0, 4e-7, 0.0)));
+    b
+}
+
+/// `dipole_chain`: five beads in a chain along the field, one beside it, one at 45° above
+/// its top, one beyond the cutoff.
+fn dipole_chain(r: f64) -> Beads {
+    let z = Vec3::zeros();
+    let mut b = Beads::new();
+    let d = 2.0 * r - 1e-6;
+    let base = Vec3::new(0.0075, 0.005, 0.0075);
+    for k in 0..5 {
+        b.add(base + Vec3::new(0.0, k as f64 * d, 0.0), z, z);
+    }
+    b.add(base + Vec3::new(2.0 * r + 3e-4, 2.0 * d, 0.0), z, z);
+    let top = base + Vec3::new(0.0, 4.0 * d, 0.0);
+    let s = 2.2 * 2.0 * r / 2f64.sqrt();
+    b.add(top + Vec3::new(0.0, s, s), z, z);
+    b.add(Vec3::new(0.003, 0.027, 0.003), z, z);
+    b
+}
+
+/// `contact_pack`: `n` beads of a close pack in the box `[2, 13]³` mm compressed by 0.4 %
+/// towards their centroid and jittered by ±2 µm, seeded velocities (±1 mm/s) and spins (±2
+/// rad/s), and for each overlapping pair a spring in a seeded direction of 0.2 … 0.85 or 1.2
+/// … 2 times the Coulomb limit γ k_n δ_n/k_t (so that no contact is within 10 % of it), and
+/// springs for a few pairs that do not touch.
+fn contact_pack(
+    rng: &mut SplitMix64,
+    n: usize,
+    r: f64,
+    (k_n, k_t, gamma): (f64, f64, f64),
+) -> Result<Beads, ConformanceError> {
+    let region = crate::particles::Domain::new(Vec3::repeat(0.002), Vec3::repeat(0.013))
+        .map_err(|e| file_error(Path::new("contact_pack"), e))?;
+    let x = crate::particles::state::close_pack(&region, n, 2.0 * r, 0.0)
+        .map_err(|e| file_error(Path::new("contact_pack"), e))?;
+    let centroid = x.iter().fold(Vec3::zeros(), |s, p| s + p) / n as f64;
+    let mut b = Beads::new();
+    let mut u = || rng.next_f64() - 0.5;
+    for p in &x {
+        let jitter = Vec3::new(u(), u(), u()) * 4e-6;
+        let at = centroid + (p - centroid) * (1.0 - 0.004) + jitter;
+        let v = Vec3::new(u(), u(), u()) * 2e-3;
+        let w = Vec3::new(u(), u(), u()) * 4.0;
+        b.add(at, v, w);
+    }
+    let mut far = 0;
+    for i in 0..n {
+        for j in i + 1..n {
+            let dist = (b.x[j] - b.x[i]).norm();
+            let delta = 2.0 * r - dist;
+            if delta > 0.0 {
+                let dir = Vec3::new(u(), u(), u()).normalize();
+                let f = if u() < 0.0 {
+                    0.2 + 0.65 * (u() + 0.5)
+                } else {
+                    1.2 + 0.8 * (u() + 0.5)
+                };
+                b.pairs.push((i, j, dir * (f * gamma * k_n * delta / k_t)));
+            } else if dist < 3.0 * r && far < 4 {
+                far += 1;
+                b.pairs.push((j, i, Vec3::new(1e-6, -2e-6, 0.5e-6)));
+            }
+        }
+    }
+    Ok(b)
 }
 
 /// The tolerance of each output, scaled by the reference's largest magnitude `scale`; the DEM
