@@ -2,7 +2,8 @@
 //! the suite is the same bytes written twice; the reference passes as its own candidate; a
 //! candidate off by more than a tolerance fails on that output; the independent NumPy
 //! candidate of `examples/conformance_python/` passes, and its deliberately wrong variant
-//! (the drag's ε^−β left out) fails on the drag and nothing else.
+//! (the drag's ε^−β left out) fails on the drag and nothing else; the DEM cases hold the
+//! edges they are written for.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -131,7 +132,7 @@ fn the_suite_written_twice_is_the_same_bytes_and_its_reference_passes() {
     assert!(ok, "{text}");
     assert_eq!(
         report["comparisons"].as_array().unwrap().len(),
-        21,
+        69,
         "{text}"
     );
 
@@ -243,6 +244,174 @@ fn the_numpy_candidate_passes_and_its_wrong_variant_fails_on_the_drag() {
         "{text}"
     );
     for d in [suite, good, wrong] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+fn vec3s(a: &npy::Array) -> Vec<[f64; 3]> {
+    a.data.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dist(a, [0.0; 3])
+}
+
+/// The reference springs of `stage_dir` by pair `(i, j)`.
+fn springs_by_pair(stage_dir: &Path) -> BTreeMap<(usize, usize), [f64; 3]> {
+    let r = stage_dir.join("reference");
+    let pairs = npy::read_any(&r, "pairs").unwrap();
+    let springs = vec3s(&npy::read_any(&r, "springs").unwrap());
+    springs
+        .iter()
+        .enumerate()
+        .map(|(m, s)| {
+            let (i, j) = (pairs.data[2 * m] as usize, pairs.data[2 * m + 1] as usize);
+            ((i, j), *s)
+        })
+        .collect()
+}
+
+#[test]
+fn the_dem_cases_hold_their_edges() {
+    // Checked against the contact law's closed forms (Eqs. 2.2-25, 2.2-29, 2.2-31 with K-7)
+    // and the dipoles' signs (Eq. 2.2-51), independently of the engine; the tolerance 1e-12
+    // relative is round-off (the law's own, a few tens of ulp), a wrong branch misses by
+    // 3 % or more.
+    let suite = write_suite("dem");
+    let (r, k_n, k_t, gamma) = (0.001315, 80.0, 8.0, 0.3);
+    // Nothing within 0.1 µm of a threshold: |x_j − x_i| against 2r and 6 r_p, a centre's
+    // distance to a wall against r, so no set of contacts or dipole pairs depends on
+    // round-off.
+    for case in ["contact_edges", "dipole_chain", "contact_pack"] {
+        let input = suite.join(case).join("contacts/input");
+        let x = vec3s(&npy::read_any(&input, "positions").unwrap());
+        let p: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(input.join("parameters.json")).unwrap())
+                .unwrap();
+        let cutoff = p["dem"]["magnetics"]["cutoff"].as_f64().unwrap();
+        assert!((cutoff - 6.0 * r).abs() < 1e-15, "{case}: cutoff {cutoff}");
+        let hi: Vec<f64> = (0..3)
+            .map(|a| p["dem"]["domain_hi"][a].as_f64().unwrap())
+            .collect();
+        for i in 0..x.len() {
+            for j in i + 1..x.len() {
+                let d = dist(x[i], x[j]);
+                assert!(
+                    (d - 2.0 * r).abs() > 1e-7 && (d - cutoff).abs() > 1e-7,
+                    "{case}: beads {i}, {j} at {d}"
+                );
+            }
+            for a in 0..3 {
+                for w in [x[i][a], hi[a] - x[i][a]] {
+                    assert!((w - r).abs() > 1e-7, "{case}: bead {i} at {w} from a wall");
+                }
+            }
+        }
+    }
+
+    let edges = suite.join("contact_edges/contacts");
+    let x = vec3s(&npy::read_any(&edges.join("input"), "positions").unwrap());
+    let out = springs_by_pair(&edges);
+    let overlap = |i: usize, j: usize| 2.0 * r - dist(x[i], x[j]);
+    // Touching at rest: in contact, no spring.
+    assert_eq!(out.get(&(0, 1)), Some(&[0.0; 3]));
+    // Mid-slide: the spring truncated to γ k_n δ_n / k_t along the slip (+x).
+    let s = out[&(2, 3)];
+    let want = gamma * k_n * overlap(2, 3) / k_t;
+    assert!(
+        (s[0] - want).abs() < 1e-12 * want && s[1] == 0.0 && s[2] == 0.0,
+        "sliding spring {s:?}, want {want}"
+    );
+    // Just below the limit, at rest: the spring kept as given.
+    let s = out[&(4, 5)];
+    let want = 0.97 * gamma * k_n * overlap(4, 5) / k_t;
+    assert!(
+        s[0] == 0.0 && s[1] == 0.0 && (s[2] - want).abs() < 1e-9 * want,
+        "sticking spring {s:?}, want about {want}"
+    );
+    // The old spring out of the tangent plane comes out in it (given from bead 7: the
+    // output is seen from bead 6).
+    let s = out[&(6, 7)];
+    let n: Vec<f64> = (0..3)
+        .map(|a| (x[7][a] - x[6][a]) / dist(x[6], x[7]))
+        .collect();
+    let normal = s[0] * n[0] + s[1] * n[1] + s[2] * n[2];
+    assert!(norm(s) > 0.0 && normal.abs() < 1e-12 * norm(s), "{s:?}");
+    // The separated pair and the far pair: dropped.
+    assert!(
+        !out.contains_key(&(8, 9)) && !out.contains_key(&(0, 8)),
+        "{out:?}"
+    );
+    assert_eq!(out.len(), 5, "{out:?}");
+    // The walls: the bead on x = 0 sticks (spring kept plus its slip), the corner bead slides
+    // on the floor (its spring γ k_n δ/k_t along +x), the bead on x = a touches it.
+    let walls = npy::read_any(&edges.join("reference"), "wall_springs").unwrap();
+    let w = |i: usize, k: usize| -> [f64; 3] {
+        let o = 18 * i + 3 * k;
+        [walls.data[o], walls.data[o + 1], walls.data[o + 2]]
+    };
+    assert!(norm(w(10, 0)) > 0.0);
+    let floor = gamma * k_n * (r - x[11][1]) / k_t;
+    assert!(
+        (w(11, 2)[0] - floor).abs() < 1e-12 * floor && w(11, 2)[1] == 0.0,
+        "{:?}, want {floor}",
+        w(11, 2)
+    );
+    // (On x = 0 the corner bead only approaches: no slip, no spring; on z = 0 it slips.)
+    assert_eq!(w(11, 0), [0.0; 3]);
+    assert!(
+        norm(w(11, 4)) > 0.0 && norm(w(13, 1)) > 0.0,
+        "{:?} {:?}",
+        w(11, 4),
+        w(13, 1)
+    );
+
+    // The pack: contacts both sticking and sliding (a sliding spring's length is γ|F_n|/k_t,
+    // within the normal dashpot's 1 % of γ k_n δ_n/k_t).
+    let pack = suite.join("contact_pack/contacts");
+    let x = vec3s(&npy::read_any(&pack.join("input"), "positions").unwrap());
+    let (mut sliding, mut sticking) = (0, 0);
+    for ((i, j), s) in springs_by_pair(&pack) {
+        let ratio = norm(s) * k_t / (gamma * k_n * (2.0 * r - dist(x[i], x[j])));
+        if (ratio - 1.0).abs() < 0.01 {
+            sliding += 1;
+        } else {
+            assert!(ratio < 0.9, "pair ({i}, {j}): {ratio} of the limit");
+            sticking += 1;
+        }
+    }
+    assert!(
+        sliding > 10 && sticking > 10,
+        "{sliding} sliding, {sticking} sticking"
+    );
+
+    // The chain along the field: its ends pulled inwards, its middle's pulls cancelling,
+    // the bead beside it pushed away (Eq. 2.2-51), the far one untouched.
+    let f = vec3s(&npy::read_any(&suite.join("dipole_chain/dipoles/reference"), "force").unwrap());
+    assert!(f[0][1] > 1e-7 && f[4][1] < -1e-7, "{f:?}");
+    assert!(f[2][1].abs() < 1e-10 * f[0][1], "{f:?}");
+    assert!(f[5][0] > 1e-8, "{f:?}");
+    assert_eq!(f[7], [0.0; 3]);
+
+    // A DEM output off by more than its tolerance fails on that output alone.
+    let cand = dir("dem-candidate");
+    reference_as_candidate(&suite, &cand);
+    let at = cand.join("contact_pack/dem_step");
+    let mut v = npy::read_any(&at, "velocities").unwrap();
+    v.data[7] += 1e-9;
+    npy::write(&at, "velocities", &v).unwrap();
+    let (ok, text, report) = check(&suite, &cand);
+    assert!(!ok, "{text}");
+    assert_eq!(
+        failed_outputs(&report),
+        ["contact_pack/dem_step/velocities"],
+        "{text}"
+    );
+    for d in [suite, cand] {
         let _ = std::fs::remove_dir_all(d);
     }
 }
