@@ -219,15 +219,24 @@ fn the_numpy_candidate_passes_and_its_wrong_variant_fails_on_the_drag() {
     python_candidate(&py, &suite, &good, &[]);
     let (ok, text, report) = check(&suite, &good);
     assert!(ok, "{text}");
-    // It gives the voidage and the fluid forces; the interpolation and the reaction are not
-    // given.
+    // It gives the voidage and the fluid forces; the interpolation, the reaction and the
+    // DEM stages are not given.
     assert_eq!(report["comparisons"].as_array().unwrap().len(), 9, "{text}");
     assert_eq!(
         report["not_given"],
         serde_json::json!([
             "straddling/interpolation",
             "random_coarse/interpolation",
-            "random_coarse/reaction"
+            "random_coarse/reaction",
+            "contact_edges/contacts",
+            "contact_edges/dipoles",
+            "contact_edges/dem_step",
+            "dipole_chain/contacts",
+            "dipole_chain/dipoles",
+            "dipole_chain/dem_step",
+            "contact_pack/contacts",
+            "contact_pack/dipoles",
+            "contact_pack/dem_step"
         ])
     );
 

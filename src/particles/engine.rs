@@ -788,8 +788,10 @@ impl Engine {
     /// centres, or a [`ModelError::NotConverged`] of the interacting-dipole solve.
     pub fn step(&mut self) -> Result<StepReport> {
         let t0 = Instant::now();
-        let mut report = StepReport::default();
-        report.rebuilt = self.refresh_lists();
+        let mut report = StepReport {
+            rebuilt: self.refresh_lists(),
+            ..StepReport::default()
+        };
         self.verlet.serve();
         let t1 = Instant::now();
         let cfg = self.config;
