@@ -531,7 +531,7 @@ fn settle(args: &SettleArgs) -> Result<(), String> {
     }
     let (run, report) = settle(&case, &base, &options, Some(&stop), &mut progress)
         .map_err(|e| format!("settle: {e}"))?;
-    let st = run.engine.state();
+    let st = run.engine().state();
     let text = magbed::particles::state::format_bed(
         st.positions(),
         st.velocities(),

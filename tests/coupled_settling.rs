@@ -128,10 +128,10 @@ fn a_settling_bead_reaches_the_force_balance() {
     let mut run = bed(false);
     let mut v_prev = 0.0;
     for _ in 0..30 {
-        v_prev = run.engine.state().velocities()[0].y;
+        v_prev = run.engine().state().velocities()[0].y;
         run.fluid_step().unwrap();
     }
-    let st = run.engine.state();
+    let st = run.engine().state();
     let (x, v) = (st.positions()[0], st.velocities()[0]);
     let accel = (v.y - v_prev) / 0.01;
     assert!(
@@ -139,10 +139,10 @@ fn a_settling_bead_reaches_the_force_balance() {
         "still accelerating: {accel} m/s²"
     );
     // The fluid velocity and voidage at the bead, as the drag saw them.
-    let lat = magbed::coupling::FluidLattices::new(&run.fluid.grid);
+    let lat = magbed::coupling::FluidLattices::new(&run.fluid().grid);
     let s = lat.stencils(x);
-    let u = s.velocity(&run.fluid.state.u);
-    let eps = s.centred(&run.fluid.state.eps);
+    let u = s.velocity(&run.fluid().state.u);
+    let eps = s.centred(&run.fluid().state.eps);
     let slip = (u - v).norm();
     let expected = balance_slip(eps);
     assert!(
@@ -170,8 +170,11 @@ fn the_coupled_run_is_deterministic() {
         let rb = b.fluid_step().unwrap();
         assert_eq!(ra.force_on_fluid, rb.force_on_fluid);
     }
-    assert_eq!(a.engine.state().positions(), b.engine.state().positions());
-    assert_eq!(a.fluid.state.p.data, b.fluid.state.p.data);
+    assert_eq!(
+        a.engine().state().positions(),
+        b.engine().state().positions()
+    );
+    assert_eq!(a.fluid().state.p.data, b.fluid().state.p.data);
     // The solid volume on the grid is the bead's volume.
     let vp = Particle::thesis().volume();
     let r = a.fluid_step().unwrap();
@@ -208,7 +211,7 @@ fn implicit_drag_keeps_a_packed_start_stable() {
         let mut umax: f64 = 0.0;
         for _ in 0..10 {
             run.fluid_step().map_err(|e| e.to_string())?;
-            for f in &run.fluid.state.u {
+            for f in &run.fluid().state.u {
                 umax = f.data.iter().fold(umax, |a, b| a.max(b.abs()));
             }
         }
@@ -224,11 +227,11 @@ fn implicit_drag_settling_reaches_the_same_balance() {
     for _ in 0..30 {
         run.fluid_step().unwrap();
     }
-    let st = run.engine.state();
+    let st = run.engine().state();
     let (x, v) = (st.positions()[0], st.velocities()[0]);
-    let s = magbed::coupling::FluidLattices::new(&run.fluid.grid).stencils(x);
-    let slip = (s.velocity(&run.fluid.state.u) - v).norm();
-    let expected = balance_slip(s.centred(&run.fluid.state.eps));
+    let s = magbed::coupling::FluidLattices::new(&run.fluid().grid).stencils(x);
+    let slip = (s.velocity(&run.fluid().state.u) - v).norm();
+    let expected = balance_slip(s.centred(&run.fluid().state.eps));
     // Same tolerance and reasons as the explicit case above.
     assert!(
         (slip / expected - 1.0).abs() < 0.02,
@@ -252,7 +255,11 @@ fn the_drag_can_be_implicit_on_the_fluid_side_alone() {
         for _ in 0..2 {
             last = Some(run.fluid_step().unwrap());
         }
-        let coefficients = run.engine.implicit_drag_mut().iter().any(|&k| k > 0.0);
+        let coefficients = run
+            .engine_mut()
+            .implicit_drag_mut()
+            .iter()
+            .any(|&k| k > 0.0);
         let r = last.unwrap();
         (
             r.explicit_exchange.is_some(),

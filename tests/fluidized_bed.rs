@@ -74,12 +74,12 @@ struct RowForce {
 }
 
 fn add_force_per_row(run: &mut Coupled, cell: f64, width: f64, weight: f64, rows: &mut [RowForce]) {
-    let x: Vec<Vec3> = run.engine.state().positions().to_vec();
-    let v: Vec<Vec3> = run.engine.state().velocities().to_vec();
+    let x: Vec<Vec3> = run.engine().state().positions().to_vec();
+    let v: Vec<Vec3> = run.engine().state().velocities().to_vec();
     // With the implicit drag the external force holds `K u + lift` and the engine adds
     // `−K v'` at the new velocity: the fluid force the bead felt is their sum.
-    let k: Vec<f64> = run.engine.implicit_drag_mut().to_vec();
-    let (f_ext, _) = run.engine.external_mut();
+    let k: Vec<f64> = run.engine_mut().implicit_drag_mut().to_vec();
+    let (f_ext, _) = run.engine_mut().external_mut();
     let f: Vec<Vec3> = (0..x.len()).map(|i| f_ext[i] - k[i] * v[i]).collect();
     let half = 0.5 * cell;
     for (p, fi) in x.iter().zip(f.iter()) {
@@ -150,7 +150,7 @@ fn lattice_bed(
     // volumes): the set-up is what the test claims. (With 10 mm voidage cells the top
     // fluid row of the bed interpolates toward the empty cells above it.)
     for j in 1..=ny_bed + 1 - cell_ratio {
-        let e = run.fluid.state.eps.at([2, j, 2]);
+        let e = run.fluid().state.eps.at([2, j, 2]);
         assert!((e - eps).abs() < 1e-12, "cell row {j}: ε = {e}");
     }
     let weight = (bead.rho_p - 997.0) * 9.81 * bead.volume();
@@ -175,7 +175,7 @@ fn a_bed_at_the_steady_voidage_is_carried_by_the_drag() {
     // upward, 0.0168, 0.0164, 0.0161 m/s at faces 1–3: the transient voidage term of
     // Eq. 4.2-19 takes the difference), and the pressure correction stops at its normalised
     // mass tolerance (0.05 of the first residual, App. B.4).
-    let s = &run.fluid.state;
+    let s = &run.fluid().state;
     for f in 1..ny_bed {
         let mut flux = 0.0;
         for i in 1..=nx {
@@ -254,7 +254,7 @@ fn expand(formulation: Formulation) -> Averages {
         if step < 200 {
             continue;
         }
-        let x = run.engine.state().positions();
+        let x = run.engine().state().positions();
         let h = magbed::analysis::bed_height(x, c.width, c.depth, [3, 3], 0.95).unwrap();
         // Interior: beads with centres in 0.2 H .. 0.7 H (away from floor and surface).
         let (lo, hi) = (0.2 * h, 0.7 * h);

@@ -54,22 +54,22 @@ fn the_fluid_at_the_beads_in_a_uniform_flow() {
     let mut run = magbed::run::build(&case, Path::new(".")).unwrap();
     let big_u = Vec3::new(0.003, 0.02, -0.001);
     for d in 0..3 {
-        run.fluid.state.u[d].data.fill(big_u[d]);
+        run.fluid_mut().state.u[d].data.fill(big_u[d]);
     }
     // Spins and velocities of every bead, distinct from bead to bead.
-    let n = run.engine.state().len();
+    let n = run.engine().state().len();
     for i in 0..n {
         let s = i as f64 / n as f64;
-        run.engine.state_mut().spins_mut()[i] = Vec3::new(3.0 * s, -1.0, 0.5 + s);
-        run.engine.state_mut().velocities_mut()[i] = Vec3::new(0.01 * s, -0.02, 0.0);
+        run.engine_mut().state_mut().spins_mut()[i] = Vec3::new(3.0 * s, -1.0, 0.5 + s);
+        run.engine_mut().state_mut().velocities_mut()[i] = Vec3::new(0.01 * s, -0.02, 0.0);
     }
     let at = run.particle_fluid().unwrap();
     let (rho, mu) = (case.fluid.density, case.fluid.viscosity);
-    let d_p = 2.0 * run.engine.state().species().radius();
+    let d_p = 2.0 * run.engine().state().species().radius();
     assert_eq!(at.velocity.len(), n);
     let mut worst = [0.0_f64; 3];
     for i in 0..n {
-        let st = run.engine.state();
+        let st = run.engine().state();
         for d in 0..3 {
             assert!(
                 rel(at.velocity[i][d], big_u[d]) <= 4.0 * f64::EPSILON,

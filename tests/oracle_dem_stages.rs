@@ -88,7 +88,10 @@ fn case(integrator: Integrator) -> Case {
 /// external force (half the body force against it, and ±1 µN), torque (±0.1 nN·m) and
 /// implicit drag coefficient (0 … 1 mN·s/m) set on it.
 fn settled(case: &Case, steps: u64) -> Engine {
-    let mut engine = magbed::run::build(case, Path::new(".")).unwrap().engine;
+    let mut engine = magbed::run::build(case, Path::new("."))
+        .unwrap()
+        .into_parts()
+        .0;
     engine.run(steps).unwrap();
     let body = engine.body_force();
     let mut rng = SplitMix64::new(17);
@@ -319,7 +322,10 @@ fn dipoles_are_the_engines(interacting: bool, tag: &str) {
     )
     .unwrap();
     let x = random_without_overlap(&region, 200, 2.0 * r, 5).unwrap();
-    let mut engine = magbed::run::build(&case, Path::new(".")).unwrap().engine;
+    let mut engine = magbed::run::build(&case, Path::new("."))
+        .unwrap()
+        .into_parts()
+        .0;
     engine.set_positions(&x).unwrap();
     engine.keep_order();
     let moments = engine.state().moments().to_vec();

@@ -84,31 +84,33 @@ fn each_stage_from_the_oracle_is_the_runs_own_bit_for_bit() {
     for _ in 0..5 {
         run.fluid_step().unwrap();
     }
-    let st = run.engine.state();
+    let st = run.engine().state();
     let (x, v, omega) = (
         st.positions().to_vec(),
         st.velocities().to_vec(),
         st.spins().to_vec(),
     );
-    let u = run.fluid.state.u.clone();
-    let eps_old = run.fluid.state.eps.clone();
-    let p_old = run.fluid.state.p.clone();
+    let u = run.fluid().state.u.clone();
+    let eps_old = run.fluid().state.eps.clone();
+    let p_old = run.fluid().state.p.clone();
     let clock = [
-        run.fluid.state.time,
-        run.fluid.state.step_origin,
-        run.fluid.state.steps as f64,
+        run.fluid().state.time,
+        run.fluid().state.step_origin,
+        run.fluid().state.steps as f64,
     ];
     run.fluid_step().unwrap();
-    let eps_run = run.fluid.state.eps.clone();
-    let (force_run, coefficient_run) =
-        (run.fluid.state.force.clone(), run.fluid.state.drag.clone());
+    let eps_run = run.fluid().state.eps.clone();
+    let (force_run, coefficient_run) = (
+        run.fluid().state.force.clone(),
+        run.fluid().state.drag.clone(),
+    );
     let (u_run, p_run, time_run) = (
-        run.fluid.state.u.clone(),
-        run.fluid.state.p.clone(),
-        run.fluid.state.time,
+        run.fluid().state.u.clone(),
+        run.fluid().state.p.clone(),
+        run.fluid().state.time,
     );
     let (f_ext, t_ext) = {
-        let (f, t) = run.engine.external_mut();
+        let (f, t) = run.engine_mut().external_mut();
         (f.to_vec(), t.to_vec())
     };
 

@@ -26,8 +26,8 @@ fn small_case(implicit: bool) -> Case {
 #[case::implicit_drag(true)]
 fn the_invariants_hold_on_a_coupled_run(#[case] implicit: bool) {
     let mut run = build(&small_case(implicit), Path::new(".")).unwrap();
-    let n = run.engine.state().len();
-    let v_p = run.engine.state().species().volume();
+    let n = run.engine().state().len();
+    let v_p = run.engine().state().species().volume();
     let (mut worst_volume, mut worst_force): (f64, f64) = (0.0, 0.0);
     for step in 1..=5 {
         let report = run.fluid_step().unwrap();
@@ -50,7 +50,7 @@ fn the_invariants_hold_on_a_coupled_run(#[case] implicit: bool) {
 fn each_broken_invariant_is_reported_with_its_numbers() {
     let mut run = build(&small_case(false), Path::new(".")).unwrap();
     let report = run.fluid_step().unwrap();
-    let v_p = run.engine.state().species().volume();
+    let v_p = run.engine().state().species().volume();
 
     let mut lost = report.clone();
     lost.solid_volume -= v_p;
@@ -85,9 +85,9 @@ fn each_broken_invariant_is_reported_with_its_numbers() {
         other => panic!("{other:?}"),
     }
 
-    let dims = run.fluid.state.p.dims;
+    let dims = run.fluid().state.p.dims;
     let node = [2, 5, 3];
-    run.fluid.state.p.data[(node[0] * dims[1] + node[1]) * dims[2] + node[2]] = f64::NAN;
+    run.fluid_mut().state.p.data[(node[0] * dims[1] + node[1]) * dims[2] + node[2]] = f64::NAN;
     match invariants::check(&run, &report, 1) {
         Err(InvariantViolation::NonFiniteField {
             field: "p",

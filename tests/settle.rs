@@ -75,7 +75,7 @@ fn a_poured_bed_settles_into_a_random_packing_of_frictional_spheres() {
     let interior = report.interior.expect("an interior");
     assert_random_packing(&interior, "1000 beads poured");
     // The figures are those of the beads the run holds (recomputed from its state).
-    let st = run.engine.state();
+    let st = run.engine().state();
     let [lo, hi] = report.interior_box.unwrap();
     let again = packing_figures(
         st.positions(),
@@ -170,7 +170,7 @@ fn a_small_pour_comes_to_rest_and_starts_a_run_from_its_file() {
         report.interior, None,
         "a bed two layers deep has no interior"
     );
-    let st = run.engine.state();
+    let st = run.engine().state();
     // At rest: no bead faster than the rms speed of 10 × the tolerance (a few beads may move
     // faster than the rms).
     let g_reduced = 9.81 * (1.0 - 997.0 / 1181.0);
@@ -196,8 +196,8 @@ fn a_small_pour_comes_to_rest_and_starts_a_run_from_its_file() {
         path: "bed.txt".into(),
     };
     let started = run::build(&from_file, &dir).unwrap();
-    assert_eq!(started.engine.state().positions(), st.positions());
-    assert_eq!(started.engine.state().velocities(), st.velocities());
+    assert_eq!(started.engine().state().positions(), st.positions());
+    assert_eq!(started.engine().state().velocities(), st.velocities());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -305,7 +305,7 @@ fn a_signal_stops_the_settling_with_the_bed_reached() {
     );
     assert_eq!(report.fluid_steps, 1);
     assert!(report.kinetic > options.tolerance, "{}", report.kinetic);
-    assert_eq!(run.engine.step_count(), 50);
+    assert_eq!(run.engine().step_count(), 50);
     let header = magbed::run::settle::settled_header(&case, &options, &report);
     assert!(
         header.contains("NOT yet at rest: stopped by signal 15"),
@@ -336,7 +336,7 @@ fn a_stopped_settling_goes_on_from_its_bed_file() {
     })
     .unwrap();
     assert_eq!(report.fluid_steps, 2);
-    let st = first.engine.state();
+    let st = first.engine().state();
     let dir = common::out_dir("settle-from");
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("stopped.txt");

@@ -57,7 +57,7 @@ fn a_run_leaves_its_final_bed_for_the_next() {
     let start = initial_bed(&next, &out).unwrap();
     assert_eq!(start.positions, st.positions());
     let run = magbed::run::build(&next, &out).unwrap();
-    assert_eq!(run.engine.state().velocities(), st.velocities());
+    assert_eq!(run.engine().state().velocities(), st.velocities());
     let _ = std::fs::remove_dir_all(out);
 }
 

@@ -113,7 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 {
                     shares[k].push(100.0 * d.as_secs_f64() / total);
                 }
-                let mut engine = Engine::new(run.engine.state().clone(), *run.engine.config())?;
+                let mut engine = Engine::new(run.engine().state().clone(), *run.engine().config())?;
                 engine.step()?; // list build: set-up
                 let t = Instant::now();
                 engine.run((sub * steps) as u64)?;

@@ -316,7 +316,7 @@ fn settled_bed(setup: &Setup, out: &str) -> Result<String, Box<dyn std::error::E
         file.display()
     );
     let (run, report) = settle(&case, Path::new("."), &options, None, &mut |_| {})?;
-    let st = run.engine.state();
+    let st = run.engine().state();
     let text = magbed::particles::state::format_bed(
         st.positions(),
         st.velocities(),
@@ -402,20 +402,20 @@ fn simulate(
     let bead = magbed::properties::Particle::thesis();
     let (vp, area) = (bead.volume(), col.width * col.depth);
     let weight = (bead.rho_p - case.fluid.density) * 9.81 * vp;
-    let dt = run.fluid.config.dt;
+    let dt = run.fluid().config.dt;
     let steps = (time / dt).round() as usize;
     let from = steps.saturating_sub((avg / dt).round() as usize);
     let (mut eh, mut ei, mut sup, mut k) = (0.0, 0.0, 0.0, 0.0);
     let (mut ep, mut kp) = (0.0, 0.0);
     // 95 % heights summed over the first and second half of the averaging window.
     let (mut h_first, mut h_second, mut k_first, mut k_second) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let g = run.fluid.grid;
+    let g = run.fluid().grid;
     for step in 0..steps {
         let report = run.fluid_step()?;
         if step < from {
             continue;
         }
-        let x = run.engine.state().positions();
+        let x = run.engine().state().positions();
         let h = magbed::analysis::bed_height(x, col.width, col.depth, [3, 3], 0.95)?;
         let (lo, hi) = (0.2 * h, 0.7 * h);
         let inside = x.iter().filter(|p| p.y >= lo && p.y < hi).count();
@@ -438,7 +438,7 @@ fn simulate(
                 let y = g.cell_centre(1, j);
                 (
                     y,
-                    run.fluid.state.p.at([ic, j, kc]) + case.fluid.density * 9.81 * y,
+                    run.fluid().state.p.at([ic, j, kc]) + case.fluid.density * 9.81 * y,
                 )
             })
             .collect();

@@ -377,15 +377,15 @@ pub struct StageRun {
 
 /// The parameters of `coupled` (assembled from `case`).
 pub fn parameters(case: &Case, coupled: &Coupled) -> Parameters {
-    let g = coupled.fluid.grid;
+    let g = coupled.fluid().grid;
     let forces = coupled.config().forces;
     Parameters {
         cells: g.cells,
         spacing: g.spacing,
         cell_ratio: coupled.config().cell_ratio,
         radius: case.particles.radius,
-        fluid_density: coupled.fluid.config.fluid.rho_f,
-        fluid_viscosity: coupled.fluid.config.fluid.mu_f,
+        fluid_density: coupled.fluid().config.fluid.rho_f,
+        fluid_viscosity: coupled.fluid().config.fluid.mu_f,
         drag_factor: forces.drag_factor,
         lift: forces.lift,
         torque: forces.torque,
@@ -394,7 +394,7 @@ pub fn parameters(case: &Case, coupled: &Coupled) -> Parameters {
             ParticleBoundary::Mirror => "mirror",
         }
         .to_string(),
-        dem: dem_parameters(&coupled.engine),
+        dem: dem_parameters(coupled.engine()),
     }
 }
 
@@ -469,7 +469,7 @@ pub fn evaluate(
     let mut run = assemble(stage, input)?;
     let n = run.case.particles.count;
     let c = &mut run.coupled;
-    let grid = c.fluid.grid;
+    let grid = c.fluid().grid;
     let out = match stage {
         Stage::Voidage => {
             let (eps, _) = c.stage_voidage().map_err(run_error(stage))?;
@@ -477,10 +477,10 @@ pub fn evaluate(
         }
         Stage::Interpolation => {
             for (d, name) in ["u_x", "u_y", "u_z"].into_iter().enumerate() {
-                c.fluid.state.u[d].data = field(input, name, grid.face_dims(d))?.data;
+                c.fluid_mut().state.u[d].data = field(input, name, grid.face_dims(d))?.data;
             }
-            c.fluid.state.eps.data = field(input, "eps_old", grid.cell_dims())?.data;
-            let mut eps = c.fluid.state.eps.clone();
+            c.fluid_mut().state.eps.data = field(input, "eps_old", grid.cell_dims())?.data;
+            let mut eps = c.fluid().state.eps.clone();
             eps.data = field(input, "eps", grid.cell_dims())?.data;
             let beads = c.stage_interpolation(&eps).map_err(run_error(stage))?;
             let eps: Vec<f64> = beads.iter().map(|b| b.voidage).collect();
@@ -502,7 +502,7 @@ pub fn evaluate(
             let v = vectors(&per_bead(input, "velocities", &[3], n)?);
             let omega = vectors(&per_bead(input, "spins", &[3], n)?);
             let model = c.config().forces;
-            let fluid = c.fluid.config.fluid;
+            let fluid = c.fluid().config.fluid;
             let d_p = 2.0 * run.case.particles.radius;
             let (mut drag, mut lift, mut torque) = (Vec::new(), Vec::new(), Vec::new());
             for i in 0..n {
@@ -525,9 +525,9 @@ pub fn evaluate(
                 ("torque".to_string(), Array::new(&[n, 3], flat(&torque))),
             ]
         }
-        Stage::Contacts => super::dem_stage::contacts(&mut c.engine, input)?,
-        Stage::Dipoles => super::dem_stage::dipoles(&mut c.engine, input)?,
-        Stage::DemStep => super::dem_stage::dem_step(&mut c.engine, input)?,
+        Stage::Contacts => super::dem_stage::contacts(c.engine_mut(), input)?,
+        Stage::Dipoles => super::dem_stage::dipoles(c.engine_mut(), input)?,
+        Stage::DemStep => super::dem_stage::dem_step(c.engine_mut(), input)?,
         Stage::Reaction => {
             let x = vectors(&per_bead(input, "positions", &[3], n)?);
             let drag = vectors(&per_bead(input, "drag", &[3], n)?);
@@ -546,7 +546,7 @@ pub fn evaluate(
                 })
                 .collect();
             c.stage_reaction(&beads).map_err(run_error(stage))?;
-            let s = &c.fluid.state;
+            let s = &c.fluid().state;
             let mut out = Vec::new();
             for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
                 out.push((
@@ -563,7 +563,7 @@ pub fn evaluate(
             out
         }
         Stage::FluidStep => {
-            let s = &mut c.fluid.state;
+            let s = &mut c.fluid_mut().state;
             s.p.data = field(input, "p", grid.cell_dims())?.data;
             s.eps.data = field(input, "eps", grid.cell_dims())?.data;
             s.eps_old.data = field(input, "eps_old", grid.cell_dims())?.data;
@@ -586,10 +586,10 @@ pub fn evaluate(
                 }));
             }
             (s.time, s.step_origin, s.steps) = (clock[0], clock[1], steps as u64);
-            c.fluid
+            c.fluid_mut()
                 .step()
                 .map_err(|e| run_error(stage)(RunError::from(e)))?;
-            let s = &c.fluid.state;
+            let s = &c.fluid().state;
             let mut out = vec![("p".to_string(), Array::new(&s.p.dims, s.p.data.clone()))];
             for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
                 out.push((

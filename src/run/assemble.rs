@@ -25,7 +25,7 @@ pub fn build(case: &Case, base: &Path) -> Result<Coupled, RunError> {
     let bed = initial_bed(case, base)?;
     let mut coupled = assemble(case, bed.positions)?;
     if let Some(v) = bed.velocities {
-        let st = coupled.engine.state_mut();
+        let st = coupled.engine_mut().state_mut();
         if v.len() != st.len() {
             return Err(RunError::BedVelocities {
                 velocities: v.len(),

@@ -222,13 +222,13 @@ fn write_final_bed(
     status: &str,
     out: &Path,
 ) -> Result<PathBuf, RunError> {
-    let st = coupled.engine.state();
+    let st = coupled.engine().state();
     let path = out.join("final_bed.txt");
     let header = format!(
         "magbed bed file: {} beads of radius {} m at t = {} s ({status}) of case \"{}\"",
         st.len(),
         case.particles.radius,
-        coupled.fluid.state.time,
+        coupled.fluid().state.time,
         case.name
     );
     let text = crate::particles::state::format_bed(st.positions(), st.velocities(), &header);
@@ -328,7 +328,7 @@ pub fn run_with(
             coupled.restore(&ck.state)?;
             let mut counters = ck.counters.clone();
             if !counters.next_checkpoint.is_finite() {
-                counters.next_checkpoint = coupled.fluid.state.time + every;
+                counters.next_checkpoint = coupled.fluid().state.time + every;
             }
             (coupled, counters, Some(path.display().to_string()))
         }
@@ -336,8 +336,8 @@ pub fn run_with(
     let mut series = Series::open(out, restart.map(|_| c.series_bytes))?;
     // Warnings that arose during the run; the first unstable explicit drag is one.
     let mut run_warnings: Vec<String> = Vec::new();
-    let start_voidage = voidage_from_height(coupled.engine.state().positions(), case)?;
-    let start_interior = interior_voidage(coupled.engine.state().positions(), case)?;
+    let start_voidage = voidage_from_height(coupled.engine().state().positions(), case)?;
+    let start_interior = interior_voidage(coupled.engine().state().positions(), case)?;
     if restart.is_none()
         && let Some(w) = dense_start_warning(case, start_interior.unwrap_or(start_voidage))
     {
@@ -345,14 +345,14 @@ pub fn run_with(
         run_warnings.push(w);
     }
     let started = Instant::now();
-    let start_step = coupled.engine.step_count();
+    let start_step = coupled.engine().step_count();
     let end = case.control.end_time;
     let frame_dt = if case.output.frame_rate > 0.0 {
         1.0 / case.output.frame_rate
     } else {
         f64::INFINITY
     };
-    let dt = coupled.fluid.config.dt;
+    let dt = coupled.fluid().config.dt;
     let mut good = coupled.snapshot();
     let mut good_c = c.clone();
     let mut last_checkpoint: Option<PathBuf> = None;
@@ -363,8 +363,8 @@ pub fn run_with(
     let drag_limit = super::DragStiffness::limit(case.method.integrator);
     // The stiffest explicit exchange so far and when, told with an error.
     let mut stiffest_exchange: Option<(super::ExchangeStiffness, f64)> = None;
-    while coupled.fluid.state.time < end - 0.5 * dt {
-        if coupled.fluid.state.time >= c.next_frame - 1e-12 {
+    while coupled.fluid().state.time < end - 0.5 * dt {
+        if coupled.fluid().state.time >= c.next_frame - 1e-12 {
             if let Err(e) = write_frames(&coupled, case, out, &c.frames.to_string())
                 .and_then(|()| add_radial_frame(&coupled, case, &mut c))
             {
@@ -389,7 +389,7 @@ pub fn run_with(
             && s.value > drag_limit
             && !drag_warned
         {
-            let w = unstable_drag_warning(&s, drag_limit, coupled.fluid.state.time);
+            let w = unstable_drag_warning(&s, drag_limit, coupled.fluid().state.time);
             progress.warn(&w);
             run_warnings.push(w);
             drag_warned = true;
@@ -398,7 +398,7 @@ pub fn run_with(
             && stiffest_exchange
                 .is_none_or(|(t, _): (super::ExchangeStiffness, f64)| s.value > t.value)
         {
-            stiffest_exchange = Some((s, coupled.fluid.state.time));
+            stiffest_exchange = Some((s, coupled.fluid().state.time));
         }
         if case.checks.every > 0
             && c.fluid_steps % case.checks.every == 0
@@ -417,11 +417,11 @@ pub fn run_with(
                 break;
             }
         };
-        progress.update(coupled.fluid.state.time, end, &row);
+        progress.update(coupled.fluid().state.time, end, &row);
         c.last_row = Some(row);
         c.series_bytes = series.bytes();
-        if coupled.fluid.state.time >= c.next_checkpoint - 1e-12 {
-            while c.next_checkpoint <= coupled.fluid.state.time + 1e-12 {
+        if coupled.fluid().state.time >= c.next_checkpoint - 1e-12 {
+            while c.next_checkpoint <= coupled.fluid().state.time + 1e-12 {
                 c.next_checkpoint += every;
             }
             match series
@@ -444,7 +444,7 @@ pub fn run_with(
                 failure = Some((
                     RunError::Interrupted {
                         signal: signal as i32,
-                        time: coupled.fluid.state.time,
+                        time: coupled.fluid().state.time,
                         fluid_step: c.fluid_steps,
                     },
                     false,
@@ -534,14 +534,14 @@ pub fn run_with(
     progress.finish();
     let wall = started.elapsed().as_secs_f64();
     let final_bed = write_final_bed(&coupled, case, status, out).ok();
-    let particle_steps = coupled.engine.step_count();
-    let n = coupled.engine.state().len();
+    let particle_steps = coupled.engine().step_count();
+    let n = coupled.engine().state().len();
     let last = c.last_row.as_ref();
     let state_sha256 = coupled.state_sha256()?;
     let summary = Summary {
         case: case.name.clone(),
         particles: n,
-        time: coupled.fluid.state.time,
+        time: coupled.fluid().state.time,
         fluid_steps: c.fluid_steps,
         particle_steps,
         bed_height: last.map_or(0.0, |r| r.bed_height),

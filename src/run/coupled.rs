@@ -194,10 +194,8 @@ impl CoupledTimes {
 
 /// A coupled bed: the particle engine and the fluid solver on the same column.
 pub struct Coupled {
-    /// The particles.
-    pub engine: Engine,
-    /// The fluid.
-    pub fluid: FluidSolver,
+    engine: Engine,
+    fluid: FluidSolver,
     config: CoupledConfig,
     lattices: SharedStencils,
     voidage: VoidageMap,
@@ -220,6 +218,34 @@ pub struct Coupled {
 }
 
 impl Coupled {
+    /// The particles.
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+
+    /// The fluid.
+    pub fn fluid(&self) -> &FluidSolver {
+        &self.fluid
+    }
+
+    /// The particles, to set a state between fluid steps (a bed's velocities, a test's or an
+    /// oracle stage's inputs). The next fluid step derives everything the coupling keeps
+    /// (voidage, the fluid at the beads, the reactions) from the state anew.
+    pub fn engine_mut(&mut self) -> &mut Engine {
+        &mut self.engine
+    }
+
+    /// The fluid, to set its fields between fluid steps (an oracle stage's inputs); as
+    /// [`Coupled::engine_mut`], the next fluid step derives the coupling's fields anew.
+    pub fn fluid_mut(&mut self) -> &mut FluidSolver {
+        &mut self.fluid
+    }
+
+    /// The engine and the fluid solver, uncoupled.
+    pub fn into_parts(self) -> (Engine, FluidSolver) {
+        (self.engine, self.fluid)
+    }
+
     /// Couples an engine and a fluid solver. The fluid grid must cover the engine's domain
     /// (the column from the origin), and the particle step times `dt_ratio` must equal the
     /// fluid step.

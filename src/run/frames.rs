@@ -16,7 +16,7 @@ use crate::particles::Domain;
 
 /// The bed height of the run's present state, m ([`bed_height_95`]).
 pub(super) fn bed_height_of(run: &Coupled, case: &Case) -> Result<f64, RunError> {
-    bed_height_95(run.engine.state().positions(), case)
+    bed_height_95(run.engine().state().positions(), case)
 }
 
 /// The run's radial map reaches 8 r_p (four diameters, the "multiples of the particle
@@ -85,11 +85,16 @@ pub(super) fn add_radial_frame(
     case: &Case,
     c: &mut RunCounters,
 ) -> Result<(), RunError> {
-    if run.fluid.state.time < case.output.radial_start - 1e-12 {
+    if run.fluid().state.time < case.output.radial_start - 1e-12 {
         return Ok(());
     }
-    let domain = run.engine.config().domain;
-    add_radial_frame_of(&mut c.radial, run.engine.state().positions(), case, &domain)
+    let domain = run.engine().config().domain;
+    add_radial_frame_of(
+        &mut c.radial,
+        run.engine().state().positions(),
+        case,
+        &domain,
+    )
 }
 
 /// Writes `radial_map.csv` of the run's map (atomically; [`write_radial_map_of`]); nothing
@@ -141,8 +146,8 @@ pub(super) fn write_frames(
         Ok(frame) => format!("{frame:05}"),
         Err(_) => label.to_string(),
     };
-    let st = run.engine.state();
-    let time = crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt);
+    let st = run.engine().state();
+    let time = crate::output::series::frame_time(run.fluid().state.time, run.fluid().config.dt);
     let title = format!("magbed t = {time} s");
     let radius = vec![st.species().radius(); st.len()];
     let at = run.particle_fluid()?;
@@ -170,8 +175,8 @@ pub(super) fn write_frames(
     let (p_ext, g_ext) = format.extensions();
     let particles_file = format!("particles_{label}.{p_ext}");
     format.write(particles, &out.join(&particles_file))?;
-    let g = run.fluid.grid;
-    let s = &run.fluid.state;
+    let g = run.fluid().grid;
+    let s = &run.fluid().state;
     let interior = |f: &Field| -> Vec<f64> { interior_cells(&g, |c| f.at(c)) };
     let velocity = interior_cells(&g, |c| {
         let u = crate::fluid::interpolate::velocity_at_cell([&s.u[0], &s.u[1], &s.u[2]], c);
@@ -187,7 +192,7 @@ pub(super) fn write_frames(
             &s.eps,
             &s.eps_old,
             [&s.u[0], &s.u[1], &s.u[2]],
-            run.fluid.config.dt,
+            run.fluid().config.dt,
             c,
         )
     });
@@ -246,9 +251,9 @@ pub(super) fn probe_column(g: &crate::fluid::Grid) -> (usize, usize) {
 /// What the virtual pressure probe reads: `(y, P)` at each cell row of the centre column
 /// ([`probe_column`]), bottom to top (m, Pa).
 pub(super) fn probe_pressures(run: &Coupled) -> Vec<(f64, f64)> {
-    let g = run.fluid.grid;
+    let g = run.fluid().grid;
     let (ic, kc) = probe_column(&g);
-    let p = &run.fluid.state.p;
+    let p = &run.fluid().state.p;
     (1..=g.cells[1])
         .map(|j| (g.cell_centre(1, j), p.at([ic, j, kc])))
         .collect()
@@ -275,7 +280,7 @@ pub(super) fn probe_csv(run: &Coupled, case: &Case) -> Result<String, RunError> 
     let rho_f = case.fluid.density;
     let gmag = Vec3::from(case.gravity.g).norm();
     let [lo, hi] = case.output.probe_window;
-    let t = crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt);
+    let t = crate::output::series::frame_time(run.fluid().state.time, run.fluid().config.dt);
     let mut text = String::from("time_s,y_m,pressure_pa,p_dynamic_pa,in_window\n");
     for (y, pressure) in rows {
         let p_d = crate::bed::dynamic_pressure(pressure, p_h, rho_f, gmag, y, h)?;
@@ -292,7 +297,7 @@ pub(super) fn series_row(
     report: &super::CoupledReport,
     case: &Case,
 ) -> Result<SeriesRow, RunError> {
-    let st = run.engine.state();
+    let st = run.engine().state();
     let c = &case.column;
     let height = bed_height_of(run, case)?;
     let voidage = voidage_below(st.len(), st.species().volume(), case, height);
@@ -313,7 +318,7 @@ pub(super) fn series_row(
         crate::bed::voidage_from_gradient(slope, case.particles.density, rho_f, gmag).ok()
     });
     let passes = &report.fluid.passes;
-    let counts = run.engine.last_report().counts;
+    let counts = run.engine().last_report().counts;
     let buoyant_weight =
         st.len() as f64 * (case.particles.density - rho_f) * st.species().volume() * gmag;
     let up = -Vec3::from(case.gravity.g) / gmag;
@@ -329,8 +334,8 @@ pub(super) fn series_row(
     };
     Ok(SeriesRow {
         // As the frames show it (the run's own time is unchanged).
-        time: crate::output::series::frame_time(run.fluid.state.time, run.fluid.config.dt),
-        inlet_factor: run.fluid.inlet.factor.at(run.fluid.state.time),
+        time: crate::output::series::frame_time(run.fluid().state.time, run.fluid().config.dt),
+        inlet_factor: run.fluid().inlet.factor.at(run.fluid().state.time),
         bed_height: height,
         voidage_from_height: voidage,
         pressure_drop: drop,

@@ -35,7 +35,7 @@ fn first_non_finite(f: &Field) -> Option<([usize; 3], f64)> {
 /// Checks the four invariants of the module doc after the fluid step numbered `step` whose
 /// report is `report`.
 pub fn check(run: &Coupled, report: &CoupledReport, step: usize) -> Result<(), InvariantViolation> {
-    let st = run.engine.state();
+    let st = run.engine().state();
     let n = st.len();
     let eps = f64::EPSILON;
 
@@ -62,7 +62,7 @@ pub fn check(run: &Coupled, report: &CoupledReport, step: usize) -> Result<(), I
         });
     }
 
-    let domain = run.engine.config().domain;
+    let domain = run.engine().config().domain;
     let ids = st.ids();
     for (k, x) in st.positions().iter().enumerate() {
         if !x.iter().all(|c| c.is_finite()) {
@@ -90,7 +90,7 @@ pub fn check(run: &Coupled, report: &CoupledReport, step: usize) -> Result<(), I
         }
     }
 
-    let s = &run.fluid.state;
+    let s = &run.fluid().state;
     let fields: [(&'static str, &Field); 9] = [
         ("p", &s.p),
         ("eps", &s.eps),

@@ -132,7 +132,7 @@ pub fn interior_box(r: f64, width: f64, depth: f64, surface: f64) -> Option<(Vec
 
 /// The kinetic energy per bead of a coupled bed over `m g' d_p`.
 fn kinetic_ratio(run: &Coupled, case: &Case) -> f64 {
-    let st = run.engine.state();
+    let st = run.engine().state();
     if st.is_empty() {
         return 0.0;
     }
@@ -198,7 +198,7 @@ pub fn settle(
     settling.validate("settle")?;
     let started = Instant::now();
     let mut run = build(&settling, base)?;
-    let dt = run.fluid.config.dt;
+    let dt = run.fluid().config.dt;
     let mut below = 0usize;
     let mut steps = 0usize;
     let mut kinetic;
@@ -207,8 +207,8 @@ pub fn settle(
         run.fluid_step()?;
         steps += 1;
         kinetic = kinetic_ratio(&run, &settling);
-        let time = run.fluid.state.time;
-        let st = run.engine.state();
+        let time = run.fluid().state.time;
+        let st = run.engine().state();
         let voidage = voidage_from_height(st.positions(), &settling)?;
         let fastest =
             st.velocities()
@@ -249,13 +249,13 @@ pub fn settle(
             });
         }
     }
-    let st = run.engine.state();
+    let st = run.engine().state();
     let voidage = voidage_from_height(st.positions(), &settling)?;
     let interior = interior_packing(st.positions(), &settling)?
         .map(|(f, [lo, hi])| (f, [[lo.x, lo.y, lo.z], [hi.x, hi.y, hi.z]]));
     let report = SettleReport {
         status,
-        time: run.fluid.state.time,
+        time: run.fluid().state.time,
         fluid_steps: steps,
         kinetic,
         voidage_from_height: voidage,
