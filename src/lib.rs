@@ -6,13 +6,13 @@
 //!
 //! | model | where | its test |
 //! |---|---|---|
-//! | single-sphere drag, Table 2.1 | [`drag::single_sphere`] | `tests/drag_correlations.rs` |
-//! | Di Felice drag, 2.2-11/12 | [`drag::di_felice`] | `tests/drag_correlations.rs`, `tests/stokes_settling.rs` |
-//! | drag correction, 5.2-4 | [`drag::correction`] | `tests/drag_correlations.rs` |
+//! | single-sphere drag, Table 2.1 | [`fluid_forces::drag::single_sphere`] | `tests/drag_correlations.rs` |
+//! | Di Felice drag, 2.2-11/12 | [`fluid_forces::drag::di_felice`] | `tests/drag_correlations.rs`, `tests/stokes_settling.rs` |
+//! | drag correction, 5.2-4 | [`fluid_forces::drag::correction`] | `tests/drag_correlations.rs` |
 //! | `exp`, `ln`, `log10`, `xʸ` of the drag and lift, `atan2` of the voidage (R-16) | [`elementary`] | `tests/elementary_functions.rs` |
 //! | the numbers and range checks every model is written over, scalar or in lanes | [`real`] | `tests/fluid_force_fast_path.rs` |
-//! | Saffman/Mei/Magnus lift, 2.2-13..19 | [`lift`] | `tests/lift_torque.rs` |
-//! | viscous torque, 2.2-20/21 | [`torque`] | `tests/lift_torque.rs` |
+//! | Saffman/Mei/Magnus lift, 2.2-13..19 | [`fluid_forces::lift`] | `tests/lift_torque.rs` |
+//! | viscous torque, 2.2-20/21 | [`fluid_forces::torque`] | `tests/lift_torque.rs` |
 //! | soft-sphere contacts, 2.2-22..33 | [`collision`] | `tests/collision_restitution.rs` |
 //! | dipoles, 2.2-34..52 | [`magnetics`] | `tests/dipole_limits.rs` |
 //! | body forces, 2.2-4..6 | [`body_forces`] | `tests/body_forces.rs` |
@@ -34,14 +34,12 @@ pub mod case;
 pub mod collision;
 pub mod constants;
 pub mod coupling;
-pub mod drag;
 pub mod elementary;
 pub mod error;
-pub mod experiment;
 pub mod fluid;
+pub mod fluid_forces;
 pub mod integrators;
 pub mod kernels;
-pub mod lift;
 pub mod magnetics;
 pub mod oracle;
 pub mod output;
@@ -53,7 +51,6 @@ pub mod regress;
 pub mod run;
 pub mod sweep;
 pub mod timestep;
-pub mod torque;
 pub mod voidage;
 
 /// A 3-vector in SI units; x is the bed width, y vertical (up), z the bed thickness.

@@ -6,9 +6,9 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use magbed::bed::conditions::{self, Prediction};
+use magbed::bed::experiment;
 use magbed::bed::steady::{self, BedProperties, Correction};
-use magbed::drag::DragCorrection;
-use magbed::experiment;
+use magbed::fluid_forces::drag::DragCorrection;
 use magbed::properties::{Fluid, Particle};
 use serde_json::json;
 

@@ -14,8 +14,8 @@ use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use crate::bed::conditions::Prediction;
-use crate::drag::DragCorrection;
-use crate::experiment::Condition;
+use crate::bed::experiment::Condition;
+use crate::fluid_forces::drag::DragCorrection;
 
 /// A plot could not be written.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

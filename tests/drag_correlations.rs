@@ -20,7 +20,7 @@
 //! at 1e-4 or more). Table comparisons use the printed precision of the table.
 
 use approx::assert_relative_eq;
-use magbed::drag::{
+use magbed::fluid_forces::drag::{
     DragCorrection, SingleSphere, beta, drag_coefficient, drag_coefficient_from_force, drag_force,
     particle_reynolds, stokes_drag,
 };
@@ -629,7 +629,7 @@ fn the_drag_exponent_is_the_log_slope_of_di_felice_s_drag() {
     // derivative is O(1)), its round-off ≈ 1e-16/h = 1e-12; 1e-6 allows both with room.
     // Limits: n → 1 as Re_p → 0 (Dallavalle's 4.8 Re^-0.5 term dominates C_D0: a linear
     // drag) and n → 2 as Re_p → ∞ (a constant C_D0; β's slope vanishes at both ends).
-    use magbed::drag::di_felice::drag_exponent;
+    use magbed::fluid_forces::drag::di_felice::drag_exponent;
     let water = Fluid::water();
     let d = 2.63e-3;
     let speed_at = |re: f64| re * water.mu_f / (water.rho_f * d);

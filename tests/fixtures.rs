@@ -18,11 +18,11 @@
 use std::collections::BTreeSet;
 use std::f64::consts::PI;
 
-use magbed::constants::G;
-use magbed::experiment::{
+use magbed::bed::experiment::{
     ExperimentError, TABLE_5_1_TSV, fields, flow_rates, parse_fields, parse_flow_rates,
     parse_properties, parse_table_5_1, properties, table_5_1,
 };
+use magbed::constants::G;
 use magbed::properties::{Fluid, Particle};
 
 const FLOWS: [u32; 8] = [4, 5, 6, 7, 8, 9, 10, 14];

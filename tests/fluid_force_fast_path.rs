@@ -32,11 +32,11 @@ use magbed::coupling::particle_forces::{
     BeadInFluid, FluidForce, FluidForceInputs, FluidForceModel, LANES, fluid_force,
     fluid_forces_isa,
 };
-use magbed::drag::drag_force;
+use magbed::fluid_forces::drag::drag_force;
+use magbed::fluid_forces::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
+use magbed::fluid_forces::torque::ViscousTorque;
 use magbed::kernels::Isa;
-use magbed::lift::{magnus, relative_spin, rotation_reynolds, saffman_mei};
 use magbed::properties::Fluid;
-use magbed::torque::ViscousTorque;
 use magbed::{ModelError, Result, Vec3};
 use proptest::prelude::*;
 

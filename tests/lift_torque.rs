@@ -19,12 +19,12 @@
 //! printed precision.
 
 use approx::assert_relative_eq;
-use magbed::lift::{
+use magbed::fluid_forces::lift::{
     lift_coefficient, magnus, mei_factor, relative_spin, rotation_reynolds, saffman, saffman_mei,
     shear_parameter,
 };
+use magbed::fluid_forces::torque::ViscousTorque;
 use magbed::properties::Fluid;
-use magbed::torque::ViscousTorque;
 use magbed::{ModelError, Vec3};
 use proptest::prelude::*;
 use serde_json::json;

@@ -10,9 +10,9 @@
 
 use magbed::Vec3;
 use magbed::coupling::{BeadInFluid, FluidForceModel, drag_factor_for_field, fluid_force};
-use magbed::drag::{DragCorrection, drag_force};
+use magbed::fluid_forces::drag::{DragCorrection, drag_force};
+use magbed::fluid_forces::torque::ViscousTorque;
 use magbed::properties::{Fluid, Particle};
-use magbed::torque::ViscousTorque;
 
 const D: f64 = 2.63e-3;
 
@@ -116,7 +116,8 @@ fn lift_outside_mei_range_is_skipped_and_counted() {
     .unwrap();
     assert!(outside.lift_skipped);
     // Only the Magnus part remains (ω_r = −½ ∇×u ≠ 0 here).
-    let magnus = magbed::lift::magnus(&w, D, u, Vec3::zeros(), -0.5 * curl * 100.0).unwrap();
+    let magnus =
+        magbed::fluid_forces::lift::magnus(&w, D, u, Vec3::zeros(), -0.5 * curl * 100.0).unwrap();
     assert!((outside.lift - magnus).norm() <= 1e-15 * magnus.norm());
 }
 

@@ -26,7 +26,7 @@
 //! constructed orthogonal to the Jacobian (so the optimum and its SE are known exactly), and
 //! on the same line fit (where σ²(JᵀJ)⁻¹ must reproduce the OLS standard errors).
 
-use magbed::experiment::{Condition, table_5_1};
+use magbed::bed::experiment::{Condition, table_5_1};
 use magbed::regress::tables::{log_fit_rows, power_law_fit, three_term_log_fit, two_term_log_fit};
 use magbed::regress::{
     Estimate, LmOptions, RegressError, drag_factor_power_law, levenberg_marquardt, ols,

@@ -20,8 +20,8 @@
 
 use approx::assert_relative_eq;
 use magbed::Vec3;
-use magbed::drag::SingleSphere;
-use magbed::drag::di_felice::drag_force;
+use magbed::fluid_forces::drag::SingleSphere;
+use magbed::fluid_forces::drag::di_felice::drag_force;
 use magbed::integrators::{Integrator, Motion, adams_bashforth2, euler};
 use magbed::properties::{Fluid, Particle};
 
@@ -222,7 +222,7 @@ fn k9_adams_bashforth_needs_the_half() {
 /// after 2 τ_ω at Δt = τ_ω/20 and τ_ω/40, and the observed order (±0.15, as above).
 #[test]
 fn spin_down_follows_the_exponential_eq_2_2_2() {
-    use magbed::torque::ViscousTorque;
+    use magbed::fluid_forces::torque::ViscousTorque;
     let (p, f) = (small_sphere(), Fluid::water());
     let tau = p.inertia() / (std::f64::consts::PI * f.mu_f * p.d_p.powi(3));
     let omega0 = Vec3::new(0.0, 0.0, 50.0);

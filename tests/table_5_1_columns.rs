@@ -22,8 +22,8 @@
 //!   tolerance; 0.264 (App. B.4) is the one that reproduces it.
 
 use magbed::bed::conditions::derived_columns;
+use magbed::bed::experiment::table_5_1;
 use magbed::bed::steady::BedProperties;
-use magbed::experiment::table_5_1;
 use magbed::properties::Particle;
 
 #[test]

@@ -16,8 +16,8 @@
 //! by more than 5e-7 shows in review as a diff.
 
 use magbed::bed::conditions::{Prediction, headline, predict, predict_all};
+use magbed::bed::experiment::{Condition, table_5_1};
 use magbed::bed::steady::BedProperties;
-use magbed::experiment::{Condition, table_5_1};
 use rstest::rstest;
 
 const TOLERANCE_CORRECTED: f64 = 0.03;

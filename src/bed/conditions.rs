@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use super::steady::{self, BedProperties, Correction, SteadyBedError};
-use crate::drag::DragCorrection;
-use crate::experiment::Condition;
+use crate::bed::experiment::Condition;
+use crate::fluid_forces::drag::DragCorrection;
 
 /// The columns of Table 5.1 that follow from u0, B0 and ε, recomputed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -8,6 +8,7 @@
 
 pub mod conditions;
 pub mod dimensionless;
+pub mod experiment;
 pub mod pressure;
 pub mod steady;
 pub mod susceptibility;

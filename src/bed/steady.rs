@@ -13,8 +13,8 @@
 //! The inverse problem is the Д column of Table 5.1: [`implied_drag_factor`] is `W / F_D`
 //! at the measured ε (VALIDATION.md item 3).
 
-use crate::drag::{DragCorrection, drag_force};
 use crate::error::{ModelError, finite};
+use crate::fluid_forces::drag::{DragCorrection, drag_force};
 use crate::properties::{Fluid, Particle};
 use crate::{Vec3, bed};
 

@@ -56,7 +56,7 @@ use clap::{Parser, ValueEnum};
 use magbed::Vec3;
 use magbed::bed::steady::{BedProperties, Correction, solve};
 use magbed::case::Case;
-use magbed::drag::DragCorrection;
+use magbed::fluid_forces::drag::DragCorrection;
 
 /// The column of a validation run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -332,7 +332,7 @@ fn settled_bed(setup: &Setup, out: &str) -> Result<String, Box<dyn std::error::E
 }
 
 fn simulate(
-    c: &magbed::experiment::Condition,
+    c: &magbed::bed::experiment::Condition,
     correction: bool,
     setup: &Setup,
     time: f64,
@@ -491,7 +491,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if setup.start == Start::Settled && setup.bed.is_none() {
         setup.bed = Some(settled_bed(&setup, &out)?);
     }
-    let table = magbed::experiment::table_5_1();
+    let table = magbed::bed::experiment::table_5_1();
     let mut rows = Vec::new();
     for name in &cases {
         let c = table

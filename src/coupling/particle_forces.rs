@@ -15,21 +15,21 @@
 //! and each range test its model's `check`; this file composes them, the table's branches,
 //! and evaluates the composition for a block of beads at once ([`fluid_forces`]).
 
-use crate::drag::di_felice::{drag_check, drag_eval};
-use crate::drag::{DragCorrection, drag_force};
-use crate::kernels::Isa;
-use crate::lift::magnus::{magnus_check, magnus_eval};
-use crate::lift::mei::{
+use crate::fluid_forces::drag::di_felice::{drag_check, drag_eval};
+use crate::fluid_forces::drag::{DragCorrection, drag_force};
+use crate::fluid_forces::lift::magnus::{magnus_check, magnus_eval};
+use crate::fluid_forces::lift::mei::{
     mei_covers, mei_factor_check, mei_factor_eval, shear_parameter_check, shear_parameter_eval,
 };
-use crate::lift::saffman::{saffman_check, saffman_eval};
-use crate::lift::{
+use crate::fluid_forces::lift::saffman::{saffman_check, saffman_eval};
+use crate::fluid_forces::lift::{
     magnus, relative_spin, relative_spin_eval, rotation_reynolds, rotation_reynolds_check,
     rotation_reynolds_eval, saffman_mei,
 };
+use crate::fluid_forces::torque::ViscousTorque;
+use crate::kernels::Isa;
 use crate::properties::{Fluid, Particle};
 use crate::real::{AllHold, Check, Real, norm3, scale3, select3, sub3};
-use crate::torque::ViscousTorque;
 use crate::{ModelError, Result, Vec3};
 
 /// Which fluid forces act besides drag, and the drag factor Д.

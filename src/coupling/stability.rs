@@ -4,7 +4,7 @@
 //! computed from the previous fluid velocity. Where the beads are held by contacts (a packed
 //! bed) their velocity does not follow the fluid, and a small change δu of the fluid's
 //! velocity in a cell changes that source by `−β δu`, β the cell's beads' linearised drag
-//! coefficients `Σ n K` ([`crate::drag::di_felice::drag_exponent`]). Updated explicitly,
+//! coefficients `Σ n K` ([`crate::fluid_forces::drag::di_felice::drag_exponent`]). Updated explicitly,
 //! against the cell's fluid inertia `ρf ε V/Δt_f`, the change is multiplied by
 //! `1 − Δt_f β/(ρf ε V)` per fluid step, which grows in magnitude once
 //! `Δt_f β/(ρf ε V) > 2`. In a uniform packing of voidage ε a cell of volume V holds
@@ -17,8 +17,8 @@
 //! change that is not divergence-free) act too, so this is the bound of the exchange alone,
 //! not of the scheme; beads that follow the fluid (a fluidized bed) do not feel it.
 
-use crate::drag::di_felice::{drag_exponent, drag_force};
 use crate::error::{Result, finite, positive, voidage};
+use crate::fluid_forces::drag::di_felice::{drag_exponent, drag_force};
 use crate::properties::{Fluid, Particle};
 use crate::{ModelError, Vec3};
 

@@ -1,7 +1,7 @@
 //! Oracle entries of the drag family: Table 2.1, Eq. 2.2-12, Eq. 2.2-11 and Eq. 5.2-4.
 
 use super::{Args, Kind, OracleFn, Outputs, input};
-use crate::drag::{DragCorrection, SingleSphere, beta, drag_force};
+use crate::fluid_forces::drag::{DragCorrection, SingleSphere, beta, drag_force};
 use crate::properties::Fluid;
 
 /// The functions of this family.

@@ -1,8 +1,8 @@
 //! Oracle entries of the lift family: Eq. 2.2-13, Eq. 2.2-14 and Eq. 2.2-18.
 
 use super::{Args, Kind, OracleFn, Outputs, input};
-use crate::lift::magnus::magnus_with_density;
-use crate::lift::{mei_factor, saffman};
+use crate::fluid_forces::lift::magnus::magnus_with_density;
+use crate::fluid_forces::lift::{mei_factor, saffman};
 use crate::properties::Fluid;
 
 /// The functions of this family.

@@ -1,8 +1,8 @@
 //! Oracle entries of the torque family: Eq. 2.2-20 and Eq. 2.2-21 (K-5).
 
 use super::{Args, Kind, OracleFn, Outputs, input};
+use crate::fluid_forces::torque::ViscousTorque;
 use crate::properties::Fluid;
-use crate::torque::ViscousTorque;
 
 /// The functions of this family.
 pub const FUNCTIONS: &[OracleFn] = &[OracleFn {

@@ -1,5 +1,5 @@
 //! VTK frames (readable by ParaView, VisIt and VTK's own readers), written with the `vtkio`
-//! crate: legacy `.vtk` files ([`write`], the default) or VTK XML `.vtu` / `.vtr` files
+//! crate: legacy `.vtk` files ([`write()`], the default) or VTK XML `.vtu` / `.vtr` files
 //! ([`write_xml`], `output.vtk_format = "xml"`), which hold the same values.
 //!
 //! - Particles: an unstructured grid of `VERTEX` cells, one per particle, with point data
@@ -49,7 +49,7 @@ impl VtkFormat {
             VtkFormat::Xml => ("vtu", "vtr"),
         }
     }
-    /// Writes `vtk` to `path` in this format ([`write`] or [`write_xml`]).
+    /// Writes `vtk` to `path` in this format ([`write()`] or [`write_xml`]).
     pub fn write(self, vtk: Vtk, path: &Path) -> Result<(), OutputError> {
         match self {
             VtkFormat::Legacy => write(vtk, path),

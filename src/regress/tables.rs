@@ -12,7 +12,7 @@
 //! `Д = 1 − 0.56 Б^0.62`.
 //!
 //! ```
-//! use magbed::{experiment, regress::tables};
+//! use magbed::{bed::experiment, regress::tables};
 //! let fit = tables::power_law_fit(&experiment::table_5_1()).unwrap();
 //! assert!((fit.estimates[0].value - 0.56).abs() < 0.005); // k1, printed 0.56
 //! ```
@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector};
 use super::RegressError;
 use super::nonlinear::{LmOptions, NlsFit, drag_factor_power_law};
 use super::ols::{OlsFit, ols};
-use crate::experiment::Condition;
+use crate::bed::experiment::Condition;
 
 /// The rows the log-space fits use: Б > 0 and Д < 1 (so that ln Б and ln(1 − Д) exist).
 /// Of Table 5.1's 56 rows, 43 qualify.

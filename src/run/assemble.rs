@@ -11,10 +11,10 @@ use crate::analysis::bed_height;
 use crate::case::{Case, InitialPositions};
 use crate::collision::{ContactLaw, effective_mass};
 use crate::coupling::{FluidForceModel, drag_factor_for_field};
-use crate::drag::DragCorrection;
 use crate::fluid::{
     FluidConfig, FluidSolver, FluidState, Grid, Inlet, InletFactor, sor::SorSettings,
 };
+use crate::fluid_forces::drag::DragCorrection;
 use crate::particles::state::BedFile;
 use crate::particles::{BedMagnetics, DipoleModel, Domain, Engine, EngineConfig, ParticleState};
 use crate::properties::{Fluid, Particle};
@@ -77,7 +77,7 @@ pub fn initial_bed(case: &Case, base: &Path) -> Result<BedFile, RunError> {
 
 /// The bed height of beads at `positions` (m) as the time series reads it: per column of
 /// 2 × 2 fluid cells of the case the height below which 95 % of its beads lie, averaged over
-/// the columns ([`bed_height`]); 0 without beads.
+/// the columns ([`bed_height()`]); 0 without beads.
 pub fn bed_height_95(positions: &[Vec3], case: &Case) -> Result<f64, RunError> {
     let c = &case.column;
     if positions.is_empty() {

@@ -108,7 +108,7 @@ pub struct CoupledReport {
     /// With the explicit coupling of App. B.2 (no `method.implicit_drag`): the largest
     /// `Δt_f β / (ρf ε V)` over the fluid cells, β the sub-step mean of the particles'
     /// linearised drag coefficients `∂|F_D|/∂|u − v| = n K` given to the cell (kg/s; K the
-    /// secant `|F_D|/|u − v|`, n from [`crate::drag::di_felice::drag_exponent`], 1.5–1.7 at
+    /// secant `|F_D|/|u − v|`, n from [`crate::fluid_forces::drag::di_felice::drag_exponent`], 1.5–1.7 at
     /// the bed's Re_p), Δt_f the fluid step (s), V the cell's volume (m³). An explicit
     /// update of the exchange changes a small change of the fluid's slip by
     /// `1 − Δt_f β/(ρf ε V)` per fluid step when nothing else acts — unstable beyond 2 for a
@@ -375,7 +375,7 @@ impl Coupled {
     /// Per particle, in the engine's order: ε at the centre; the interstitial fluid velocity
     /// u (m/s); `Re_p = ρf d_p |u − v| / μf` (Eq. 2.2-8); `Re_ω = ρf d_p² |ω − ½∇×u| / (4 μf)`
     /// (Eqs. 2.2-16, 2.2-17). Errors: a non-finite interpolated value (the model functions'
-    /// [`ModelError`]).
+    /// [`crate::ModelError`]).
     pub fn particle_fluid(&self) -> Result<ParticleFluid, RunError> {
         let g = &self.fluid.grid;
         let s = &self.fluid.state;
@@ -424,12 +424,17 @@ impl Coupled {
             out.voidage
                 .push(at.centred(e_read).clamp(f64::MIN_POSITIVE, 1.0));
             out.reynolds
-                .push(crate::drag::particle_reynolds(&fluid, d_p, (u - v).norm())?);
-            out.reynolds_rotation.push(crate::lift::rotation_reynolds(
-                &fluid,
-                d_p,
-                crate::lift::relative_spin(*omega, w),
-            )?);
+                .push(crate::fluid_forces::drag::particle_reynolds(
+                    &fluid,
+                    d_p,
+                    (u - v).norm(),
+                )?);
+            out.reynolds_rotation
+                .push(crate::fluid_forces::lift::rotation_reynolds(
+                    &fluid,
+                    d_p,
+                    crate::fluid_forces::lift::relative_spin(*omega, w),
+                )?);
             out.velocity.push(u);
         }
         Ok(out)

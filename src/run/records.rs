@@ -80,7 +80,7 @@ pub struct SeriesRow {
     /// ([`super::DragStiffness`], R-15; unstable beyond 2 under forward Euler); empty when
     /// it is implicit or no bead slips.
     pub drag_stiffness: Option<f64>,
-    /// The voidage of the bed's interior ([`interior_voidage`]: the box two diameters in
+    /// The voidage of the bed's interior ([`super::assemble::interior_voidage`]: the box two diameters in
     /// from the side walls, the floor and the 95 % height, solid volumes cut exactly); empty
     /// for a bed too shallow or narrow to have one.
     pub voidage_interior: Option<f64>,
@@ -104,9 +104,9 @@ pub struct Summary {
     /// Final voidage from the bed height.
     pub voidage_from_height: f64,
     /// The voidage from the height of the bed the run started from (its initial bed, or the
-    /// checkpoint's), as [`voidage_from_height`] reads it.
+    /// checkpoint's), as [`super::assemble::voidage_from_height`] reads it.
     pub start_voidage_from_height: f64,
-    /// The voidage of the start's interior ([`interior_voidage`]), if it has one.
+    /// The voidage of the start's interior ([`super::assemble::interior_voidage`]), if it has one.
     pub start_voidage_interior: Option<f64>,
     /// The bed the run ended with (its last good state on a failure), as a bed file
     /// ([`crate::particles::state::BedFile`], Particle-X's WRITEPARTLOC) that `method.initial_positions = { kind =

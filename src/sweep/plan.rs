@@ -1,4 +1,4 @@
-//! A sweep's jobs ([`plan`]) and their files ([`write`]): one folder per run holding its
+//! A sweep's jobs ([`plan()`]) and their files ([`write()`]): one folder per run holding its
 //! self-contained `case.toml`; `beds/` with the settling cases; `settle_jobs.txt` and
 //! `jobs.txt`, one shell command a line (`parallel -j N < DIR/jobs.txt`, or `sh -c LINE`);
 //! `slurm.sh`, a job array whose task runs line `$SLURM_ARRAY_TASK_ID` of the list it is
@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::spec::{CorrectionChoice, Resolved, THESIS_SECTION};
+use crate::bed::experiment::Condition;
 use crate::case::{Case, InitialPositions};
-use crate::experiment::Condition;
 
 /// The folder of the settled beds inside a sweep's folder.
 pub const BEDS: &str = "beds";
@@ -182,7 +182,7 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
             }
         }
     }
-    let table = crate::experiment::table_5_1();
+    let table = crate::bed::experiment::table_5_1();
     for run in &spec.full_section {
         let c = table
             .iter()
@@ -299,7 +299,7 @@ fn bed_job(resolved: &Resolved, name: &str, case: &Case) -> BedJob {
     }
 }
 
-/// What [`write`] wrote.
+/// What [`write()`] wrote.
 #[derive(Debug, Clone)]
 pub struct Written {
     /// The sweep's folder (absolute).

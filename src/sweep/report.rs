@@ -32,7 +32,7 @@ use super::SweepError;
 use super::job::{State, status};
 use crate::bed::steady::{BedProperties, Correction, solve};
 use crate::case::Case;
-use crate::drag::DragCorrection;
+use crate::fluid_forces::drag::DragCorrection;
 use crate::plot::{DrawError, canvas, chart, fail, legend};
 use crate::properties::{Fluid, Particle};
 
@@ -250,7 +250,7 @@ pub fn row(folder: &Path) -> Result<Option<Row>, SweepError> {
     let Some(&last) = s.time.last() else {
         return Ok(None);
     };
-    let label_flow = crate::experiment::table_5_1();
+    let label_flow = crate::bed::experiment::table_5_1();
     let u0 = case.column.u_inlet;
     let b0 = if case.magnetic_field.enabled {
         crate::Vec3::from(case.magnetic_field.b0).norm()

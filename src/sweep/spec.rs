@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::SweepError;
+use crate::bed::experiment::Condition;
 use crate::case::Case;
 use crate::case::check::line_of_key;
-use crate::experiment::Condition;
 
 /// The thesis's beads per unit cross-section: 48 750 beads on 0.10 × 0.05 m² (App. B.4),
 /// 1/m².
@@ -287,7 +287,7 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             }
         }
     };
-    let table = crate::experiment::table_5_1();
+    let table = crate::bed::experiment::table_5_1();
     let labels = || {
         format!(
             "a label of Table 5.1, \"<flow>LPM <current>A\", from \"{}\" to \"{}\" (`magbed bed` lists the 56)",

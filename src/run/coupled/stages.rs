@@ -162,7 +162,7 @@ fn hand_to_engine(
 /// reaction `−(drag + lift)` tallied and given to the momentum CVs through `at` — with the
 /// implicit drag `K v − F_L` and `K` (`−F_D = −K (u − v)`: K into a_P, K v into b), else the
 /// reaction itself and, with slip, the linearised coefficient `n K` to the cell centres
-/// (n of [`crate::drag::di_felice::drag_exponent`]).
+/// (n of [`crate::fluid_forces::drag::di_felice::drag_exponent`]).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn give_reaction(
@@ -186,7 +186,7 @@ fn give_reaction(
     } else {
         at.force(reaction, accumulated);
         if slip > 0.0 {
-            let n = crate::drag::di_felice::drag_exponent(f.re_p, eps)?;
+            let n = crate::fluid_forces::drag::di_felice::drag_exponent(f.re_p, eps)?;
             at.centre().distribute(n * k, &mut exchange.data);
         }
     }
@@ -473,7 +473,7 @@ impl Coupled {
         for b in beads {
             let at = self.lattices.stencils(b.position);
             // Re_p as stage 3 has it, for the linearised exchange this stage also records.
-            let re_p = crate::drag::drag_force(
+            let re_p = crate::fluid_forces::drag::drag_force(
                 &fluid,
                 d_p,
                 b.voidage,

@@ -6,7 +6,7 @@
 //! extrapolates.
 //!
 //! ```
-//! use magbed::drag::SingleSphere;
+//! use magbed::fluid_forces::drag::SingleSphere;
 //! // Dallavalle (Eq. 2.2-10) at Re = 100: (0.632 + 4.8/10)² = 1.112² = 1.236544.
 //! let cd = SingleSphere::Dallavalle.cd0(100.0).unwrap();
 //! assert!((cd - 1.236544).abs() < 1e-12);

@@ -16,7 +16,7 @@
 //! holds the reading 1.04×10⁻⁴ m³/s and [`FlowRate::q_as_printed`] the printed 1.04×10⁻⁵.
 //!
 //! ```
-//! let rows = magbed::experiment::table_5_1();
+//! let rows = magbed::bed::experiment::table_5_1();
 //! assert_eq!(rows.len(), 56);
 //! assert_eq!(rows[0].case, "4LPM 0A");
 //! ```
@@ -33,13 +33,13 @@ use toml::Spanned;
 use crate::properties::{Fluid, Particle};
 
 /// The text of `fixtures/table_5_1.tsv` (a verbatim copy of the shared Table 5.1 data).
-pub const TABLE_5_1_TSV: &str = include_str!("../fixtures/table_5_1.tsv");
+pub const TABLE_5_1_TSV: &str = include_str!("../../fixtures/table_5_1.tsv");
 /// The text of `fixtures/table_3_1.toml` (flow rates, Table 3.1, K-10).
-pub const TABLE_3_1_TOML: &str = include_str!("../fixtures/table_3_1.toml");
+pub const TABLE_3_1_TOML: &str = include_str!("../../fixtures/table_3_1.toml");
 /// The text of `fixtures/table_3_2.toml` (coil currents and fields, Table 3.2).
-pub const TABLE_3_2_TOML: &str = include_str!("../fixtures/table_3_2.toml");
+pub const TABLE_3_2_TOML: &str = include_str!("../../fixtures/table_3_2.toml");
 /// The text of `fixtures/properties.toml` (beads, water, column, gravity; Ch. 3, App. B.4).
-pub const PROPERTIES_TOML: &str = include_str!("../fixtures/properties.toml");
+pub const PROPERTIES_TOML: &str = include_str!("../../fixtures/properties.toml");
 
 /// The header of the Table 5.1 TSV, in order.
 pub const TABLE_5_1_COLUMNS: [&str; 9] = [

@@ -1,7 +1,7 @@
 //! Saffman's shear lift at low Reynolds number, Eq. 2.2-13.
 //!
 //! ```
-//! use magbed::{Vec3, lift::saffman, properties::Fluid};
+//! use magbed::{Vec3, fluid_forces::lift::saffman, properties::Fluid};
 //! // Shear flow u = (γ y, 0, 0) has ∇×u = (0, 0, −γ); a bead lagging the flow (u − v along +x)
 //! // is lifted towards the faster fluid, +y.
 //! let f = saffman(&Fluid::water(), 2.63e-3, Vec3::new(0.01, 0.0, 0.0), Vec3::zeros(),
@@ -9,7 +9,7 @@
 //! assert!(f.y > 0.0 && f.x == 0.0 && f.z == 0.0);
 //! ```
 
-use crate::drag::fluid_check;
+use crate::fluid_forces::drag::fluid_check;
 use crate::properties::Fluid;
 use crate::real::{Check, FirstError, Real, arr, cross3, norm3, scale3, sub3, vec3};
 use crate::{Result, Vec3};

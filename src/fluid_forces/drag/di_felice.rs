@@ -11,7 +11,7 @@
 //! row. In the 3-D model, the cell's fluid velocity is already interstitial.
 //!
 //! ```
-//! use magbed::{Vec3, drag::drag_force, properties::Fluid};
+//! use magbed::{Vec3, fluid_forces::drag::drag_force, properties::Fluid};
 //! // A resting bead in an upward interstitial flow: the drag points up, along u − v.
 //! let f = drag_force(&Fluid::water(), 2.63e-3, 0.669, Vec3::new(0.0, 0.0553, 0.0), Vec3::zeros(), 1.0)
 //!     .unwrap();
@@ -91,7 +91,7 @@ fn coefficient_eval<R: Real>(re_p: R, cd0: R, eps: R) -> R {
 /// `eps`: voidage ε, `0 < ε ≤ 1`. Errors: `NonFinite` or `OutOfRange`.
 ///
 /// ```
-/// use magbed::drag::di_felice::drag_exponent;
+/// use magbed::fluid_forces::drag::di_felice::drag_exponent;
 /// // Re_p = 100, ε = 0.4: 2 − 0.48/1.112 + 0.916 · 0.65 · 0.5 e^(−1/8) / ln 10 = 1.682.
 /// assert!((drag_exponent(100.0, 0.4).unwrap() - 1.682).abs() < 1e-3);
 /// ```

@@ -2,7 +2,7 @@
 //! Eq. 2.2-19.
 //!
 //! ```
-//! use magbed::{Vec3, lift::magnus, properties::Fluid};
+//! use magbed::{Vec3, fluid_forces::lift::magnus, properties::Fluid};
 //! // Slip along +y, relative spin about +z: the lift is along (u − v) × ω_r = ŷ × ẑ = +x.
 //! let f = magnus(&Fluid::water(), 2.63e-3, Vec3::new(0.0, 0.05, 0.0), Vec3::zeros(),
 //!                Vec3::new(0.0, 0.0, 3.0)).unwrap();

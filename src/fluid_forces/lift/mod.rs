@@ -7,7 +7,7 @@
 //! - [`magnus`](mod@magnus): Eq. 2.2-18 and the lift coefficient Eq. 2.2-19.
 //!
 //! This file holds the two spin definitions shared with the viscous torque
-//! ([`crate::torque`]): the relative spin (Eq. 2.2-16) and its Reynolds number (Eq. 2.2-17).
+//! ([`crate::fluid_forces::torque`]): the relative spin (Eq. 2.2-16) and its Reynolds number (Eq. 2.2-17).
 
 pub mod magnus;
 pub mod mei;
@@ -17,7 +17,7 @@ pub use magnus::{lift_coefficient, magnus};
 pub use mei::{mei_factor, saffman_mei, shear_parameter};
 pub use saffman::saffman;
 
-use crate::drag::fluid_check;
+use crate::fluid_forces::drag::fluid_check;
 use crate::properties::Fluid;
 use crate::real::{Check, FirstError, Real, arr, norm3, vec3};
 use crate::{Result, Vec3};

@@ -6,7 +6,7 @@
 //! Eq. 5.2-4 itself was lost from the thesis text; Table 5.4 and Ch. 6 give it.
 //!
 //! ```
-//! use magbed::drag::DragCorrection;
+//! use magbed::fluid_forces::drag::DragCorrection;
 //! let c = DragCorrection::THESIS;
 //! assert_eq!(c.factor(0.0).unwrap(), 1.0);      // no chains, no correction
 //! assert!(c.factor(0.7).is_err());              // beyond the fitted 0 ≤ Б ≤ 0.58

@@ -9,7 +9,7 @@
 //! form does not.
 //!
 //! ```
-//! use magbed::{Vec3, properties::Fluid, torque::ViscousTorque};
+//! use magbed::{Vec3, properties::Fluid, fluid_forces::torque::ViscousTorque};
 //! let w = Vec3::new(0.0, 0.0, 10.0);
 //! let t = ViscousTorque::LowReynolds.torque(&Fluid::water(), 2.63e-3, w).unwrap();
 //! assert!(t.z < 0.0); // opposes the relative spin
@@ -17,8 +17,8 @@
 
 use std::f64::consts::PI;
 
-use crate::drag::fluid_check;
-use crate::lift::{rotation_reynolds_check, rotation_reynolds_eval};
+use crate::fluid_forces::drag::fluid_check;
+use crate::fluid_forces::lift::{rotation_reynolds_check, rotation_reynolds_eval};
 use crate::properties::Fluid;
 use crate::real::{Check, FirstError, Real, arr, norm3, scale3, vec3};
 use crate::{Result, Vec3};
@@ -107,7 +107,7 @@ impl ViscousTorque {
     }
 
     /// The tests of [`ViscousTorque::torque`] where `gate` holds, in its order: ρf, μf, d_p
-    /// finite and > 0, ω_r finite; for Dennis, `Re_ω` as [`crate::lift::rotation_reynolds`]
+    /// finite and > 0, ω_r finite; for Dennis, `Re_ω` as [`crate::fluid_forces::lift::rotation_reynolds`]
     /// checks it and, where `in_range` holds, within `20 ≤ Re_ω ≤ 1000`; then `T`
     /// (`ω_r` times [`ViscousTorque::factor`]) finite.
     #[allow(clippy::too_many_arguments)]

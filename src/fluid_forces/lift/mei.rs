@@ -11,7 +11,7 @@
 //! upper by `e^-4 (1 − 0.3314 Λ^½) + (0.3314 − 0.0524·√40) Λ^½ ≈ 0.0183 (1 − 0.3314 Λ^½)`.
 //!
 //! ```
-//! use magbed::lift::mei_factor;
+//! use magbed::fluid_forces::lift::mei_factor;
 //! // No spin: exp(0) = 1, so the factor is (1 − a) + a = 1 whatever Λ.
 //! assert!((mei_factor(0.1, 0.0).unwrap() - 1.0).abs() < 1e-15);
 //! assert!(mei_factor(0.5, 10.0).is_err()); // Λ outside 0.005 < Λ < 0.4
