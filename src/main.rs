@@ -52,10 +52,26 @@ enum Command {
     },
     /// Draw a run's pictures into RUN_DIR/plots/ (done at the end of every run): bed height,
     /// voidage from the height and from the probe, pressure drop against time; the probe's
-    /// profile at the last frame; the radial map (App. E).
+    /// profile at the last frame; the radial map (App. E). Or, given a CSV file and --x and
+    /// --y, one column against another as a PNG (rows with an empty cell left out).
     Plot {
-        /// The run folder (holding timeseries.csv).
+        /// The run folder (holding timeseries.csv), or a CSV file with --x and --y.
         run_dir: PathBuf,
+        /// The CSV column along x.
+        #[arg(long, value_name = "COLUMN", requires = "y")]
+        x: Option<String>,
+        /// The CSV column along y.
+        #[arg(long, value_name = "COLUMN", requires = "x")]
+        y: Option<String>,
+        /// A CSV column of y's error bars (± the value).
+        #[arg(long, value_name = "COLUMN", requires = "x")]
+        err: Option<String>,
+        /// The caption (default: the file's name).
+        #[arg(long, requires = "x")]
+        title: Option<String>,
+        /// The PNG to write (default: beside the CSV, <its name>_<y column>.png).
+        #[arg(long, value_name = "PNG", requires = "x")]
+        out: Option<PathBuf>,
     },
     /// App. E's radial distribution map of a run's checkpoints (each one frame, all of one
     /// case), with the axis and box of the run's own map but a chosen reach: writes
@@ -337,7 +353,28 @@ fn main() -> ExitCode {
             particlex,
             timeline,
         } => check(&file, particlex, timeline.as_deref()),
-        Command::Plot { run_dir } => plot_run(&run_dir),
+        Command::Plot {
+            run_dir,
+            x: Some(x),
+            y: Some(y),
+            err,
+            title,
+            out,
+        } => {
+            let out = out.unwrap_or_else(|| {
+                run_dir.with_file_name(format!(
+                    "{}_{y}.png",
+                    run_dir
+                        .file_stem()
+                        .map_or_else(String::new, |s| s.to_string_lossy().into_owned())
+                ))
+            });
+            let plot = magbed::output::csv_plot::CsvPlot { x, y, err, title };
+            magbed::output::csv_plot::plot_csv(&run_dir, &plot, &out)
+                .map(|()| eprintln!("wrote {}", out.display()))
+                .map_err(|e| e.to_string())
+        }
+        Command::Plot { run_dir, .. } => plot_run(&run_dir),
         Command::Radial {
             checkpoints,
             out,

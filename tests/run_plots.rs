@@ -109,3 +109,53 @@ fn plot_names_the_file_it_misses() {
     );
     let _ = std::fs::remove_dir_all(&work);
 }
+
+#[test]
+fn plot_draws_one_csv_column_against_another() {
+    // A table like App. E's signature.csv: B0 against the chain signature with its standard
+    // error, one row with an empty signature (left out, not an error).
+    let work = dir("csv");
+    let csv = work.join("signature.csv");
+    std::fs::write(
+        &csv,
+        "job,b0_t,signature,signature_se\n\
+         a,0.0,0.82,0.009\n\
+         b,0.00256,0.95,0.025\n\
+         c,0.0051,,\n\
+         d,0.0153,1.88,0.008\n",
+    )
+    .unwrap();
+    let path = csv.display().to_string();
+    let args = ["plot", &path, "--x", "b0_t", "--y", "signature"];
+    let out = magbed(&[&args[..], &["--err", "signature_se"]].concat());
+    assert!(out.status.success(), "{out:?}");
+    // The default picture beside the CSV, named after it and the y column.
+    let (w, h, colours) = picture(&work.join("signature_signature.png"));
+    assert_eq!((w, h), (800, 600));
+    assert!(colours > 50, "{colours} colours: a blank page?");
+
+    // A column not in the header: the file, the column and the header's columns.
+    let out = magbed(&["plot", &path, "--x", "b0", "--y", "signature"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(&path) && stderr.contains("no column \"b0\"") && stderr.contains("b0_t"),
+        "{stderr}"
+    );
+    // A cell that is not a number: the file's line and the column.
+    std::fs::write(&csv, "b0_t,signature\n0.0,0.82\n0.01,high\n").unwrap();
+    let out = magbed(&args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(&format!("{path}:3")) && stderr.contains("\"high\""),
+        "{stderr}"
+    );
+    // --y without --x is refused by the argument parser.
+    assert!(
+        !magbed(&["plot", &path, "--y", "signature"])
+            .status
+            .success()
+    );
+    let _ = std::fs::remove_dir_all(&work);
+}

@@ -7,6 +7,7 @@
 //! - [`series`]: the index of a run's frames with their times (`*.vtk.series`) for
 //!   ParaView's time slider.
 
+pub mod csv_plot;
 pub mod plots;
 pub mod series;
 pub mod vtk;
