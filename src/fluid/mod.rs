@@ -41,7 +41,7 @@ pub mod sor;
 pub use boundary::{Formulation, Inlet, InletFactor};
 pub use grid::{Field, Grid};
 pub use momentum::Coefficients;
-pub use simple::{FluidConfig, FluidSolver, FluidState, StepReport};
+pub use simple::{FluidConfig, FluidSolver, FluidState, PassSystems, StepReport};
 pub use sor::SorSettings;
 
 use crate::error::ModelError;

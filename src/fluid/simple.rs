@@ -172,6 +172,22 @@ pub struct PassReport {
     pub mass_residual_after: f64,
 }
 
+/// The systems one SIMPLE pass assembles ([`FluidSolver::step_systems`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PassSystems {
+    /// x-, y-, z-momentum (Tables 4.1–4.3), ghosts folded, each as its SOR solved it (a in
+    /// kg/s, b in N).
+    pub momentum: [Coefficients; 3],
+    /// The velocities u* after the three momentum solves, boundary nodes set (m/s): what
+    /// Table 4.4's b reads.
+    pub u_star: [Field; 3],
+    /// λ_d = A/a_P on the `u_d` nodes (Eq. 4.2-13, K-3's area), 0 on boundary faces,
+    /// m³·s/kg.
+    pub lambda: [Field; 3],
+    /// The pressure correction (Table 4.4; a in m⁴·s/kg, b in m³/s).
+    pub pressure_correction: Coefficients,
+}
+
 /// What one fluid time step did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StepReport {
@@ -269,6 +285,59 @@ impl FluidSolver {
     /// [`FluidError::NotConverged`] from an SOR solve at its cap, [`FluidError::NonFinite`]
     /// with the node if a NaN appears, [`FluidError::NonPositiveCentre`] if an a_P ≤ 0.
     pub fn step(&mut self) -> FluidResult<StepReport> {
+        let (origin, count, t_new, u_old) = self.begin_step()?;
+        let cfg = self.config;
+        let mut passes = Vec::new();
+        let mut converged = cfg.max_passes == 1;
+        for _ in 0..cfg.max_passes {
+            let pass = self.simple_pass([&u_old[0], &u_old[1], &u_old[2]], t_new)?;
+            let done = pass.mass_residual <= cfg.tol_mass;
+            passes.push(pass);
+            if done && cfg.max_passes > 1 {
+                converged = true;
+                break;
+            }
+        }
+        self.state.time = t_new;
+        self.state.step_origin = origin;
+        self.state.steps = count;
+        Ok(StepReport { passes, converged })
+    }
+
+    /// The systems the next [`FluidSolver::step`] assembles in its first SIMPLE pass, by the
+    /// step's own code on a copy of the solver (`self` is not changed): the x-, y- and
+    /// z-momentum systems (Tables 4.1–4.3, Eqs. 4.2-4..6, with the stress of Eq. 2.1-7 read
+    /// with K-1, the pressure and gravity terms of the K-3 formulation, ghosts folded), λ
+    /// (Eq. 4.2-13) and the pressure-correction system (Table 4.4, Eq. 4.2-20, its b the
+    /// discretised continuity Eq. 4.2-19 with K-2's ΔV).
+    ///
+    /// The point of the step they are taken at, as [`FluidSolver::step`] runs it: the inputs
+    /// checked, the ghost cells of ε and ε_old set, `u_old` the velocities as they are now,
+    /// then the boundary nodes of the velocities set at the step's new time
+    /// ([`FluidSolver::next_time`]). x-momentum is assembled from those velocities (advecting
+    /// and cross terms), then solved by SOR and the boundary nodes set again; y-momentum is
+    /// assembled with the same advecting velocities but its cross terms from the velocities
+    /// as they are after the x solve, and so on for z. λ and Table 4.4 are assembled from the
+    /// three momentum systems and the velocities u* after the z solve (boundary nodes set).
+    /// The momentum systems are the coefficients the SOR solved, before any under-relaxation
+    /// (SOR's ω enters the sweeps only, not the coefficients). The P' solve and the
+    /// corrections are not run.
+    ///
+    /// Units: momentum a in kg/s and b in N; λ in m³·s/kg; P' a in m⁴·s/kg and b in m³/s;
+    /// u* in m/s. Errors: those of [`FluidSolver::step`] up to the assembly of Table 4.4
+    /// (inputs out of range, a momentum solve at its cap without `accept_cap`, a NaN, an
+    /// a_P ≤ 0).
+    pub fn step_systems(&self) -> FluidResult<PassSystems> {
+        let mut s = self.clone();
+        let (_, _, t_new, u_old) = s.begin_step()?;
+        let (systems, _) = s.assemble_pass([&u_old[0], &u_old[1], &u_old[2]], t_new)?;
+        Ok(systems)
+    }
+
+    /// The start of a step: the inputs checked, the ghost cells of ε and ε_old set, the
+    /// velocities saved as `u_old`, their boundary nodes set at the new time. Returns the
+    /// step count's origin, the count and the time after the step, and `u_old`.
+    fn begin_step(&mut self) -> FluidResult<(f64, u64, f64, [Field; 3])> {
         self.validate_layout()?;
         self.config.validate()?;
         check_voidage(&self.grid, &self.state.eps)?;
@@ -296,27 +365,12 @@ impl FluidSolver {
             }
         }
         let g = self.grid;
-        let cfg = self.config;
         let (origin, count, t_new) = self.next_count();
         apply_voidage_bc(&g, &mut self.state.eps);
         apply_voidage_bc(&g, &mut self.state.eps_old);
         let u_old = self.state.u.clone();
         apply_velocity_bc(&g, &mut self.state.u, &self.inlet, t_new);
-        let mut passes = Vec::new();
-        let mut converged = cfg.max_passes == 1;
-        for _ in 0..cfg.max_passes {
-            let pass = self.simple_pass([&u_old[0], &u_old[1], &u_old[2]], t_new)?;
-            let done = pass.mass_residual <= cfg.tol_mass;
-            passes.push(pass);
-            if done && cfg.max_passes > 1 {
-                converged = true;
-                break;
-            }
-        }
-        self.state.time = t_new;
-        self.state.step_origin = origin;
-        self.state.steps = count;
-        Ok(StepReport { passes, converged })
+        Ok((origin, count, t_new, u_old))
     }
 
     /// The time the next [`FluidSolver::step`] reaches (s): `step_origin + (steps + 1) · Δt_f`
@@ -373,21 +427,28 @@ impl FluidSolver {
 
     /// One SIMPLE pass at time `t` (momentum, pressure correction, corrections).
     fn simple_pass(&mut self, u_old: [&Field; 3], t: f64) -> FluidResult<PassReport> {
+        let (systems, reports) = self.assemble_pass(u_old, t)?;
+        self.finish_pass(&systems, reports, t)
+    }
+
+    /// The first part of a SIMPLE pass at time `t`: the three momentum systems assembled and
+    /// solved in turn, then λ and the pressure-correction system; `self.state.u` holds u*.
+    fn assemble_pass(
+        &mut self,
+        u_old: [&Field; 3],
+        t: f64,
+    ) -> FluidResult<(PassSystems, [SorReport; 3])> {
         let g = self.grid;
         let cfg = self.config;
         // x, y, z in turn as the thesis's main loop (XMOM, YMOM, ZMOM; App. B.2): each
         // assembly sees the components already solved in its cross terms, while the lagged
         // advecting velocities stay those at the start of the pass.
         let u_adv = self.state.u.clone();
-        let mut mom = Vec::with_capacity(3);
-        let mut reports = Vec::with_capacity(4);
-        for d in 0..3 {
-            let c = self.assemble_component(d, [&u_adv[0], &u_adv[1], &u_adv[2]], u_old);
-            c.check()?;
-            reports.push(sor(&c, &mut self.state.u[d], &cfg.sor_momentum[d])?);
-            apply_velocity_bc(&g, &mut self.state.u, &self.inlet, t);
-            mom.push(c);
-        }
+        let u_adv = [&u_adv[0], &u_adv[1], &u_adv[2]];
+        let (mx, rx) = self.solve_momentum(0, u_adv, u_old, t)?;
+        let (my, ry) = self.solve_momentum(1, u_adv, u_old, t)?;
+        let (mz, rz) = self.solve_momentum(2, u_adv, u_old, t)?;
+        let mom = [mx, my, mz];
         let s = &self.state;
         let lam = [0, 1, 2].map(|d| lambda(&g, d, &mom[d], &s.eps, cfg.formulation));
         let pc = assemble_pressure_correction(
@@ -398,11 +459,47 @@ impl FluidSolver {
             [&lam[0], &lam[1], &lam[2]],
             cfg.dt,
         );
-        let residual_before = mass_residual(&pc);
+        let systems = PassSystems {
+            momentum: mom,
+            u_star: s.u.clone(),
+            lambda: lam,
+            pressure_correction: pc,
+        };
+        Ok((systems, [rx, ry, rz]))
+    }
+
+    /// The momentum system of component `d` assembled and checked, solved by SOR into
+    /// `self.state.u[d]`, the boundary nodes then set at time `t`.
+    fn solve_momentum(
+        &mut self,
+        d: usize,
+        u_adv: [&Field; 3],
+        u_old: [&Field; 3],
+        t: f64,
+    ) -> FluidResult<(Coefficients, SorReport)> {
+        let c = self.assemble_component(d, u_adv, u_old);
+        c.check()?;
+        let report = sor(&c, &mut self.state.u[d], &self.config.sor_momentum[d])?;
+        apply_velocity_bc(&self.grid, &mut self.state.u, &self.inlet, t);
+        Ok((c, report))
+    }
+
+    /// The rest of a SIMPLE pass: the P' solve, the corrections of the velocities
+    /// (Eq. 4.2-14..16) and the pressure, the checks and the report.
+    fn finish_pass(
+        &mut self,
+        systems: &PassSystems,
+        momentum_reports: [SorReport; 3],
+        t: f64,
+    ) -> FluidResult<PassReport> {
+        let g = self.grid;
+        let cfg = self.config;
+        let (pc, lam) = (&systems.pressure_correction, &systems.lambda);
+        let residual_before = mass_residual(pc);
         let mut p_corr = Field::new(g.cell_dims(), 0.0);
         let rep_p = if residual_before > 0.0 {
             pc.check()?;
-            sor(&pc, &mut p_corr, &cfg.sor_pressure)?
+            sor(pc, &mut p_corr, &cfg.sor_pressure)?
         } else {
             SorReport {
                 equation: Equation::PressureCorrection,
@@ -412,7 +509,6 @@ impl FluidSolver {
                 converged: true,
             }
         };
-        reports.push(rep_p);
         for d in 0..3 {
             correct_velocity(&g, d, &mut self.state.u[d], &lam[d], &p_corr);
         }
@@ -444,9 +540,9 @@ impl FluidSolver {
             )
             .abs();
         });
-        let sor: [SorReport; 4] = [reports[0], reports[1], reports[2], reports[3]];
+        let [rx, ry, rz] = momentum_reports;
         Ok(PassReport {
-            sor,
+            sor: [rx, ry, rz, rep_p],
             mass_residual: residual_before,
             mass_residual_after: after,
         })
