@@ -352,3 +352,298 @@ fn bad_arrays_are_refused_naming_the_file_and_the_array() {
         "{e}"
     );
 }
+
+/// The fluid step's first SIMPLE pass rebuilt from the solver's public pieces
+/// (`src/fluid/simple.rs`'s order): the momentum systems, u*, and the pressure-correction
+/// system; then the P' solve and the corrections, so that the caller can check the rebuilt
+/// pass is the step (its p and u after it).
+struct Rebuilt {
+    momentum: Vec<magbed::fluid::Coefficients>,
+    u_star: [magbed::fluid::Field; 3],
+    pressure_correction: magbed::fluid::Coefficients,
+    p: magbed::fluid::Field,
+    u: [magbed::fluid::Field; 3],
+}
+
+fn rebuild_pass(pre: &magbed::fluid::FluidSolver) -> Rebuilt {
+    use magbed::fluid::boundary::{apply_velocity_bc, apply_voidage_bc, fold_ghosts};
+    use magbed::fluid::momentum::{MomentumInputs, assemble_momentum};
+    use magbed::fluid::pressure::{
+        assemble_pressure_correction, correct_velocity, lambda, mass_residual,
+    };
+    use magbed::fluid::sor::sor;
+    let (g, cfg) = (pre.grid, pre.config);
+    let mut st = pre.state.clone();
+    apply_voidage_bc(&g, &mut st.eps);
+    apply_voidage_bc(&g, &mut st.eps_old);
+    let u_old = st.u.clone();
+    let t_new = pre.next_time();
+    apply_velocity_bc(&g, &mut st.u, &pre.inlet, t_new);
+    let u_adv = st.u.clone();
+    let mut momentum = Vec::new();
+    for d in 0..3 {
+        let mut c = {
+            let inp = MomentumInputs {
+                grid: &g,
+                fluid: cfg.fluid,
+                gravity: cfg.gravity,
+                dt: cfg.dt,
+                formulation: cfg.formulation,
+                eps: &st.eps,
+                eps_old: &st.eps_old,
+                u: [&st.u[0], &st.u[1], &st.u[2]],
+                u_adv: [&u_adv[0], &u_adv[1], &u_adv[2]],
+                u_old: [&u_old[0], &u_old[1], &u_old[2]],
+                p: &st.p,
+                force: [&st.force[0], &st.force[1], &st.force[2]],
+                drag: [&st.drag[0], &st.drag[1], &st.drag[2]],
+            };
+            assemble_momentum(d, &inp)
+        };
+        fold_ghosts(&g, d, &mut c);
+        sor(&c, &mut st.u[d], &cfg.sor_momentum[d]).unwrap();
+        apply_velocity_bc(&g, &mut st.u, &pre.inlet, t_new);
+        momentum.push(c);
+    }
+    let lam = [0, 1, 2].map(|d| lambda(&g, d, &momentum[d], &st.eps, cfg.formulation));
+    let pc = assemble_pressure_correction(
+        &g,
+        &st.eps,
+        &st.eps_old,
+        [&st.u[0], &st.u[1], &st.u[2]],
+        [&lam[0], &lam[1], &lam[2]],
+        cfg.dt,
+    );
+    let u_star = st.u.clone();
+    let mut p_corr = magbed::fluid::Field::new(g.cell_dims(), 0.0);
+    if mass_residual(&pc) > 0.0 {
+        sor(&pc, &mut p_corr, &cfg.sor_pressure).unwrap();
+    }
+    for d in 0..3 {
+        correct_velocity(&g, d, &mut st.u[d], &lam[d], &p_corr);
+    }
+    apply_velocity_bc(&g, &mut st.u, &pre.inlet, t_new);
+    let (lo, hi) = g.pressure_box();
+    for i in lo[0]..=hi[0] {
+        for j in lo[1]..=hi[1] {
+            for k in lo[2]..=hi[2] {
+                let c = [i, j, k];
+                let v = st.p.at(c) + cfg.relax_p * p_corr.at(c);
+                st.p.set(c, v);
+            }
+        }
+    }
+    Rebuilt {
+        momentum,
+        u_star,
+        pressure_correction: pc,
+        p: st.p,
+        u: st.u,
+    }
+}
+
+/// Writes the fluid stages' inputs of the solver state `pre` into `input`.
+fn write_fluid_inputs(input: &Path, case: &Case, pre: &magbed::fluid::FluidSolver) {
+    write_case(input, case);
+    let s = &pre.state;
+    let put = |name: &str, f: &magbed::fluid::Field| {
+        npy::write(input, name, &Array::new(&f.dims, f.data.clone())).unwrap()
+    };
+    put("p", &s.p);
+    put("eps", &s.eps);
+    put("eps_old", &s.eps_old);
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        put(&format!("u_{axis}"), &s.u[d]);
+        put(&format!("force_{axis}"), &s.force[d]);
+        put(&format!("coefficient_{axis}"), &s.drag[d]);
+    }
+    let clock = vec![s.time, s.step_origin, s.steps as f64];
+    npy::write(input, "clock", &Array::new(&[3], clock)).unwrap();
+}
+
+/// The `coefficients` stage against the fluid step's own assembly. The run of
+/// [`each_stage_from_the_oracle_is_the_runs_own_bit_for_bit`] (300 beads, 5 fluid steps),
+/// with the implicit drag on so that the coefficients K enter a_P; the fluid solver's state
+/// just before its sixth step is rebuilt from the run (its fields before the step, the new
+/// voidage, the reactions). That pass is rebuilt here from the solver's public pieces
+/// (assembly, ghost folding, SOR, boundary conditions, λ, Table 4.4, the corrections) and
+/// shown to be the step (its p and u after the pass equal the run's, bit for bit); the stage,
+/// given that state as .npy files through the binary, and `FluidSolver::step_systems` must
+/// give that pass's systems and u* bit for bit. Tolerance: none — a difference of one bit
+/// fails.
+#[test]
+fn the_coefficients_stage_is_the_steps_own_assembly_bit_for_bit() {
+    let mut case = case();
+    case.method.implicit_drag = true;
+    let mut run = magbed::run::build(&case, Path::new(".")).unwrap();
+    for _ in 0..5 {
+        run.fluid_step().unwrap();
+    }
+    let mut pre = run.fluid().clone();
+    run.fluid_step().unwrap();
+    let after = run.fluid();
+    // The solver's state before the sixth step: its fields, the step's voidage and reactions.
+    pre.state.eps_old = pre.state.eps.clone();
+    pre.state.eps = after.state.eps.clone();
+    pre.state.force = after.state.force.clone();
+    pre.state.drag = after.state.drag.clone();
+    let rebuilt = rebuild_pass(&pre);
+    assert_eq!(bits(&rebuilt.p.data), bits(&after.state.p.data), "rebuilt p");
+    for d in 0..3 {
+        assert_eq!(
+            bits(&rebuilt.u[d].data),
+            bits(&after.state.u[d].data),
+            "rebuilt u_{d}"
+        );
+    }
+    let k_used = (0..3).any(|d| pre.state.drag[d].data.iter().any(|&k| k > 0.0));
+    assert!(k_used, "no implicit coefficient K reached the fluid");
+
+    let before = pre.state.clone();
+    let systems = pre.step_systems().unwrap();
+    assert!(pre.state == before, "step_systems changed the solver's state");
+    let root = dir("coefficients");
+    let (cin, cout) = (root.join("in"), root.join("out"));
+    write_fluid_inputs(&cin, &case, &pre);
+    stage("coefficients", &cin, &cout);
+    let names = ["x_momentum", "y_momentum", "z_momentum", "pressure_correction"];
+    for (e, name) in names.into_iter().enumerate() {
+        let want = if e < 3 {
+            &rebuilt.momentum[e]
+        } else {
+            &rebuilt.pressure_correction
+        };
+        let method = if e < 3 {
+            &systems.momentum[e]
+        } else {
+            &systems.pressure_correction
+        };
+        let fields = [
+            ("a_p", &want.a_p, &method.a_p),
+            ("a_w", &want.a_w, &method.a_w),
+            ("a_e", &want.a_e, &method.a_e),
+            ("a_s", &want.a_s, &method.a_s),
+            ("a_n", &want.a_n, &method.a_n),
+            ("a_b", &want.a_b, &method.a_b),
+            ("a_f", &want.a_f, &method.a_f),
+            ("b", &want.b, &method.b),
+        ];
+        for (part, w, m) in fields {
+            let got = npy::read_any(&cout, &format!("{name}_{part}")).unwrap();
+            assert_eq!(got.shape, w.dims.map(|n| n as u64).to_vec(), "{name}_{part}");
+            assert_eq!(bits(&got.data), bits(&w.data), "stage: {name}_{part}");
+            assert_eq!(bits(&m.data), bits(&w.data), "step_systems: {name}_{part}");
+            // The comparison means something: every array has nonzero entries.
+            assert!(w.data.iter().any(|&v| v != 0.0), "{name}_{part} all zero");
+        }
+    }
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        let got = npy::read_any(&cout, &format!("u_{axis}_star")).unwrap();
+        assert_eq!(bits(&got.data), bits(&rebuilt.u_star[d].data), "u_{axis}_star");
+        assert_eq!(bits(&systems.u_star[d].data), bits(&rebuilt.u_star[d].data));
+    }
+    let _ = std::fs::remove_dir_all(root);
+}
+
+/// Runs `stage` on the fluid inputs of the default case's solver at rest (ε 0.6), with
+/// `spoil` applied to the folder first; returns the error text.
+fn bad_fluid_input(tag: &str, stage: &str, spoil: impl FnOnce(&Path)) -> String {
+    let root = dir(&format!("fluid-{tag}-{stage}"));
+    let input = root.join("in");
+    let mut case = case();
+    case.particles.count = 4;
+    let mut run = magbed::run::build(&case, Path::new(".")).unwrap();
+    let f = run.fluid_mut();
+    for v in f.state.eps.data.iter_mut().chain(f.state.eps_old.data.iter_mut()) {
+        *v = 0.6;
+    }
+    write_fluid_inputs(&input, &case, run.fluid());
+    spoil(&input);
+    let out = magbed(&[
+        "oracle",
+        "stage",
+        stage,
+        "--in",
+        input.to_str().unwrap(),
+        "--out",
+        root.join("out").to_str().unwrap(),
+    ]);
+    let _ = std::fs::remove_dir_all(&root);
+    assert!(!out.status.success(), "{tag}: a bad input was accepted");
+    String::from_utf8_lossy(&out.stderr).to_string()
+}
+
+/// The fluid stages refuse bad inputs naming the file, the array and (for a value) the
+/// index: a missing array, a field of another shape, a NaN, a negative implicit
+/// coefficient K, an interior ε of 0, a step count that is not whole. The folder without
+/// the spoiling runs (so each refusal is the spoiled array's).
+#[test]
+fn the_fluid_stages_refuse_bad_inputs_naming_the_file_and_the_array() {
+    let grid_of = |input: &Path, name: &str| npy::read_any(input, name).unwrap();
+    // The unspoiled folder is accepted by both stages.
+    for name in ["coefficients", "fluid_step"] {
+        let root = dir(&format!("good-{name}"));
+        let input = root.join("in");
+        let mut case = case();
+        case.particles.count = 4;
+        let mut run = magbed::run::build(&case, Path::new(".")).unwrap();
+        for v in run.fluid_mut().state.eps.data.iter_mut() {
+            *v = 0.6;
+        }
+        write_fluid_inputs(&input, &case, run.fluid());
+        stage(name, &input, &root.join("out"));
+        let _ = std::fs::remove_dir_all(root);
+    }
+    for name in ["coefficients", "fluid_step"] {
+        let e = bad_fluid_input("missing", name, |d| {
+            std::fs::remove_file(d.join("coefficient_y.npy")).unwrap()
+        });
+        assert!(
+            e.contains("coefficient_y.npy") && e.contains("`coefficient_y`"),
+            "{e}"
+        );
+        let e = bad_fluid_input("shape", name, |d| {
+            let u = grid_of(d, "u_x");
+            npy::write(d, "u_y", &u).unwrap()
+        });
+        assert!(e.contains("u_y.npy") && e.contains("`u_y`"), "{e}");
+        let e = bad_fluid_input("nan", name, |d| {
+            let mut f = grid_of(d, "force_x");
+            f.data[17] = f64::NAN;
+            npy::write(d, "force_x", &f).unwrap()
+        });
+        assert!(e.contains("force_x.npy") && e.contains("NaN"), "{e}");
+        let e = bad_fluid_input("negative", name, |d| {
+            let mut k = grid_of(d, "coefficient_z");
+            let s = &k.shape;
+            let at = ((2 * s[1] + 3) * s[2] + 1) as usize;
+            k.data[at] = -1e-6;
+            npy::write(d, "coefficient_z", &k).unwrap()
+        });
+        assert!(
+            e.contains("coefficient_z.npy")
+                && e.contains("`coefficient_z`")
+                && e.contains("[2, 3, 1]")
+                && e.contains("≥ 0"),
+            "{e}"
+        );
+        let e = bad_fluid_input("voidage", name, |d| {
+            let mut eps = grid_of(d, "eps_old");
+            let s = &eps.shape;
+            let at = ((s[1] + 4) * s[2] + 2) as usize;
+            eps.data[at] = 0.0;
+            npy::write(d, "eps_old", &eps).unwrap()
+        });
+        assert!(
+            e.contains("eps_old.npy")
+                && e.contains("`eps_old`")
+                && e.contains("[1, 4, 2]")
+                && e.contains("(0, 1]"),
+            "{e}"
+        );
+        let e = bad_fluid_input("clock", name, |d| {
+            npy::write(d, "clock", &Array::new(&[3], vec![0.0, 0.0, 1.5])).unwrap()
+        });
+        assert!(e.contains("clock.npy") && e.contains("whole number"), "{e}");
+    }
+}

@@ -170,6 +170,11 @@ fn random_beads(rng: &mut SplitMix64, n: usize, case: &Case) -> Vec<Vec3> {
 /// A smooth velocity field with a seeded perturbation at every node (m/s): about
 /// 0.05 m/s upward plus swirl, so that slips, shear and vorticity are all non-zero.
 fn velocity_fields(rng: &mut SplitMix64, case: &Case) -> [Array; 3] {
+    velocity_fields_scaled(rng, case, 1.0)
+}
+
+/// [`velocity_fields`] with the seeded perturbation scaled by `noise` (1: ±2 mm/s).
+fn velocity_fields_scaled(rng: &mut SplitMix64, case: &Case, noise: f64) -> [Array; 3] {
     let g = crate::fluid::Grid {
         cells: case.column.cells,
         spacing: [0.005; 3],
@@ -186,7 +191,7 @@ fn velocity_fields(rng: &mut SplitMix64, case: &Case) -> [Array; 3] {
                         1 => 0.05 + 0.03 * (250.0 * x).cos() * (150.0 * z).sin(),
                         _ => 0.015 * (180.0 * x + 120.0 * y).sin(),
                     };
-                    data.push(base + 0.004 * (rng.next_f64() - 0.5));
+                    data.push(base + noise * 0.004 * (rng.next_f64() - 0.5));
                 }
             }
         }
@@ -442,7 +447,118 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
         stages: beads.stages(&mut rng, body_force_of(&case)),
         case,
     });
+
+    // 8. fluid_column: the fluid step's assembly and the step itself, its solves run to
+    //    their round-off floor.
+    let mut case = base_case("fluid_column", 0, [4, 6, 3], 1);
+    case.timeline.clear();
+    case.iterations = crate::case::Iterations {
+        x: FLUID_CAPS[0],
+        y: FLUID_CAPS[0],
+        z: FLUID_CAPS[0],
+        pressure_correction: FLUID_CAPS[1],
+        accept_cap: true,
+    };
+    let never = crate::case::Residuals {
+        ux: 1e-300,
+        uy: 1e-300,
+        uz: 1e-300,
+        mass: 1e-300,
+    };
+    case.tolerances = crate::case::Tolerances {
+        absolute: never.clone(),
+        normalized: never,
+    };
+    let mut rng = SplitMix64::new(2108);
+    let inputs = fluid_inputs(&mut rng, &case);
+    out.push(Planned {
+        name: "fluid_column",
+        description: format!(
+            "The fluid step's assembly (coefficients) and the whole step (fluid_step) in a 4 × 6 × 3-cell column of 5 mm, water, Δt_f = 0.01 s, the uniform inlet of 0.0287 m/s, the thesis's K-3 formulation: seeded fields (ε 0.4–0.95 with ε_old within ±0.01 of it, a discretely solenoidal swirl of up to 0.08 m/s plus ±1 mm/s of seeded noise, a near-hydrostatic P with the outlet row at P0 = 0, particle forces of ±50 µN and implicit coefficients K of 0–1 mN·s/m on the unknown nodes). Every SOR solve runs to its cap ({} sweeps of each momentum equation, {} of P'; tolerances 1e-300, so none stops early), far beyond the sweeps that bring its residual to the round-off floor, so the outputs are the solves' converged values to round-off",
+            FLUID_CAPS[0], FLUID_CAPS[1]
+        ),
+        stages: vec![(Stage::Coefficients, inputs.clone()), (Stage::FluidStep, inputs)],
+        case,
+    });
     Ok(out)
+}
+
+/// The SOR caps of `fluid_column` (each momentum equation, the pressure correction).
+const FLUID_CAPS: [usize; 2] = [300, 3000];
+
+/// The inputs of the fluid stages for `case` (see `fluid_column`'s description).
+fn fluid_inputs(rng: &mut SplitMix64, case: &Case) -> Vec<(String, Array)> {
+    let cells = case.column.cells;
+    let g = crate::fluid::Grid {
+        cells,
+        spacing: [0.005; 3],
+    };
+    let [ux, uy, uz] = velocity_fields_scaled(rng, case, 0.5);
+    let eps = voidage_input(rng, case);
+    let mut eps_old = eps.clone();
+    for v in &mut eps_old.data {
+        *v = (*v + 0.02 * (rng.next_f64() - 0.5)).min(1.0);
+    }
+    let dims = g.cell_dims();
+    let rho_g = case.fluid.density * 9.81;
+    let mut p = Vec::with_capacity(dims.iter().product());
+    for _ in 0..dims[0] {
+        for j in 0..dims[1] {
+            for _ in 0..dims[2] {
+                let depth = (cells[1] as f64 - j as f64) * 0.005;
+                let v = if j == cells[1] {
+                    0.0
+                } else {
+                    1.2 * rho_g * depth + 2.0 * (rng.next_f64() - 0.5)
+                };
+                p.push(v);
+            }
+        }
+    }
+    let mut out = vec![
+        ("p".to_string(), Array::new(&dims, p)),
+        ("u_x".to_string(), ux),
+        ("u_y".to_string(), uy),
+        ("u_z".to_string(), uz),
+        ("eps".to_string(), eps),
+        ("eps_old".to_string(), eps_old),
+    ];
+    let mut unknown_field = |d: usize, size: f64, signed: bool| {
+        let dims = g.face_dims(d);
+        let (lo, hi) = g.velocity_box(d);
+        let mut data = Vec::with_capacity(dims.iter().product());
+        for i in 0..dims[0] {
+            for j in 0..dims[1] {
+                for k in 0..dims[2] {
+                    let n = [i, j, k];
+                    let inside = (0..3).all(|a| lo[a] <= n[a] && n[a] <= hi[a]);
+                    let r = rng.next_f64();
+                    let v = if !inside {
+                        0.0
+                    } else if signed {
+                        size * (2.0 * r - 1.0)
+                    } else {
+                        size * r
+                    };
+                    data.push(v);
+                }
+            }
+        }
+        Array::new(&dims, data)
+    };
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        out.push((format!("force_{axis}"), unknown_field(d, 5e-5, true)));
+    }
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        out.push((format!("coefficient_{axis}"), unknown_field(d, 1e-3, false)));
+    }
+    let dt_f = case.control.dt * case.control.dt_ratio as f64;
+    let steps = 5.0;
+    out.push((
+        "clock".to_string(),
+        Array::new(&[3], vec![steps * dt_f, 0.0, steps]),
+    ));
+    out
 }
 
 // ---------------------------------------------------------------------------------------
@@ -750,11 +866,8 @@ fn tolerance(
         (Stage::Contacts | Stage::Dipoles | Stage::DemStep, _) => {
             dem_tolerance(stage, output, scale, p, scales)
         }
-        (Stage::FluidStep, _) => t(
-            0.0,
-            0.0,
-            "not in the suite: a fluid step's iterative solves need a stated convergence bound first",
-        ),
+        (Stage::Coefficients, _) => coefficient_tolerance(output, scale, p, scales),
+        (Stage::FluidStep, _) => fluid_step_tolerance(output, scale, scales),
         (Stage::Reaction, _) => t(
             1e-12 * scale.max(f64::MIN_POSITIVE),
             1e-12,
@@ -843,6 +956,192 @@ fn dem_tolerance(
     }
 }
 
+/// The largest magnitude of an array.
+fn largest(a: &Array) -> f64 {
+    a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// The scales the tolerances are formed from, by name: each output's largest magnitude
+/// (`NAME`), each input's (`input:NAME`), the smallest nonzero magnitude of each output
+/// (`min:NAME`), and for an output that is also an input of its shape the largest change
+/// `|out − in|` (`change:NAME`).
+fn scales_of(
+    inputs: &[(String, Array)],
+    outputs: &[(String, Array)],
+) -> std::collections::BTreeMap<String, f64> {
+    let mut m = std::collections::BTreeMap::new();
+    for (name, a) in outputs {
+        m.insert(name.clone(), largest(a));
+        let smallest = a
+            .data
+            .iter()
+            .filter(|v| **v != 0.0)
+            .fold(f64::INFINITY, |m, v| m.min(v.abs()));
+        m.insert(format!("min:{name}"), smallest);
+        if let Some((_, i)) = inputs.iter().find(|(n, i)| n == name && i.shape == a.shape) {
+            let change = a
+                .data
+                .iter()
+                .zip(&i.data)
+                .fold(0.0f64, |m, (o, i)| m.max((o - i).abs()));
+            m.insert(format!("change:{name}"), change);
+        }
+    }
+    for (name, a) in inputs {
+        m.insert(format!("input:{name}"), largest(a));
+    }
+    m
+}
+
+/// The tolerance of an output of `coefficients` (round-off, see docs/ORACLE.md), from the
+/// case's parameters `p` and the stage's `scales`.
+fn coefficient_tolerance(
+    output: &str,
+    scale: f64,
+    p: &stage::Parameters,
+    scales: &std::collections::BTreeMap<String, f64>,
+) -> Tolerance {
+    let t = |atol: f64, rtol: f64, why: String| Tolerance {
+        output: output.to_string(),
+        atol,
+        rtol,
+        why,
+    };
+    let of = |name: &str| scales.get(name).copied().unwrap_or(0.0);
+    let h = p.spacing;
+    let dv = h[0] * h[1] * h[2];
+    let area = [h[1] * h[2], h[0] * h[2], h[0] * h[1]];
+    let a_max = area.iter().fold(0.0f64, |m, v| m.max(*v));
+    let h_min = h.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    let (rho, mu, dt) = (p.fluid_density, p.fluid_viscosity, p.fluid.dt);
+    let g = p.fluid.gravity.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let inlet = p.fluid.inlet_profile.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let u = ["u_x", "u_y", "u_z"].iter().fold(inlet, |m, a| {
+        m.max(of(&format!("input:{a}")))
+            .max(of(&format!("{a}_star")))
+    });
+    let k = ["x", "y", "z"].iter().fold(0.0f64, |m, a| {
+        m.max(of(&format!("input:coefficient_{a}")))
+    });
+    // The sum of the magnitudes of a momentum a_P's terms, bounded from above (ε ≤ 1): six
+    // neighbours and up to five folded ghosts, each ≤ ρUA + 2μA/Δ; three net fluxes, each
+    // ≤ 2ρUA; the transient ρΔV/Δt; K.
+    let s_a = rho * dv / dt + 17.0 * rho * u * a_max + 22.0 * mu * a_max / h_min + k;
+    let d = ["x_", "y_", "z_"].iter().position(|a| output.starts_with(a));
+    let ulp = f64::EPSILON / 2.0;
+    match (d, output.strip_suffix("_star")) {
+        (_, Some(_)) => t(
+            1e-12 * u,
+            0.0,
+            format!(
+                "u* after a momentum solve run to its round-off floor: the system is strictly diagonally dominant (a_P − Σ a_nb, the transient ρ ε ΔV/Δt plus the net flux of the lagged field plus K, is 5.6e-3 kg/s or more in fluid_column, its condition about 2), so two solutions of it differ by the floor's residual (tens of ulp of the largest term of b) over that margin, about 1e-14 of the largest speed U = {u:.3e} m/s; 1e-12 of U"
+            ),
+        ),
+        (Some(d), None) if output.ends_with("_momentum_b") => {
+            let s_b = rho * u * dv / dt
+                + 2.0 * of("input:p") * area[d]
+                + 8.0 * mu * u * a_max / h[d]
+                + rho * g * dv
+                + of(&format!("input:force_{}", ["x", "y", "z"][d]));
+            let (factor, why) = if d == 0 {
+                (
+                    1e-14,
+                    "every term from the step's inputs: the transient term, the pressure difference (which cancels the leading digits of P: a few ulp of the largest |P| times the face area), the cross viscous terms, gravity, the particle force",
+                )
+            } else {
+                (
+                    1e-12,
+                    "as x-momentum's b, but its cross viscous terms read the velocities solved before it (u_x*, and u_y* for z), a solve's converged value to about 1e-14 of U (see u_x_star): 8μA/Δ times that, and 1e-12 of the bound S for it",
+                )
+            };
+            t(
+                factor * s_b,
+                0.0,
+                format!(
+                    "{why}. S = ρUΔV/Δt + 2|P|A_d + 8μUA/Δ_d + ρ|g|ΔV + |F| = {s_b:.3e} N bounds the sum of the magnitudes of b's terms; each term is a product of at most five factors and b a sum of nine, so its round-off is at most about 15 ulp of S ({:.1e} S); the tolerance is {factor:e} S",
+                    15.0 * ulp
+                ),
+            )
+        }
+        (Some(_), None) => t(
+            1e-14 * s_a,
+            0.0,
+            format!(
+                "from the step's inputs and λ-free: S = ρΔV/Δt + 17ρUA + 22μA/Δ + K = {s_a:.3e} kg/s bounds the sum of the magnitudes of a_P's terms (six neighbours and up to five folded ghosts, three net fluxes, the transient term, K); each is a product of at most six factors and a_P a sum of at most twenty, so the round-off is at most 26 ulp of S ({:.1e} S); the tolerance is 1e-14 S. A neighbour coefficient is one such term. max(0, ±F) is continuous, so a flux within round-off of 0 cannot jump",
+                26.0 * ulp
+            ),
+        ),
+        (None, _) if output == "pressure_correction_b" => {
+            let s_pc = dv / dt + 6.0 * u * a_max;
+            t(
+                1e-12 * s_pc,
+                0.0,
+                format!(
+                    "b = −[(ε − ε_old)ΔV/Δt + Σ (εu*A)_plus − (εu*A)_minus] (Eq. 4.2-19 with K-2): S = ΔV/Δt + 6UA = {s_pc:.3e} m³/s bounds its terms' magnitudes (ε ≤ 1); the fluxes read u*, a solve's converged value to about 1e-14 of U (see u_x_star), and cancel to the mass residual; 1e-12 S"
+                ),
+            )
+        }
+        (None, _) => {
+            let ratio = ["x", "y", "z"].iter().fold(0.0f64, |m, a| {
+                m.max(s_a / of(&format!("min:{a}_momentum_a_p")))
+            });
+            let rtol = (1e-14 * ratio).max(1e-14);
+            t(
+                rtol * scale,
+                rtol,
+                format!(
+                    "ε_face λ A with λ = φA/a_P (Eq. 4.2-13; a_P of the momentum system, see x_momentum_a_p): a_P's round-off, 1e-14 of S (the bound of its terms), relative to the smallest a_P is at most {rtol:.1e}, and the product and the sum of six add a few ulp; that relative bound, and the same of the array's largest as the absolute part"
+                ),
+            )
+        }
+    }
+}
+
+/// The tolerance of an output of `fluid_step` in a case whose solves run to their caps at
+/// the round-off floor (`fluid_column`), from the stage's `scales`.
+fn fluid_step_tolerance(
+    output: &str,
+    scale: f64,
+    scales: &std::collections::BTreeMap<String, f64>,
+) -> Tolerance {
+    let of = |name: &str| scales.get(name).copied().unwrap_or(0.0);
+    let t = |atol: f64, rtol: f64, why: String| Tolerance {
+        output: output.to_string(),
+        atol,
+        rtol,
+        why,
+    };
+    let converged = "every SOR solve of the case runs to its cap, hundreds of sweeps beyond those that bring its residual Σ|Σa_nb x_nb + b − a_P x_P| to the round-off floor (the momentum sweeps with ω = 0.9 contract the error by 0.11 each, the P' sweeps with ω = 1.8 by 0.8: the floor is reached within about 20 and 200 sweeps), so each output is the converged solution of its system to round-off: a momentum system is strictly diagonally dominant (condition about 2 in the ∞-norm), the P' system a Laplacian on 4 × 5 × 3 unknowns fixed only through the outlet row (condition 220 in the ∞-norm), so the round-off floor of P' is at most that condition times tens of ulp, about 1e-12 of its largest value, which the tolerances exceed a hundred times; re-solving with other ω (1.2, 0.6, 1.1 and 1.5 for P') moves p by 1e-15 of its change and u by 1e-16 m/s. A candidate converging its own solves to their round-off floor (in any order of sweeps, with any ω) agrees to that; one stopping at the thesis's tolerances (0.01 and 0.05 of the first sweep's residual) misses by 1e-4 or more and fails";
+    match output {
+        "p" => {
+            let change = of("change:p");
+            t(
+                1e-13 * scale + 1e-10 * change,
+                0.0,
+                format!(
+                    "P = P* + RELAXP·P': a few ulp of the largest |P| ({scale:.3e} Pa) for the sum, and 1e-10 of the largest change over the step ({change:.3e} Pa) for P'. {converged}"
+                ),
+            )
+        }
+        "clock" => t(
+            0.0,
+            1e-15,
+            "[time, step_origin, steps]: the count exact, the time step_origin + (steps + 1)·Δt_f two roundings".into(),
+        ),
+        _ => {
+            let change = of(&format!("change:{output}"));
+            t(
+                1e-11 * scale.max(change),
+                0.0,
+                format!(
+                    "u = u* + λ(P'_minus − P'_plus) (Eq. 4.2-14..16): u* and P' converged (below), λ a few ulp; 1e-11 of the larger of the largest speed and the largest change over the step ({:.3e} m/s). {converged}",
+                    scale.max(change)
+                ),
+            )
+        }
+    }
+}
+
 /// The folder of a case's stage in a suite (or a candidate's output).
 pub fn stage_dir(root: &Path, case: &str, stage: Stage) -> PathBuf {
     root.join(case).join(stage.name())
@@ -897,13 +1196,7 @@ pub fn write(dir: &Path) -> Result<Suite, ConformanceError> {
                 &input.join("parameters.json"),
                 &stage::parameters_json(&parameters),
             )?;
-            let scales: std::collections::BTreeMap<String, f64> = outputs
-                .iter()
-                .map(|(name, a)| {
-                    let m = a.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                    (name.clone(), m)
-                })
-                .collect();
+            let scales = scales_of(&inputs, &outputs);
             let mut tolerances = Vec::new();
             for (name, a) in &outputs {
                 npy::write(&reference, name, a)?;

@@ -2,8 +2,9 @@
 //! (docs/ORACLE.md). The stage runs in a [`Coupled`] assembled from the folder's
 //! `case.toml` on the direct path, its state set from the arrays, through the same methods a
 //! run's sub-step calls ([`Coupled::stage_voidage`], [`Coupled::stage_interpolation`],
-//! [`crate::coupling::fluid_force_composed`], [`Coupled::stage_reaction`]), so its outputs
-//! are the run's, bit for bit.
+//! [`crate::coupling::fluid_force_composed`], [`Coupled::stage_reaction`], the fluid's
+//! [`crate::fluid::FluidSolver::step`] and [`crate::fluid::FluidSolver::step_systems`]), so
+//! its outputs are the run's, bit for bit.
 
 use std::path::{Path, PathBuf};
 
@@ -32,13 +33,16 @@ pub enum Stage {
     DemStep,
     /// Stage 5: the beads' reactions on the fluid's momentum nodes.
     Reaction,
+    /// Stage 6, its assembly: the momentum (Tables 4.1–4.3) and pressure-correction
+    /// (Table 4.4) systems of the fluid step's first SIMPLE pass.
+    Coefficients,
     /// Stage 6: one fluid step (SIMPLE) with the particles' force and coefficients.
     FluidStep,
 }
 
 impl Stage {
     /// Every stage, in App. B.2's order.
-    pub const ALL: [Stage; 8] = [
+    pub const ALL: [Stage; 9] = [
         Stage::Voidage,
         Stage::Interpolation,
         Stage::FluidForces,
@@ -46,6 +50,7 @@ impl Stage {
         Stage::Dipoles,
         Stage::DemStep,
         Stage::Reaction,
+        Stage::Coefficients,
         Stage::FluidStep,
     ];
 
@@ -59,6 +64,7 @@ impl Stage {
             Stage::Dipoles => "dipoles",
             Stage::DemStep => "dem_step",
             Stage::Reaction => "reaction",
+            Stage::Coefficients => "coefficients",
             Stage::FluidStep => "fluid_step",
         }
     }
@@ -93,7 +99,7 @@ impl Stage {
                 "fluid_velocity",
                 "velocities",
             ],
-            Stage::FluidStep => &FLUID_STEP_INPUTS,
+            Stage::Coefficients | Stage::FluidStep => &FLUID_STEP_INPUTS,
         }
     }
 
@@ -124,6 +130,7 @@ impl Stage {
                 "coefficient_y",
                 "coefficient_z",
             ],
+            Stage::Coefficients => &COEFFICIENT_OUTPUTS,
             Stage::FluidStep => &["p", "u_x", "u_y", "u_z", "clock"],
         }
     }
@@ -164,6 +171,55 @@ const FLUID_STEP_INPUTS: [&str; 13] = [
     "coefficient_y",
     "coefficient_z",
     "clock",
+];
+
+/// The systems of the `coefficients` stage, in its outputs' order: `<system>_<array>`.
+pub const SYSTEMS: [&str; 4] = [
+    "x_momentum",
+    "y_momentum",
+    "z_momentum",
+    "pressure_correction",
+];
+
+/// The arrays of each system, as [`crate::fluid::Coefficients`] names them.
+pub const SYSTEM_ARRAYS: [&str; 8] = ["a_p", "a_w", "a_e", "a_s", "a_n", "a_b", "a_f", "b"];
+
+const COEFFICIENT_OUTPUTS: [&str; 35] = [
+    "x_momentum_a_p",
+    "x_momentum_a_w",
+    "x_momentum_a_e",
+    "x_momentum_a_s",
+    "x_momentum_a_n",
+    "x_momentum_a_b",
+    "x_momentum_a_f",
+    "x_momentum_b",
+    "y_momentum_a_p",
+    "y_momentum_a_w",
+    "y_momentum_a_e",
+    "y_momentum_a_s",
+    "y_momentum_a_n",
+    "y_momentum_a_b",
+    "y_momentum_a_f",
+    "y_momentum_b",
+    "z_momentum_a_p",
+    "z_momentum_a_w",
+    "z_momentum_a_e",
+    "z_momentum_a_s",
+    "z_momentum_a_n",
+    "z_momentum_a_b",
+    "z_momentum_a_f",
+    "z_momentum_b",
+    "pressure_correction_a_p",
+    "pressure_correction_a_w",
+    "pressure_correction_a_e",
+    "pressure_correction_a_s",
+    "pressure_correction_a_n",
+    "pressure_correction_a_b",
+    "pressure_correction_a_f",
+    "pressure_correction_b",
+    "u_x_star",
+    "u_y_star",
+    "u_z_star",
 ];
 
 /// Why a stage could not run.
@@ -256,6 +312,82 @@ pub struct Parameters {
     pub particle_boundary: String,
     /// The particle engine's numbers (the DEM stages').
     pub dem: DemParameters,
+    /// The fluid solver's numbers (the fluid stages').
+    pub fluid: FluidParameters,
+}
+
+/// The fluid solver's numbers of a case (SI units), in `parameters.json`'s `fluid`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FluidParameters {
+    /// The fluid step Δt_f = `DT·DTRATIO`, s.
+    pub dt: f64,
+    /// Gravity g, m/s².
+    pub gravity: [f64; 3],
+    /// K-3: `"thesis"` (`ε∇P`, `ερf g`) or `"consistent"` (`∇P`, `ρf g`).
+    pub formulation: String,
+    /// The SOR of the x-, y-, z-momentum and the pressure-correction solves, in that order.
+    pub sor: [SorParameters; 4],
+    /// `RELAXP`: `P = P* + RELAXP·P'`.
+    pub relax_p: f64,
+    /// The outlet pressure P0, Pa, held in the outlet row `j = LJ` of a run's P.
+    pub p0: f64,
+    /// SIMPLE passes per step (1, the thesis).
+    pub max_passes: usize,
+    /// The superficial inlet velocity `u_y` of each inlet face at inlet factor 1, m/s, face
+    /// `(i, k)` (interior cells `1..=LI`, `1..=LK`) at `(i−1)·LK + (k−1)`.
+    pub inlet_profile: Vec<f64>,
+    /// Whether the case's timeline scales the inlet in time (else the factor is 1).
+    pub inlet_timeline: bool,
+}
+
+/// One SOR solve's controls in `parameters.json` (`src/fluid/sor.rs`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SorParameters {
+    /// ω.
+    pub omega: f64,
+    /// The sweep cap.
+    pub max_iter: usize,
+    /// The absolute tolerance on `Σ|residual|` (units of b).
+    pub tol_abs: f64,
+    /// The tolerance relative to the first sweep's `Σ|residual|`.
+    pub tol_norm: f64,
+    /// Whether a solve at its cap goes on (else the stage fails).
+    pub accept_cap: bool,
+}
+
+/// The fluid parameters of `solver`.
+fn fluid_parameters(solver: &crate::fluid::FluidSolver) -> FluidParameters {
+    let cfg = &solver.config;
+    let sor = |s: &crate::fluid::SorSettings| SorParameters {
+        omega: s.omega,
+        max_iter: s.max_iter,
+        tol_abs: s.tol_abs,
+        tol_norm: s.tol_norm,
+        accept_cap: s.accept_cap,
+    };
+    FluidParameters {
+        dt: cfg.dt,
+        gravity: cfg.gravity,
+        formulation: match cfg.formulation {
+            crate::fluid::Formulation::Thesis => "thesis",
+            crate::fluid::Formulation::Consistent => "consistent",
+        }
+        .to_string(),
+        sor: [
+            sor(&cfg.sor_momentum[0]),
+            sor(&cfg.sor_momentum[1]),
+            sor(&cfg.sor_momentum[2]),
+            sor(&cfg.sor_pressure),
+        ],
+        relax_p: cfg.relax_p,
+        p0: cfg.p0,
+        max_passes: cfg.max_passes,
+        inlet_profile: solver.inlet.profile.clone(),
+        inlet_timeline: !matches!(
+            solver.inlet.factor,
+            crate::fluid::InletFactor::Constant(f) if f == 1.0
+        ),
+    }
 }
 
 /// The particle engine's numbers of a case (SI units), in `parameters.json`'s `dem`.
@@ -395,6 +527,7 @@ pub fn parameters(case: &Case, coupled: &Coupled) -> Parameters {
         }
         .to_string(),
         dem: dem_parameters(coupled.engine()),
+        fluid: fluid_parameters(coupled.fluid()),
     }
 }
 
@@ -562,30 +695,36 @@ pub fn evaluate(
             }
             out
         }
-        Stage::FluidStep => {
-            let s = &mut c.fluid_mut().state;
-            s.p.data = field(input, "p", grid.cell_dims())?.data;
-            s.eps.data = field(input, "eps", grid.cell_dims())?.data;
-            s.eps_old.data = field(input, "eps_old", grid.cell_dims())?.data;
+        Stage::Coefficients => {
+            set_fluid_inputs(c, input)?;
+            let systems = c
+                .fluid()
+                .step_systems()
+                .map_err(|e| run_error(stage)(RunError::from(e)))?;
+            let [mx, my, mz] = &systems.momentum;
+            let mut out = Vec::new();
+            for (name, sys) in SYSTEMS
+                .into_iter()
+                .zip([mx, my, mz, &systems.pressure_correction])
+            {
+                let arrays = [
+                    &sys.a_p, &sys.a_w, &sys.a_e, &sys.a_s, &sys.a_n, &sys.a_b, &sys.a_f, &sys.b,
+                ];
+                for (part, f) in SYSTEM_ARRAYS.into_iter().zip(arrays) {
+                    out.push((format!("{name}_{part}"), Array::new(&f.dims, f.data.clone())));
+                }
+            }
             for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                let dims = grid.face_dims(d);
-                s.u[d].data = field(input, &format!("u_{axis}"), dims)?.data;
-                s.force[d].data = field(input, &format!("force_{axis}"), dims)?.data;
-                s.drag[d].data = field(input, &format!("coefficient_{axis}"), dims)?.data;
+                let f = &systems.u_star[d];
+                out.push((
+                    format!("u_{axis}_star"),
+                    Array::new(&f.dims, f.data.clone()),
+                ));
             }
-            let clock = npy::read(input, "clock", &Expect::Exactly(vec![3]))?.data;
-            let steps = clock[2];
-            if steps < 0.0 || steps.fract() != 0.0 || steps > 2f64.powi(53) {
-                return Err(StageError::Array(ArrayError::Shape {
-                    path: input.join("clock.npy"),
-                    array: "clock".into(),
-                    found: vec![3],
-                    expected: format!(
-                        "[time, step_origin, steps] with steps a whole number ≥ 0, not {steps}"
-                    ),
-                }));
-            }
-            (s.time, s.step_origin, s.steps) = (clock[0], clock[1], steps as u64);
+            out
+        }
+        Stage::FluidStep => {
+            set_fluid_inputs(c, input)?;
             c.fluid_mut()
                 .step()
                 .map_err(|e| run_error(stage)(RunError::from(e)))?;
@@ -605,6 +744,90 @@ pub fn evaluate(
         }
     };
     Ok((out, run.parameters))
+}
+
+/// Sets the fluid's state of `c` from the fluid stages' inputs in `input` (`p`, `eps`,
+/// `eps_old`, `u_x`, `u_y`, `u_z`, `force_*`, `coefficient_*`, `clock`), refusing, with the
+/// file, the array and the index, a shape other than the grid's, a NaN or an infinity, an
+/// interior ε outside (0, 1], a negative coefficient K, and a clock whose step count is not a
+/// whole number.
+fn set_fluid_inputs(c: &mut Coupled, input: &Path) -> Result<(), StageError> {
+    let grid = c.fluid().grid;
+    let cells = grid.cells;
+    let value_error = |name: &str, dims: [usize; 3], k: usize, reason: String| {
+        let shape: Vec<u64> = dims.iter().map(|&n| n as u64).collect();
+        StageError::Value {
+            path: input.join(format!("{name}.npy")),
+            array: name.to_string(),
+            index: npy::unravel(k as u64, &shape),
+            reason,
+        }
+    };
+    let p = field(input, "p", grid.cell_dims())?.data;
+    let voidage = |name: &str| -> Result<Vec<f64>, StageError> {
+        let dims = grid.cell_dims();
+        let e = field(input, name, dims)?.data;
+        for (k, &v) in e.iter().enumerate() {
+            let (i, j, l) = (k / (dims[1] * dims[2]), (k / dims[2]) % dims[1], k % dims[2]);
+            let interior = (1..=cells[0]).contains(&i)
+                && (1..=cells[1]).contains(&j)
+                && (1..=cells[2]).contains(&l);
+            if interior && !(v > 0.0 && v <= 1.0) {
+                return Err(value_error(
+                    name,
+                    dims,
+                    k,
+                    format!("the voidage of a fluid cell must be in (0, 1], not {v}"),
+                ));
+            }
+        }
+        Ok(e)
+    };
+    let eps = voidage("eps")?;
+    let eps_old = voidage("eps_old")?;
+    let mut faces = Vec::new();
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        let dims = grid.face_dims(d);
+        let u = field(input, &format!("u_{axis}"), dims)?.data;
+        let f = field(input, &format!("force_{axis}"), dims)?.data;
+        let name = format!("coefficient_{axis}");
+        let k = field(input, &name, dims)?.data;
+        if let Some(at) = k.iter().position(|&v| v < 0.0) {
+            return Err(value_error(
+                &name,
+                dims,
+                at,
+                format!(
+                    "the particles' implicit drag coefficient K must be ≥ 0 kg/s, not {}",
+                    k[at]
+                ),
+            ));
+        }
+        faces.push((u, f, k));
+    }
+    let clock = npy::read(input, "clock", &Expect::Exactly(vec![3]))?.data;
+    let steps = clock[2];
+    if steps < 0.0 || steps.fract() != 0.0 || steps > 2f64.powi(53) {
+        return Err(StageError::Array(ArrayError::Shape {
+            path: input.join("clock.npy"),
+            array: "clock".into(),
+            found: vec![3],
+            expected: format!(
+                "[time, step_origin, steps] with steps a whole number ≥ 0, not {steps}"
+            ),
+        }));
+    }
+    let s = &mut c.fluid_mut().state;
+    s.p.data = p;
+    s.eps.data = eps;
+    s.eps_old.data = eps_old;
+    for (d, (u, f, k)) in faces.into_iter().enumerate() {
+        s.u[d].data = u;
+        s.force[d].data = f;
+        s.drag[d].data = k;
+    }
+    (s.time, s.step_origin, s.steps) = (clock[0], clock[1], steps as u64);
+    Ok(())
 }
 
 /// The text of `parameters.json` (pretty JSON, fields in a fixed order, a final newline).
