@@ -132,7 +132,7 @@ fn the_suite_written_twice_is_the_same_bytes_and_its_reference_passes() {
     assert!(ok, "{text}");
     assert_eq!(
         report["comparisons"].as_array().unwrap().len(),
-        69,
+        109,
         "{text}"
     );
 
@@ -236,7 +236,9 @@ fn the_numpy_candidate_passes_and_its_wrong_variant_fails_on_the_drag() {
             "dipole_chain/dem_step",
             "contact_pack/contacts",
             "contact_pack/dipoles",
-            "contact_pack/dem_step"
+            "contact_pack/dem_step",
+            "fluid_column/coefficients",
+            "fluid_column/fluid_step"
         ])
     );
 
@@ -421,6 +423,161 @@ fn the_dem_cases_hold_their_edges() {
         "{text}"
     );
     for d in [suite, cand] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// `fluid_column`'s stage run by magbed from the suite's input with `edit` applied to its
+/// case.toml, written as a candidate's outputs into `cand`.
+fn resolved_candidate(suite: &Path, cand: &Path, stage: &str, edit: impl Fn(String) -> String) {
+    let input = suite.join("fluid_column").join(stage).join("input");
+    let changed = cand.join("inputs").join(stage);
+    std::fs::create_dir_all(&changed).unwrap();
+    for e in std::fs::read_dir(&input).unwrap().flatten() {
+        std::fs::copy(e.path(), changed.join(e.file_name())).unwrap();
+    }
+    let toml = std::fs::read_to_string(changed.join("case.toml")).unwrap();
+    let edited = edit(toml.clone());
+    assert_ne!(edited, toml, "the edit changed nothing");
+    std::fs::write(changed.join("case.toml"), edited).unwrap();
+    let out = magbed(&[
+        "oracle",
+        "stage",
+        stage,
+        "--in",
+        changed.to_str().unwrap(),
+        "--out",
+        cand.join("fluid_column").join(stage).to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(cand.join("inputs"));
+}
+
+/// Replaces the line `key = …` of the TOML section `[section]` by `key = value`.
+fn set_key(toml: &str, section: &str, key: &str, value: &str) -> String {
+    let mut inside = false;
+    toml.lines()
+        .map(|l| {
+            if l.starts_with('[') {
+                inside = l.trim() == format!("[{section}]");
+            }
+            if inside && l.split('=').next().is_some_and(|k| k.trim() == key) {
+                format!("{key} = {value}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+#[test]
+fn the_fluid_cases_bound_convergence_and_catch_a_wrong_output() {
+    // What is checked: (1) the momentum systems of fluid_column are strictly diagonally
+    // dominant, as the u* tolerance's reason says (margin min(a_P − Σ a_nb) ≥ 5e-3 kg/s);
+    // (2) another implementation of the same solves, SOR with other ω (1.2, 0.6, 1.1 for
+    // x, y, z, 1.5 for P'), so another path to the converged solution, passes every output
+    // of both stages; (3) solves stopped at the thesis's tolerances (0.01 and 0.05 of the
+    // first sweep's residual) fail on exactly the outputs that depend on a solve (u*, the
+    // y-, z-momentum and P' b, the step's p and u) and pass on the others; (4) one element
+    // of a coefficient output and of the step's p moved beyond its tolerance fails on
+    // exactly that output.
+    let suite = write_suite("fluid");
+    let reference = suite.join("fluid_column/coefficients/reference");
+    for e in ["x_momentum", "y_momentum", "z_momentum"] {
+        let a = |part: &str| npy::read_any(&reference, &format!("{e}_{part}")).unwrap();
+        let a_p = a("a_p");
+        let nb: Vec<_> = ["a_w", "a_e", "a_s", "a_n", "a_b", "a_f"]
+            .iter()
+            .map(|p| a(p))
+            .collect();
+        let margin = (0..a_p.data.len())
+            .filter(|&l| a_p.data[l] != 0.0)
+            .map(|l| a_p.data[l] - nb.iter().map(|n| n.data[l]).sum::<f64>())
+            .fold(f64::INFINITY, f64::min);
+        assert!(margin >= 5e-3, "{e}: margin {margin}");
+    }
+
+    let other = dir("fluid-other-omega");
+    for stage in ["coefficients", "fluid_step"] {
+        resolved_candidate(&suite, &other, stage, |t| {
+            let t = set_key(&t, "relaxation", "x", "1.2");
+            let t = set_key(&t, "relaxation", "y", "0.6");
+            let t = set_key(&t, "relaxation", "z", "1.1");
+            set_key(&t, "relaxation", "pc", "1.5")
+        });
+    }
+    let (ok, text, report) = check(&suite, &other);
+    assert_eq!(
+        failed_outputs(&report),
+        Vec::<String>::new(),
+        "other ω: {text}"
+    );
+    // Only the fluid case was given: the others are listed as not given, and it passes.
+    assert!(ok, "{text}");
+
+    let loose = dir("fluid-thesis-tolerances");
+    for stage in ["coefficients", "fluid_step"] {
+        resolved_candidate(&suite, &loose, stage, |t| {
+            let mut t = t;
+            for key in ["ux", "uy", "uz", "mass"] {
+                t = set_key(&t, "tolerances.absolute", key, "1e-7");
+                let norm = if key == "mass" { "0.05" } else { "0.01" };
+                t = set_key(&t, "tolerances.normalized", key, norm);
+            }
+            t
+        });
+    }
+    let (ok, text, report) = check(&suite, &loose);
+    assert!(!ok, "{text}");
+    assert_eq!(
+        failed_outputs(&report),
+        [
+            "fluid_column/coefficients/y_momentum_b",
+            "fluid_column/coefficients/z_momentum_b",
+            "fluid_column/coefficients/pressure_correction_b",
+            "fluid_column/coefficients/u_x_star",
+            "fluid_column/coefficients/u_y_star",
+            "fluid_column/coefficients/u_z_star",
+            "fluid_column/fluid_step/p",
+            "fluid_column/fluid_step/u_x",
+            "fluid_column/fluid_step/u_y",
+            "fluid_column/fluid_step/u_z"
+        ],
+        "{text}"
+    );
+
+    // The reference as the candidate, one element moved beyond its tolerance: a_E of
+    // x-momentum by 1e-10 of its largest (the tolerance is 1e-14 of a bound about 5 times
+    // a_P's largest), the step's p by 1e-6 Pa (its tolerance 4.8e-9 Pa).
+    let cand = dir("fluid-perturbed");
+    reference_as_candidate(&suite, &cand);
+    let at = cand.join("fluid_column/coefficients");
+    let mut a_e = npy::read_any(&at, "x_momentum_a_e").unwrap();
+    let largest = a_e.data.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let l = a_e.data.iter().position(|v| *v != 0.0).unwrap();
+    a_e.data[l] += 1e-10 * largest;
+    npy::write(&at, "x_momentum_a_e", &a_e).unwrap();
+    let at = cand.join("fluid_column/fluid_step");
+    let mut p = npy::read_any(&at, "p").unwrap();
+    p.data[100] += 1e-6;
+    npy::write(&at, "p", &p).unwrap();
+    let (ok, text, report) = check(&suite, &cand);
+    assert!(!ok, "{text}");
+    assert_eq!(
+        failed_outputs(&report),
+        [
+            "fluid_column/coefficients/x_momentum_a_e",
+            "fluid_column/fluid_step/p"
+        ],
+        "{text}"
+    );
+    for d in [suite, other, loose, cand] {
         let _ = std::fs::remove_dir_all(d);
     }
 }

@@ -419,8 +419,8 @@ fn rebuild_pass(pre: &magbed::fluid::FluidSolver) -> Rebuilt {
     if mass_residual(&pc) > 0.0 {
         sor(&pc, &mut p_corr, &cfg.sor_pressure).unwrap();
     }
-    for d in 0..3 {
-        correct_velocity(&g, d, &mut st.u[d], &lam[d], &p_corr);
+    for (d, (u_d, lam_d)) in st.u.iter_mut().zip(&lam).enumerate() {
+        correct_velocity(&g, d, u_d, lam_d, &p_corr);
     }
     apply_velocity_bc(&g, &mut st.u, &pre.inlet, t_new);
     let (lo, hi) = g.pressure_box();
@@ -488,7 +488,11 @@ fn the_coefficients_stage_is_the_steps_own_assembly_bit_for_bit() {
     pre.state.force = after.state.force.clone();
     pre.state.drag = after.state.drag.clone();
     let rebuilt = rebuild_pass(&pre);
-    assert_eq!(bits(&rebuilt.p.data), bits(&after.state.p.data), "rebuilt p");
+    assert_eq!(
+        bits(&rebuilt.p.data),
+        bits(&after.state.p.data),
+        "rebuilt p"
+    );
     for d in 0..3 {
         assert_eq!(
             bits(&rebuilt.u[d].data),
@@ -501,12 +505,20 @@ fn the_coefficients_stage_is_the_steps_own_assembly_bit_for_bit() {
 
     let before = pre.state.clone();
     let systems = pre.step_systems().unwrap();
-    assert!(pre.state == before, "step_systems changed the solver's state");
+    assert!(
+        pre.state == before,
+        "step_systems changed the solver's state"
+    );
     let root = dir("coefficients");
     let (cin, cout) = (root.join("in"), root.join("out"));
     write_fluid_inputs(&cin, &case, &pre);
     stage("coefficients", &cin, &cout);
-    let names = ["x_momentum", "y_momentum", "z_momentum", "pressure_correction"];
+    let names = [
+        "x_momentum",
+        "y_momentum",
+        "z_momentum",
+        "pressure_correction",
+    ];
     for (e, name) in names.into_iter().enumerate() {
         let want = if e < 3 {
             &rebuilt.momentum[e]
@@ -530,7 +542,11 @@ fn the_coefficients_stage_is_the_steps_own_assembly_bit_for_bit() {
         ];
         for (part, w, m) in fields {
             let got = npy::read_any(&cout, &format!("{name}_{part}")).unwrap();
-            assert_eq!(got.shape, w.dims.map(|n| n as u64).to_vec(), "{name}_{part}");
+            assert_eq!(
+                got.shape,
+                w.dims.map(|n| n as u64).to_vec(),
+                "{name}_{part}"
+            );
             assert_eq!(bits(&got.data), bits(&w.data), "stage: {name}_{part}");
             assert_eq!(bits(&m.data), bits(&w.data), "step_systems: {name}_{part}");
             // The comparison means something: every array has nonzero entries.
@@ -539,7 +555,11 @@ fn the_coefficients_stage_is_the_steps_own_assembly_bit_for_bit() {
     }
     for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
         let got = npy::read_any(&cout, &format!("u_{axis}_star")).unwrap();
-        assert_eq!(bits(&got.data), bits(&rebuilt.u_star[d].data), "u_{axis}_star");
+        assert_eq!(
+            bits(&got.data),
+            bits(&rebuilt.u_star[d].data),
+            "u_{axis}_star"
+        );
         assert_eq!(bits(&systems.u_star[d].data), bits(&rebuilt.u_star[d].data));
     }
     let _ = std::fs::remove_dir_all(root);
@@ -554,7 +574,13 @@ fn bad_fluid_input(tag: &str, stage: &str, spoil: impl FnOnce(&Path)) -> String 
     case.particles.count = 4;
     let mut run = magbed::run::build(&case, Path::new(".")).unwrap();
     let f = run.fluid_mut();
-    for v in f.state.eps.data.iter_mut().chain(f.state.eps_old.data.iter_mut()) {
+    for v in f
+        .state
+        .eps
+        .data
+        .iter_mut()
+        .chain(f.state.eps_old.data.iter_mut())
+    {
         *v = 0.6;
     }
     write_fluid_inputs(&input, &case, run.fluid());

@@ -1015,19 +1015,25 @@ fn coefficient_tolerance(
     let h_min = h.iter().fold(f64::INFINITY, |m, v| m.min(*v));
     let (rho, mu, dt) = (p.fluid_density, p.fluid_viscosity, p.fluid.dt);
     let g = p.fluid.gravity.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let inlet = p.fluid.inlet_profile.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let inlet = p
+        .fluid
+        .inlet_profile
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     let u = ["u_x", "u_y", "u_z"].iter().fold(inlet, |m, a| {
         m.max(of(&format!("input:{a}")))
             .max(of(&format!("{a}_star")))
     });
-    let k = ["x", "y", "z"].iter().fold(0.0f64, |m, a| {
-        m.max(of(&format!("input:coefficient_{a}")))
-    });
+    let k = ["x", "y", "z"]
+        .iter()
+        .fold(0.0f64, |m, a| m.max(of(&format!("input:coefficient_{a}"))));
     // The sum of the magnitudes of a momentum a_P's terms, bounded from above (ε ≤ 1): six
     // neighbours and up to five folded ghosts, each ≤ ρUA + 2μA/Δ; three net fluxes, each
     // ≤ 2ρUA; the transient ρΔV/Δt; K.
     let s_a = rho * dv / dt + 17.0 * rho * u * a_max + 22.0 * mu * a_max / h_min + k;
-    let d = ["x_", "y_", "z_"].iter().position(|a| output.starts_with(a));
+    let d = ["x_", "y_", "z_"]
+        .iter()
+        .position(|a| output.starts_with(a));
     let ulp = f64::EPSILON / 2.0;
     match (d, output.strip_suffix("_star")) {
         (_, Some(_)) => t(

@@ -711,7 +711,10 @@ pub fn evaluate(
                     &sys.a_p, &sys.a_w, &sys.a_e, &sys.a_s, &sys.a_n, &sys.a_b, &sys.a_f, &sys.b,
                 ];
                 for (part, f) in SYSTEM_ARRAYS.into_iter().zip(arrays) {
-                    out.push((format!("{name}_{part}"), Array::new(&f.dims, f.data.clone())));
+                    out.push((
+                        format!("{name}_{part}"),
+                        Array::new(&f.dims, f.data.clone()),
+                    ));
                 }
             }
             for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
@@ -768,7 +771,11 @@ fn set_fluid_inputs(c: &mut Coupled, input: &Path) -> Result<(), StageError> {
         let dims = grid.cell_dims();
         let e = field(input, name, dims)?.data;
         for (k, &v) in e.iter().enumerate() {
-            let (i, j, l) = (k / (dims[1] * dims[2]), (k / dims[2]) % dims[1], k % dims[2]);
+            let (i, j, l) = (
+                k / (dims[1] * dims[2]),
+                (k / dims[2]) % dims[1],
+                k % dims[2],
+            );
             let interior = (1..=cells[0]).contains(&i)
                 && (1..=cells[1]).contains(&j)
                 && (1..=cells[2]).contains(&l);
