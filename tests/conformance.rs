@@ -3,7 +3,8 @@
 //! candidate off by more than a tolerance fails on that output; the independent NumPy
 //! candidate of `examples/conformance_python/` passes, and its deliberately wrong variant
 //! (the drag's ε^−β left out) fails on the drag and nothing else; the DEM cases hold the
-//! edges they are written for.
+//! edges they are written for; the fluid case's tolerances hold for solves converged another
+//! way and catch solves stopped at the thesis's tolerances.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
