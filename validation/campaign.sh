@@ -146,6 +146,8 @@ appendix_e() {
             ' FS=: "$f"
         done | sort -t, -k2 -n
     } > "$out/signature.csv"
+    "$now" plot "$out/signature.csv" --x b0_t --y signature --err signature_se \
+        --title "App. E at 8 LPM: chain signature against B0 (T)" --out "$out/signature.png"
 }
 
 collect() {
