@@ -176,13 +176,9 @@ impl Event {
     /// the event checked first ([`Event::validate`], `place` naming where it was read).
     pub fn law(&self, place: &Place) -> Result<Law, CaseError> {
         self.validate(place)?;
-        let p = &self.parameters;
-        let arr = |n: usize| -> [f64; 4] {
-            let mut a = [0.0; 4];
-            a[..n].copy_from_slice(&p[..n]);
-            a
-        };
-        let a = arr(self.kind.parameter_count());
+        // Checked: exactly the type's 1–4 parameters, zero-padded to four here.
+        let mut a = [0.0; 4];
+        a[..self.parameters.len()].copy_from_slice(&self.parameters);
         Ok(match self.kind {
             EventKind::Constant => Law::Constant(a[0]),
             EventKind::Linear => Law::Linear([a[0], a[1]]),
