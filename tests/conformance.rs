@@ -133,7 +133,7 @@ fn the_suite_written_twice_is_the_same_bytes_and_its_reference_passes() {
     assert!(ok, "{text}");
     assert_eq!(
         report["comparisons"].as_array().unwrap().len(),
-        109,
+        130,
         "{text}"
     );
 
@@ -220,8 +220,8 @@ fn the_numpy_candidate_passes_and_its_wrong_variant_fails_on_the_drag() {
     python_candidate(&py, &suite, &good, &[]);
     let (ok, text, report) = check(&suite, &good);
     assert!(ok, "{text}");
-    // It gives the voidage and the fluid forces; the interpolation, the reaction and the
-    // DEM stages are not given.
+    // It gives the voidage and the fluid forces; the interpolation, the reaction, the DEM,
+    // fluid and coupled stages are not given.
     assert_eq!(report["comparisons"].as_array().unwrap().len(), 9, "{text}");
     assert_eq!(
         report["not_given"],
@@ -239,7 +239,8 @@ fn the_numpy_candidate_passes_and_its_wrong_variant_fails_on_the_drag() {
             "contact_pack/dipoles",
             "contact_pack/dem_step",
             "fluid_column/coefficients",
-            "fluid_column/fluid_step"
+            "fluid_column/fluid_step",
+            "coupled_column/coupled_step"
         ])
     );
 
@@ -579,6 +580,212 @@ fn the_fluid_cases_bound_convergence_and_catch_a_wrong_output() {
         "{text}"
     );
     for d in [suite, other, loose, cand] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// `coupled_column`'s `coupled_step` run by magbed from the suite's input, the input's
+/// case.toml edited by `edit` and its arrays by `perturb`, into `out`; returns `out`.
+fn coupled_run(
+    suite: &Path,
+    out: &Path,
+    edit: impl Fn(String) -> String,
+    perturb: impl Fn(&str, &mut npy::Array),
+) -> PathBuf {
+    let input = suite.join("coupled_column/coupled_step/input");
+    let changed = out.with_extension("input");
+    let _ = std::fs::remove_dir_all(&changed);
+    std::fs::create_dir_all(&changed).unwrap();
+    for e in std::fs::read_dir(&input).unwrap().flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        if let Some(array) = name.strip_suffix(".npy") {
+            let mut a = npy::read_any(&input, array).unwrap();
+            perturb(array, &mut a);
+            npy::write(&changed, array, &a).unwrap();
+        } else {
+            std::fs::copy(e.path(), changed.join(&name)).unwrap();
+        }
+    }
+    let toml = std::fs::read_to_string(changed.join("case.toml")).unwrap();
+    std::fs::write(changed.join("case.toml"), edit(toml)).unwrap();
+    let o = magbed(&[
+        "oracle",
+        "stage",
+        "coupled_step",
+        "--in",
+        changed.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&changed);
+    out.to_path_buf()
+}
+
+#[test]
+fn the_coupled_case_holds_its_margins_and_its_tolerances_catch_a_wrong_step() {
+    // What is checked: (1) at the positions of every sub-step of coupled_column (the
+    // sub-steps' beads do not depend on DTRATIO: the fluid they meet is the input's, so the
+    // stage with DTRATIO k gives the beads after k sub-steps; k = 2 is the case's own) and
+    // at its end every pair is more than 1e-9 m
+    // from touching or parting and every bead more than 1e-9 m from touching or leaving a
+    // wall, as the tolerances' reason says; (2) the same step from inputs each moved by up to
+    // 4 ulp (seeded; as a candidate's other order of round-off would) passes every output;
+    // (3) the
+    // step without the chaining correction (a drag 1/Д times larger) fails on the bed's and
+    // the fluid's outputs, and the reference moved by one element fails on that element's
+    // output alone.
+    let suite = write_suite("coupled");
+    let input = suite.join("coupled_column/coupled_step/input");
+    let parameters: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(input.join("parameters.json")).unwrap())
+            .unwrap();
+    let r = parameters["radius"].as_f64().unwrap();
+    let hi: Vec<f64> = parameters["dem"]["domain_hi"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let work = dir("coupled-work");
+    std::fs::create_dir_all(&work).unwrap();
+    let mut margin = f64::INFINITY;
+    for k in 0..3 {
+        let x = if k == 0 {
+            npy::read_any(&input, "positions").unwrap()
+        } else {
+            let out = coupled_run(
+                &suite,
+                &work.join(format!("sub{k}")),
+                |t| set_key(&t, "control", "dt_ratio", &k.to_string()),
+                |_, _| {},
+            );
+            npy::read_any(&out, "positions").unwrap()
+        };
+        let x = vec3s(&x);
+        for i in 0..x.len() {
+            for j in i + 1..x.len() {
+                margin = margin.min((dist(x[i], x[j]) - 2.0 * r).abs());
+            }
+            for a in 0..3 {
+                margin = margin
+                    .min((x[i][a] - r).abs())
+                    .min((hi[a] - x[i][a] - r).abs());
+            }
+        }
+    }
+    assert!(
+        margin > 1e-9,
+        "a contact within {margin:e} m of its threshold"
+    );
+
+    // The drag coefficients K = |F_D|/|u − v| of the beads at the first sub-step, through
+    // the voidage, interpolation and fluid-force stages, below the bound the reaction's
+    // tolerance is formed with (1e-3 kg/s) by a factor of 5.
+    let chain = |name: &str, from: &[(&Path, &str, &str)]| -> PathBuf {
+        let (stage_in, stage_out) = (work.join(name).join("in"), work.join(name).join("out"));
+        std::fs::create_dir_all(&stage_in).unwrap();
+        std::fs::copy(input.join("case.toml"), stage_in.join("case.toml")).unwrap();
+        for (folder, array, as_name) in from {
+            let a = npy::read_any(folder, array).unwrap();
+            npy::write(&stage_in, as_name, &a).unwrap();
+        }
+        let o = magbed(&[
+            "oracle",
+            "stage",
+            name,
+            "--in",
+            stage_in.to_str().unwrap(),
+            "--out",
+            stage_out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        stage_out
+    };
+    let void = chain("voidage", &[(&input, "positions", "positions")]);
+    let mut from: Vec<(&Path, &str, &str)> = vec![
+        (&input, "positions", "positions"),
+        (&input, "eps", "eps_old"),
+        (&void, "eps", "eps"),
+    ];
+    for axis in ["u_x", "u_y", "u_z"] {
+        from.push((&input, axis, axis));
+    }
+    let at = chain("interpolation", &from);
+    let forces = chain(
+        "fluid_forces",
+        &[
+            (&at, "voidage", "voidage"),
+            (&at, "fluid_velocity", "fluid_velocity"),
+            (&at, "fluid_vorticity", "fluid_vorticity"),
+            (&input, "velocities", "velocities"),
+            (&input, "spins", "spins"),
+        ],
+    );
+    let drag = vec3s(&npy::read_any(&forces, "drag").unwrap());
+    let u = vec3s(&npy::read_any(&at, "fluid_velocity").unwrap());
+    let v = vec3s(&npy::read_any(&input, "velocities").unwrap());
+    let k_max = (0..drag.len())
+        .map(|i| norm(drag[i]) / dist(u[i], v[i]))
+        .fold(0.0f64, f64::max);
+    assert!(k_max > 1e-6 && k_max < 2e-4, "K up to {k_max:e} kg/s");
+
+    // (2) Every float of every input array moved by up to 4 ulp.
+    let cand = dir("coupled-ulp");
+    let seed = std::cell::Cell::new(0x9e37_79b9_7f4a_7c15u64);
+    let next = || {
+        let s = seed
+            .get()
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        seed.set(s);
+        (s >> 33) as f64 / (1u64 << 31) as f64 * 2.0 - 1.0
+    };
+    coupled_run(
+        &suite,
+        &cand.join("coupled_column/coupled_step"),
+        |t| t,
+        |name, a| {
+            if name != "pairs" && name != "clock" {
+                for v in &mut a.data {
+                    *v *= 1.0 + 4.0 * f64::EPSILON * next();
+                }
+            }
+        },
+    );
+    let (ok, text, report) = check(&suite, &cand);
+    assert!(ok, "4 ulp: {text}");
+    assert_eq!(failed_outputs(&report), Vec::<String>::new(), "{text}");
+
+    // (3) Without the chaining correction.
+    let wrong = dir("coupled-uncorrected");
+    coupled_run(
+        &suite,
+        &wrong.join("coupled_column/coupled_step"),
+        |t| set_key(&t, "method", "drag_correction", "false"),
+        |_, _| {},
+    );
+    let (ok, text, report) = check(&suite, &wrong);
+    assert!(!ok, "{text}");
+    let failed = failed_outputs(&report);
+    for output in ["positions", "velocities", "force", "force_y", "p", "u_y"] {
+        let name = format!("coupled_column/coupled_step/{output}");
+        assert!(failed.contains(&name), "{name} passed: {text}");
+    }
+    let moved = dir("coupled-moved");
+    reference_as_candidate(&suite, &moved);
+    let at = moved.join("coupled_column/coupled_step");
+    let mut v = npy::read_any(&at, "velocities").unwrap();
+    v.data[7] += 1e-8;
+    npy::write(&at, "velocities", &v).unwrap();
+    let (ok, text, report) = check(&suite, &moved);
+    assert!(!ok, "{text}");
+    assert_eq!(
+        failed_outputs(&report),
+        ["coupled_column/coupled_step/velocities"],
+        "{text}"
+    );
+    for d in [suite, work, cand, wrong, moved] {
         let _ = std::fs::remove_dir_all(d);
     }
 }

@@ -11,8 +11,7 @@
 //! none — the same code on the same numbers, the .npy files carrying every f64's bits; a
 //! difference of one bit fails.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use magbed::Vec3;
 use magbed::case::Case;
@@ -20,62 +19,8 @@ use magbed::integrators::Integrator;
 use magbed::oracle::npy::{self, Array};
 use magbed::particles::{Domain, Engine, SplitMix64, state::random_without_overlap};
 
-fn dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("magbed-dem-stage-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn vectors(v: &[Vec3]) -> Array {
-    Array::new(
-        &[v.len(), 3],
-        v.iter().flat_map(|x| [x[0], x[1], x[2]]).collect(),
-    )
-}
-
-fn rows(a: &Array) -> Vec<Vec3> {
-    a.data
-        .chunks_exact(3)
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect()
-}
-
-fn bits(a: &[f64]) -> Vec<u64> {
-    a.iter().map(|v| v.to_bits()).collect()
-}
-
-fn vbits(v: &[Vec3]) -> Vec<u64> {
-    v.iter()
-        .flat_map(|x| [x[0], x[1], x[2]])
-        .map(f64::to_bits)
-        .collect()
-}
-
-/// `magbed oracle stage NAME --in input --out output`: its stderr, and whether it succeeded.
-fn stage(name: &str, input: &Path, output: &Path) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_magbed"))
-        .args(["oracle", "stage", name, "--in"])
-        .arg(input)
-        .arg("--out")
-        .arg(output)
-        .output()
-        .expect("magbed runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stderr).to_string(),
-    )
-}
-
-fn run_stage(name: &str, input: &Path, output: &Path) {
-    let (ok, err) = stage(name, input, output);
-    assert!(ok, "oracle stage {name}: {err}");
-}
-
-fn write_case(input: &Path, case: &Case) {
-    std::fs::create_dir_all(input).unwrap();
-    std::fs::write(input.join("case.toml"), toml::to_string(case).unwrap()).unwrap();
-}
+mod common;
+use common::stage::{bits, dir, histories, rows, run_stage, stage, vbits, vectors, write_case};
 
 fn case(integrator: Integrator) -> Case {
     let mut case = Case::default_case();
@@ -106,34 +51,6 @@ fn settled(case: &Case, steps: u64) -> Engine {
         *k = 1e-3 * rng.next_f64();
     }
     engine
-}
-
-/// The engine's non-zero pair histories as `pairs`, `springs` (array indices, i < j, δ_t seen
-/// from i) read from its list, and its wall histories.
-fn histories(engine: &Engine) -> (Array, Array, Array) {
-    let c = engine.contacts();
-    let h = c.histories();
-    let (mut ij, mut s) = (Vec::new(), Vec::new());
-    let mut p = 0;
-    for i in 0..engine.state().len() {
-        for &j in c.list().partners(i) {
-            if h[p] != Vec3::zeros() {
-                ij.extend([i as f64, j as f64]);
-                s.push(h[p]);
-            }
-            p += 1;
-        }
-    }
-    let walls = engine.state().wall_histories();
-    let w: Vec<f64> = walls
-        .iter()
-        .flat_map(|row| row.iter().flat_map(|h| [h[0], h[1], h[2]]))
-        .collect();
-    (
-        Array::new(&[s.len(), 2], ij),
-        vectors(&s),
-        Array::new(&[walls.len(), 6, 3], w),
-    )
 }
 
 /// Writes the state of `engine` (positions, velocities, spins, histories, and for dem_step

@@ -13,13 +13,15 @@
 //! outputs) through the `magbed` binary. Tolerance: none — the same code on the same
 //! numbers, the .npy files carrying every f64's bits; a difference of one bit fails.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-use magbed::Vec3;
 use magbed::case::Case;
 use magbed::coupling::CouplingPath;
 use magbed::oracle::npy::{self, Array};
+
+mod common;
+use common::stage::{bits, dir, run_stage as stage, vectors, write_case};
 
 fn case() -> Case {
     let mut case = Case::default_case();
@@ -30,51 +32,11 @@ fn case() -> Case {
     case
 }
 
-fn dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("magbed-oracle-stage-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn vectors(v: &[Vec3]) -> Array {
-    Array::new(
-        &[v.len(), 3],
-        v.iter().flat_map(|x| [x[0], x[1], x[2]]).collect(),
-    )
-}
-
 fn magbed(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_magbed"))
         .args(args)
         .output()
         .expect("magbed runs")
-}
-
-fn stage(name: &str, input: &Path, output: &Path) {
-    let out = magbed(&[
-        "oracle",
-        "stage",
-        name,
-        "--in",
-        input.to_str().unwrap(),
-        "--out",
-        output.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "oracle stage {name}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn write_case(input: &Path, case: &Case) {
-    std::fs::create_dir_all(input).unwrap();
-    std::fs::write(input.join("case.toml"), toml::to_string(case).unwrap()).unwrap();
-}
-
-fn bits(a: &[f64]) -> Vec<u64> {
-    a.iter().map(|v| v.to_bits()).collect()
 }
 
 #[test]

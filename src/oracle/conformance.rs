@@ -478,10 +478,58 @@ fn planned() -> Result<Vec<Planned>, ConformanceError> {
             FLUID_CAPS[0], FLUID_CAPS[1]
         ),
         stages: vec![(Stage::Coefficients, inputs.clone()), (Stage::FluidStep, inputs)],
+        case: case.clone(),
+    });
+
+    // 9. coupled_column: one whole coupled fluid step, the bed of contact_pack's kind in
+    //    fluid_column's column with its solves run to their caps.
+    case.name = "conformance: coupled_column".into();
+    case.control.dt_ratio = COUPLED_SUBSTEPS;
+    let mut rng = SplitMix64::new(2109);
+    let mut beads = contact_pack(&mut rng, 20, RADIUS, law(&case))?;
+    let mut u = || rng.next_f64() - 0.5;
+    // A bead resting on the floor, sliding, and one on the wall x = 0, away from the pack.
+    let on_floor = beads.add(
+        Vec3::new(0.017, RADIUS - 5e-6, 0.005),
+        Vec3::new(2e-3, 0.0, 1e-3),
+        Vec3::new(u(), u(), u()) * 4.0,
+    );
+    beads.walls[on_floor][2] = Vec3::new(1e-6, 0.0, -0.5e-6);
+    beads.add(
+        Vec3::new(RADIUS - 3e-6, 0.022, 0.008),
+        Vec3::new(0.0, 1e-3, 0.0),
+        Vec3::new(u(), u(), u()) * 4.0,
+    );
+    case.particles.count = beads.x.len();
+    let fluid = fluid_inputs(&mut rng, &case);
+    let mut inputs = vec![
+        ("positions".to_string(), vectors_array(&beads.x)),
+        ("velocities".to_string(), vectors_array(&beads.v)),
+        ("spins".to_string(), vectors_array(&beads.omega)),
+    ];
+    inputs.extend(beads.history_arrays());
+    inputs.extend(
+        fluid.into_iter().filter(|(name, _)| {
+            ["p", "u_x", "u_y", "u_z", "eps", "clock"].contains(&name.as_str())
+        }),
+    );
+    out.push(Planned {
+        name: "coupled_column",
+        description: format!(
+            "One coupled fluid step ({COUPLED_SUBSTEPS} sub-steps of voidage, interpolation, fluid forces, DEM step and reaction, then the fluid step) in fluid_column's column with seeded fields of its kind and its solver settings (every SOR solve to its cap), Δt_f = 2 Δt = 0.4 ms: 20 beads of a close pack compressed by 0.4 % with seeded springs (sticking and sliding) as contact_pack's, a bead sliding on the floor with a wall spring, a bead on the wall x = 0; the field on, the chaining correction, lift and torque, App. B.2's explicit coupling, forward Euler"
+        ),
+        stages: vec![(Stage::CoupledStep, inputs)],
         case,
     });
     Ok(out)
 }
+
+/// An upper bound of a bead's drag coefficient `K = |F_D|/|u − v|` in `coupled_column`,
+/// kg/s (measured below 2e-4 by tests/conformance.rs).
+const COUPLED_DRAG_COEFFICIENT: f64 = 1e-3;
+
+/// The particle sub-steps of `coupled_column`'s fluid step (`DTRATIO`).
+const COUPLED_SUBSTEPS: usize = 2;
 
 /// The SOR caps of `fluid_column` (each momentum equation, the pressure correction).
 const FLUID_CAPS: [usize; 2] = [300, 3000];
@@ -868,6 +916,7 @@ fn tolerance(
         }
         (Stage::Coefficients, _) => coefficient_tolerance(output, scale, p, scales),
         (Stage::FluidStep, _) => fluid_step_tolerance(output, scale, scales),
+        (Stage::CoupledStep, _) => coupled_step_tolerance(output, scale, p, scales),
         (Stage::Reaction, _) => t(
             1e-12 * scale.max(f64::MIN_POSITIVE),
             1e-12,
@@ -1428,4 +1477,80 @@ pub fn report_text(r: &CheckReport) -> String {
         s.push_str(&format!("failed: {}\n", failed.join(", ")));
     }
     s
+}
+
+/// The tolerance of an output of `coupled_step`, from the stages it chains (see
+/// docs/ORACLE.md): the bed's outputs as `dem_step`'s with the bounds carried over the
+/// sub-steps, the fluid's as `voidage`'s, `reaction`'s and `fluid_step`'s.
+fn coupled_step_tolerance(
+    output: &str,
+    scale: f64,
+    p: &stage::Parameters,
+    scales: &std::collections::BTreeMap<String, f64>,
+) -> Tolerance {
+    let t = |atol: f64, rtol: f64, why: String| Tolerance {
+        output: output.to_string(),
+        atol,
+        rtol,
+        why,
+    };
+    let d = &p.dem;
+    let substeps = (p.fluid.dt / d.dt).round();
+    // A force error δF held over s sub-steps moves v by s δF Δt/m and x by at most
+    // s² δF Δt²/m; the contacts turn that displacement back into a force of k_n times it,
+    // at most s² (k_n Δt²/m) δF more per sub-step.
+    let stiffness = d.law_pair.k_n.max(d.law_wall.k_n) * d.dt * d.dt / d.mass;
+    let carried = substeps * (1.0 + substeps * substeps * stiffness);
+    let of_dem = |name: &str| {
+        let dem = dem_tolerance(Stage::DemStep, name, scale, p, scales);
+        (dem.atol, dem.rtol, dem.why)
+    };
+    let over_substeps = format!(
+        "{substeps} sub-steps, each with dem_step's bounds: a force error δF held over s sub-steps moves v by s δF Δt/m and x by at most s² δF Δt²/m, which the contacts give back as at most s² k_n Δt²/m = {:.3} δF more per sub-step; so dem_step's absolute bounds times s (1 + s² k_n Δt²/m) = {carried:.3} (and once more s for the positions). The fluid forces' own round-off (1e-12 of their largest, fluid_forces' bound) is inside dem_step's 1e-11 of the largest force. Every pair and wall contact of the case is more than 1e-9 m from touching or parting at every sub-step and at the end (tests/conformance.rs), so the contact set cannot depend on round-off",
+        substeps * substeps * stiffness
+    );
+    match output {
+        "pairs" | "moments" => {
+            let (atol, rtol, why) = of_dem(output);
+            t(atol, rtol, format!("as dem_step's: {why}"))
+        }
+        "positions" => {
+            let (atol, rtol, why) = of_dem(output);
+            t(atol * carried * substeps, rtol, format!("{over_substeps}. dem_step's: {why}"))
+        }
+        "velocities" | "spins" | "force" | "torque" | "springs" | "wall_springs" => {
+            let (atol, rtol, why) = of_dem(output);
+            t(atol * carried, rtol, format!("{over_substeps}. dem_step's: {why}"))
+        }
+        "eps" => t(
+            1e-13,
+            0.0,
+            "the voidage stage's bound (the last sub-step's beads, whose positions carry errors of about 1e-18 m, which move ε by about 1e-16)".into(),
+        ),
+        "force_x" | "force_y" | "force_z" => {
+            // The sub-steps' beads carry the velocities' bound δv, which moves a bead's
+            // drag by K δv.
+            let dv = of_dem("velocities").0 * carried;
+            t(
+                1e-12 * scale + COUPLED_DRAG_COEFFICIENT * dv,
+                1e-12,
+                format!(
+                    "the reaction stage's round-off (1e-12 of the array's largest magnitude, absolute and relative: sums over the beads around a node of trilinear weights times forces, a few ulp of the largest term times tens of beads, and their mean over the sub-steps), plus the drag's change K δv with the velocities the beads carry from sub-step to sub-step within their bound δv ({dv:.3e} m/s, above): K = |F_D|/|u − v| of a bead is below {COUPLED_DRAG_COEFFICIENT:e} kg/s in this case (tests/conformance.rs computes it at the first sub-step: below 2e-4), and a node's weights sum to at most 1 per bead"
+                ),
+            )
+        }
+        "coefficient_x" | "coefficient_y" | "coefficient_z" => t(
+            1e-12 * scale,
+            1e-12,
+            "App. B.2's explicit coupling gives the fluid no implicit coefficients: exactly 0".into(),
+        ),
+        _ => {
+            let f = fluid_step_tolerance(output, scale, scales);
+            let why = format!(
+                "fluid_step's bound; the particle force it is given carries the reaction's bound (above), which moves u by that force times Δt_f/(ρf ε ΔV), about 3e-13 m/s here, inside it. {}",
+                f.why
+            );
+            t(f.atol, f.rtol, why)
+        }
+    }
 }

@@ -203,28 +203,13 @@ pub(super) fn dipoles(engine: &mut Engine, dir: &Path) -> Result<Vec<(String, Ar
     ])
 }
 
-/// `dem_step`: one engine step ([`Engine::step`]) from the state of `dir` with its external
-/// force, torque and implicit drag coefficient held over the step.
-pub(super) fn dem_step(
-    engine: &mut Engine,
-    dir: &Path,
-) -> Result<Vec<(String, Array)>, StageError> {
-    let stage = Stage::DemStep;
+/// The bead state of `dir` into `engine` (positions already set), the order kept:
+/// velocities, spins, contact histories, with interacting dipoles the moments, and with
+/// Adams–Bashforth 2 the previous step's arrays where given (all three or none).
+pub(super) fn set_bed(engine: &mut Engine, dir: &Path, stage: Stage) -> Result<(), StageError> {
     let n = engine.state().len();
-    let x = engine.state().positions().to_vec();
     set_state(engine, dir, stage)?;
     set_moments(engine, dir, stage)?;
-    let f_ext = vectors(&per_bead(dir, "external_force", &[3], n)?);
-    let t_ext = vectors(&per_bead(dir, "external_torque", &[3], n)?);
-    let k = per_bead(dir, "implicit_drag", &[], n)?.data;
-    if let Some(i) = k.iter().position(|&v| v < 0.0) {
-        return Err(value_error(
-            dir,
-            "implicit_drag",
-            vec![i as u64],
-            format!("{} is negative (K ≥ 0 kg/s; 0 for none)", k[i]),
-        ));
-    }
     let ab2 = engine.config().integrator == crate::integrators::Integrator::AdamsBashforth2;
     if ab2
         && PREVIOUS
@@ -240,14 +225,15 @@ pub(super) fn dem_step(
             .set_previous_step(&rows[0], &rows[1], &rows[2])
             .map_err(particles_error(stage))?;
     }
-    {
-        let (f, t) = engine.external_mut();
-        f.copy_from_slice(&f_ext);
-        t.copy_from_slice(&t_ext);
-    }
-    engine.implicit_drag_mut().copy_from_slice(&k);
-    engine.step().map_err(particles_error(stage))?;
+    Ok(())
+}
+
+/// The bed's outputs after a step: positions, velocities, spins, the step's force and
+/// torque, the moments, the contact history (the pairs overlapping at `x`, the positions the
+/// step's contacts were evaluated at) and with Adams–Bashforth 2 the previous step's arrays.
+pub(super) fn bed_outputs(engine: &Engine, x: &[Vec3]) -> Vec<(String, Array)> {
     let st = engine.state();
+    let n = st.len();
     let mut out = vec![
         (
             "positions".to_string(),
@@ -268,11 +254,43 @@ pub(super) fn dem_step(
             Array::new(&[n, 3], flat(st.moments())),
         ),
     ];
-    out.extend(history_outputs(engine, &x));
+    out.extend(history_outputs(engine, x));
+    let ab2 = engine.config().integrator == crate::integrators::Integrator::AdamsBashforth2;
     if ab2 && let Some((a, alpha, v)) = st.previous_step() {
         for (name, rows) in PREVIOUS.into_iter().zip([a, alpha, v]) {
             out.push((name.to_string(), Array::new(&[n, 3], flat(rows))));
         }
     }
-    Ok(out)
+    out
+}
+
+/// `dem_step`: one engine step ([`Engine::step`]) from the state of `dir` with its external
+/// force, torque and implicit drag coefficient held over the step.
+pub(super) fn dem_step(
+    engine: &mut Engine,
+    dir: &Path,
+) -> Result<Vec<(String, Array)>, StageError> {
+    let stage = Stage::DemStep;
+    let n = engine.state().len();
+    let x = engine.state().positions().to_vec();
+    set_bed(engine, dir, stage)?;
+    let f_ext = vectors(&per_bead(dir, "external_force", &[3], n)?);
+    let t_ext = vectors(&per_bead(dir, "external_torque", &[3], n)?);
+    let k = per_bead(dir, "implicit_drag", &[], n)?.data;
+    if let Some(i) = k.iter().position(|&v| v < 0.0) {
+        return Err(value_error(
+            dir,
+            "implicit_drag",
+            vec![i as u64],
+            format!("{} is negative (K ≥ 0 kg/s; 0 for none)", k[i]),
+        ));
+    }
+    {
+        let (f, t) = engine.external_mut();
+        f.copy_from_slice(&f_ext);
+        t.copy_from_slice(&t_ext);
+    }
+    engine.implicit_drag_mut().copy_from_slice(&k);
+    engine.step().map_err(particles_error(stage))?;
+    Ok(bed_outputs(engine, &x))
 }

@@ -3,8 +3,9 @@
 //! `case.toml` on the direct path, its state set from the arrays, through the same methods a
 //! run's sub-step calls ([`Coupled::stage_voidage`], [`Coupled::stage_interpolation`],
 //! [`crate::coupling::fluid_force_composed`], [`Coupled::stage_reaction`], the fluid's
-//! [`crate::fluid::FluidSolver::step`] and [`crate::fluid::FluidSolver::step_systems`]), so
-//! its outputs are the run's, bit for bit.
+//! [`crate::fluid::FluidSolver::step`] and [`crate::fluid::FluidSolver::step_systems`]; the
+//! whole coupled step through [`Coupled::fluid_step`] itself), so its outputs are the run's,
+//! bit for bit.
 
 use std::path::{Path, PathBuf};
 
@@ -38,11 +39,15 @@ pub enum Stage {
     Coefficients,
     /// Stage 6: one fluid step (SIMPLE) with the particles' force and coefficients.
     FluidStep,
+    /// Stages 1–6 together: one coupled fluid step (`DTRATIO` sub-steps of voidage,
+    /// interpolation, fluid forces, DEM step and reaction, then the fluid step), from a bed's
+    /// state and the fluid's fields at the start of the step.
+    CoupledStep,
 }
 
 impl Stage {
     /// Every stage, in App. B.2's order.
-    pub const ALL: [Stage; 9] = [
+    pub const ALL: [Stage; 10] = [
         Stage::Voidage,
         Stage::Interpolation,
         Stage::FluidForces,
@@ -52,6 +57,7 @@ impl Stage {
         Stage::Reaction,
         Stage::Coefficients,
         Stage::FluidStep,
+        Stage::CoupledStep,
     ];
 
     /// The stage's name on the command line and in a suite's folders.
@@ -66,6 +72,7 @@ impl Stage {
             Stage::Reaction => "reaction",
             Stage::Coefficients => "coefficients",
             Stage::FluidStep => "fluid_step",
+            Stage::CoupledStep => "coupled_step",
         }
     }
 
@@ -74,9 +81,9 @@ impl Stage {
         Stage::ALL.into_iter().find(|s| s.name() == name)
     }
 
-    /// The input arrays the stage reads (besides `case.toml`); the DEM stages also read
-    /// `moments` with interacting dipoles, and `dem_step` the previous step's arrays with
-    /// Adams–Bashforth 2 (docs/ORACLE.md).
+    /// The input arrays the stage reads (besides `case.toml`); the DEM stages and
+    /// `coupled_step` also read `moments` with interacting dipoles, and `dem_step` and
+    /// `coupled_step` the previous step's arrays with Adams–Bashforth 2 (docs/ORACLE.md).
     pub fn inputs(self) -> &'static [&'static str] {
         match self {
             Stage::Voidage => &["positions"],
@@ -100,6 +107,7 @@ impl Stage {
                 "velocities",
             ],
             Stage::Coefficients | Stage::FluidStep => &FLUID_STEP_INPUTS,
+            Stage::CoupledStep => &COUPLED_STEP_INPUTS,
         }
     }
 
@@ -132,10 +140,12 @@ impl Stage {
             ],
             Stage::Coefficients => &COEFFICIENT_OUTPUTS,
             Stage::FluidStep => &["p", "u_x", "u_y", "u_z", "clock"],
+            Stage::CoupledStep => &COUPLED_STEP_OUTPUTS,
         }
     }
 }
 
+/// The bead state of the DEM stages: positions, velocities, spins and contact histories.
 const CONTACT_INPUTS: [&str; 6] = [
     "positions",
     "velocities",
@@ -146,12 +156,12 @@ const CONTACT_INPUTS: [&str; 6] = [
 ];
 
 const DEM_STEP_INPUTS: [&str; 9] = [
-    "positions",
-    "velocities",
-    "spins",
-    "pairs",
-    "springs",
-    "wall_springs",
+    CONTACT_INPUTS[0],
+    CONTACT_INPUTS[1],
+    CONTACT_INPUTS[2],
+    CONTACT_INPUTS[3],
+    CONTACT_INPUTS[4],
+    CONTACT_INPUTS[5],
     "external_force",
     "external_torque",
     "implicit_drag",
@@ -170,6 +180,50 @@ const FLUID_STEP_INPUTS: [&str; 13] = [
     "coefficient_x",
     "coefficient_y",
     "coefficient_z",
+    "clock",
+];
+
+/// `coupled_step`'s inputs: the bead state and the fluid's fields at the step's start (ε the
+/// voidage the previous step left, which becomes ε_old; the particle force and coefficients
+/// are the step's own, from its sub-steps).
+const COUPLED_STEP_INPUTS: [&str; 12] = [
+    CONTACT_INPUTS[0],
+    CONTACT_INPUTS[1],
+    CONTACT_INPUTS[2],
+    CONTACT_INPUTS[3],
+    CONTACT_INPUTS[4],
+    CONTACT_INPUTS[5],
+    "p",
+    "u_x",
+    "u_y",
+    "u_z",
+    "eps",
+    "clock",
+];
+
+/// `coupled_step`'s outputs: the bed after the step (as `dem_step`'s) and the fluid after it
+/// (ε of the last sub-step, the sub-steps' mean reaction and coefficients, p, u, the clock).
+const COUPLED_STEP_OUTPUTS: [&str; 21] = [
+    "positions",
+    "velocities",
+    "spins",
+    "force",
+    "torque",
+    "moments",
+    "pairs",
+    "springs",
+    "wall_springs",
+    "eps",
+    "force_x",
+    "force_y",
+    "force_z",
+    "coefficient_x",
+    "coefficient_y",
+    "coefficient_z",
+    "p",
+    "u_x",
+    "u_y",
+    "u_z",
     "clock",
 ];
 
@@ -696,7 +750,7 @@ pub fn evaluate(
             out
         }
         Stage::Coefficients => {
-            set_fluid_inputs(c, input)?;
+            set_fluid_inputs(c, input, FluidInputs::Step)?;
             let systems = c
                 .fluid()
                 .step_systems()
@@ -727,34 +781,78 @@ pub fn evaluate(
             out
         }
         Stage::FluidStep => {
-            set_fluid_inputs(c, input)?;
+            set_fluid_inputs(c, input, FluidInputs::Step)?;
             c.fluid_mut()
                 .step()
                 .map_err(|e| run_error(stage)(RunError::from(e)))?;
+            fluid_outputs(&c.fluid().state)
+        }
+        Stage::CoupledStep => {
+            super::dem_stage::set_bed(c.engine_mut(), input, stage)?;
+            set_fluid_inputs(c, input, FluidInputs::StepStart)?;
+            c.fluid_step().map_err(run_error(stage))?;
+            // The history the next step starts from: the pairs overlapping where the beads
+            // are now (one that parted in the last sub-step is dropped by the next).
+            let x = c.engine().state().positions().to_vec();
+            let mut out = super::dem_stage::bed_outputs(c.engine(), &x);
             let s = &c.fluid().state;
-            let mut out = vec![("p".to_string(), Array::new(&s.p.dims, s.p.data.clone()))];
+            out.push((
+                "eps".to_string(),
+                Array::new(&s.eps.dims, s.eps.data.clone()),
+            ));
             for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
                 out.push((
-                    format!("u_{axis}"),
-                    Array::new(&s.u[d].dims, s.u[d].data.clone()),
+                    format!("force_{axis}"),
+                    Array::new(&s.force[d].dims, s.force[d].data.clone()),
                 ));
             }
-            out.push((
-                "clock".to_string(),
-                Array::new(&[3], vec![s.time, s.step_origin, s.steps as f64]),
-            ));
+            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+                out.push((
+                    format!("coefficient_{axis}"),
+                    Array::new(&s.drag[d].dims, s.drag[d].data.clone()),
+                ));
+            }
+            out.extend(fluid_outputs(s));
             out
         }
     };
     Ok((out, run.parameters))
 }
 
+/// The fluid step's outputs of the state `s`: `p`, `u_x`, `u_y`, `u_z` and `clock`
+/// (`[time, step_origin, steps]`).
+fn fluid_outputs(s: &crate::fluid::FluidState) -> Vec<(String, Array)> {
+    let mut out = vec![("p".to_string(), Array::new(&s.p.dims, s.p.data.clone()))];
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        out.push((
+            format!("u_{axis}"),
+            Array::new(&s.u[d].dims, s.u[d].data.clone()),
+        ));
+    }
+    out.push((
+        "clock".to_string(),
+        Array::new(&[3], vec![s.time, s.step_origin, s.steps as f64]),
+    ));
+    out
+}
+
+/// Which of the fluid's fields a stage reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FluidInputs {
+    /// The fluid step's (`coefficients`, `fluid_step`): every field, the particle force and
+    /// coefficients and ε_old included.
+    Step,
+    /// The coupled step's: `p`, `u_*`, `eps` and `clock` (the step makes ε_old, the particle
+    /// force and the coefficients itself).
+    StepStart,
+}
+
 /// Sets the fluid's state of `c` from the fluid stages' inputs in `input` (`p`, `eps`,
-/// `eps_old`, `u_x`, `u_y`, `u_z`, `force_*`, `coefficient_*`, `clock`), refusing, with the
-/// file, the array and the index, a shape other than the grid's, a NaN or an infinity, an
-/// interior ε outside (0, 1], a negative coefficient K, and a clock whose step count is not a
-/// whole number.
-fn set_fluid_inputs(c: &mut Coupled, input: &Path) -> Result<(), StageError> {
+/// `u_x`, `u_y`, `u_z`, `clock`, and with [`FluidInputs::Step`] `eps_old`, `force_*` and
+/// `coefficient_*`), refusing, with the file, the array and the index, a shape other than the
+/// grid's, a NaN or an infinity, an interior ε outside (0, 1], a negative coefficient K, and
+/// a clock whose step count is not a whole number.
+fn set_fluid_inputs(c: &mut Coupled, input: &Path, which: FluidInputs) -> Result<(), StageError> {
     let grid = c.fluid().grid;
     let cells = grid.cells;
     let value_error = |name: &str, dims: [usize; 3], k: usize, reason: String| {
@@ -791,11 +889,20 @@ fn set_fluid_inputs(c: &mut Coupled, input: &Path) -> Result<(), StageError> {
         Ok(e)
     };
     let eps = voidage("eps")?;
-    let eps_old = voidage("eps_old")?;
+    let step = which == FluidInputs::Step;
+    let eps_old = if step {
+        Some(voidage("eps_old")?)
+    } else {
+        None
+    };
     let mut faces = Vec::new();
     for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
         let dims = grid.face_dims(d);
         let u = field(input, &format!("u_{axis}"), dims)?.data;
+        if !step {
+            faces.push((u, None));
+            continue;
+        }
         let f = field(input, &format!("force_{axis}"), dims)?.data;
         let name = format!("coefficient_{axis}");
         let k = field(input, &name, dims)?.data;
@@ -810,7 +917,7 @@ fn set_fluid_inputs(c: &mut Coupled, input: &Path) -> Result<(), StageError> {
                 ),
             ));
         }
-        faces.push((u, f, k));
+        faces.push((u, Some((f, k))));
     }
     let clock = npy::read(input, "clock", &Expect::Exactly(vec![3]))?.data;
     let steps = clock[2];
@@ -827,11 +934,15 @@ fn set_fluid_inputs(c: &mut Coupled, input: &Path) -> Result<(), StageError> {
     let s = &mut c.fluid_mut().state;
     s.p.data = p;
     s.eps.data = eps;
-    s.eps_old.data = eps_old;
-    for (d, (u, f, k)) in faces.into_iter().enumerate() {
+    if let Some(e) = eps_old {
+        s.eps_old.data = e;
+    }
+    for (d, (u, particles)) in faces.into_iter().enumerate() {
         s.u[d].data = u;
-        s.force[d].data = f;
-        s.drag[d].data = k;
+        if let Some((f, k)) = particles {
+            s.force[d].data = f;
+            s.drag[d].data = k;
+        }
     }
     (s.time, s.step_origin, s.steps) = (clock[0], clock[1], steps as u64);
     Ok(())

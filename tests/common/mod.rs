@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 
 use magbed::case::Case;
 
+pub mod stage;
+
 /// The embedded default case (reduced 8 LPM / 60 A) with 300 beads and 0.05 s of simulated
 /// time (5 fluid steps of 50 particle steps) and 40 frames a second (frames at t = 0,
 /// 0.025 and the final 0.05 s), so that it runs in seconds in debug.
