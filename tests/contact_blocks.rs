@@ -18,7 +18,9 @@ use magbed::collision::{ContactLaw, effective_mass, soft_sphere_force};
 use magbed::kernels::Isa;
 use magbed::particles::contacts::CONTACT_BLOCK;
 use magbed::particles::state::SplitMix64;
-use magbed::particles::{ContactList, NeighbourList, pairs_all_pairs};
+use magbed::particles::{
+    ContactBeads, ContactList, ContactStep, ForceSums, NeighbourList, pairs_all_pairs,
+};
 use magbed::properties::Particle;
 
 const R: f64 = 1.315e-3;
@@ -211,7 +213,24 @@ fn check(c: &Case, what: &str) -> Result<(usize, usize), ()> {
     for isa in paths {
         let mut cl = ContactList::new(c.list.clone(), c.h.clone()).unwrap();
         let (mut f, mut t) = (c.f0.clone(), c.f0.clone());
-        let got = cl.apply_isa(isa, &c.law, R, DT, &ids, &c.x, &c.v, &c.w, &mut f, &mut t);
+        let got = cl.apply_isa(
+            isa,
+            &ContactStep {
+                law: &c.law,
+                r: R,
+                dt: DT,
+            },
+            &ContactBeads {
+                ids: &ids,
+                x: &c.x,
+                v: &c.v,
+                omega: &c.w,
+            },
+            ForceSums {
+                force: &mut f,
+                torque: &mut t,
+            },
+        );
         match (&counts, &got) {
             (Ok(a), Ok(b)) => assert_eq!(a, b, "{what}, {isa:?}: counts"),
             (Err(()), Err(_)) => {}
@@ -276,8 +295,25 @@ fn mismatched_lengths_are_errors_not_panics() {
     let (mut f, mut t) = (vec![Vec3::zeros(); 19], vec![Vec3::zeros(); 20]);
     for isa in [None, Some(Isa::best())] {
         assert!(
-            cl.apply_isa(isa, &c.law, R, DT, &ids, &c.x, &c.v, &c.w, &mut f, &mut t)
-                .is_err()
+            cl.apply_isa(
+                isa,
+                &ContactStep {
+                    law: &c.law,
+                    r: R,
+                    dt: DT,
+                },
+                &ContactBeads {
+                    ids: &ids,
+                    x: &c.x,
+                    v: &c.v,
+                    omega: &c.w,
+                },
+                ForceSums {
+                    force: &mut f,
+                    torque: &mut t,
+                },
+            )
+            .is_err()
         );
     }
     assert!(ContactList::new(c.list.clone(), vec![Vec3::zeros(); c.list.len() + 1]).is_err());

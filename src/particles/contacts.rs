@@ -193,37 +193,19 @@ impl ContactList {
         &self.delta_t
     }
 
-    /// Adds the particle-particle contact forces and torques (Eqs. 2.2-22 .. 2.2-33) to
-    /// `force`, `torque` (N, N·m) for equal spheres of radius `r` (m), advancing every pair's
-    /// history by `dt` (s) and dropping it when the pair does not overlap. Returns the number
+    /// Adds the particle-particle contact forces and torques (Eqs. 2.2-22 .. 2.2-33) of
+    /// `beads` to `sums` (N, N·m) with the law, radius r (m) and step Δt (s) of `step`,
+    /// advancing every pair's history by Δt and dropping it when the pair does not overlap. Returns the number
     /// of overlapping pairs and of sliding ones. Two coincident centres (normal undefined)
     /// give [`ModelError::Undefined`] naming the two ids. Uses the widest compiled version,
     /// [`Isa::best`] (see [`ContactList::apply_isa`]).
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn apply(
         &mut self,
-        law: &ContactLaw,
-        r: f64,
-        dt: f64,
-        ids: &[u32],
-        x: &[Vec3],
-        v: &[Vec3],
-        omega: &[Vec3],
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
+        step: &ContactStep,
+        beads: &ContactBeads,
+        sums: ForceSums,
     ) -> Result<(usize, usize)> {
-        self.apply_isa(
-            Some(Isa::best()),
-            law,
-            r,
-            dt,
-            ids,
-            x,
-            v,
-            omega,
-            force,
-            torque,
-        )
+        self.apply_isa(Some(Isa::best()), step, beads, sums)
     }
 
     /// The contacts of the engine's `ContactList::apply` (the same arguments) evaluated pair
@@ -249,20 +231,16 @@ impl ContactList {
     /// formed in the same order and every operation is the one [`soft_sphere_force`] does:
     /// the result is that loop's, bit for bit. A row with more listed partners than a
     /// block, or with coincident centres (the error), is done pair by pair.
-    #[allow(clippy::too_many_arguments)]
     pub fn apply_isa(
         &mut self,
         isa: Option<Isa>,
-        law: &ContactLaw,
-        r: f64,
-        dt: f64,
-        ids: &[u32],
-        x: &[Vec3],
-        v: &[Vec3],
-        omega: &[Vec3],
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
+        step: &ContactStep,
+        beads: &ContactBeads,
+        sums: ForceSums,
     ) -> Result<(usize, usize)> {
+        let (law, r, dt) = (step.law, step.r, step.dt);
+        let ContactBeads { ids, x, v, omega } = *beads;
+        let ForceSums { force, torque } = sums;
         let n = self.list.particle_count();
         if [
             ids.len(),
@@ -282,7 +260,7 @@ impl ContactList {
             }));
         }
         let k = StickKernel::new(law, r, dt);
-        let a = Arrays { ids, x, v, omega };
+        let a = *beads;
         let Some(isa) = isa else {
             let mut counts = (0, 0);
             for i in 0..n {
@@ -308,7 +286,7 @@ impl ContactList {
         &mut self,
         law: &ContactLaw,
         k: &StickKernel,
-        a: &Arrays,
+        a: &ContactBeads,
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) -> Result<(usize, usize)> {
@@ -323,7 +301,7 @@ impl ContactList {
         &mut self,
         law: &ContactLaw,
         k: &StickKernel,
-        a: &Arrays,
+        a: &ContactBeads,
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) -> Result<(usize, usize)> {
@@ -337,7 +315,7 @@ impl ContactList {
         &mut self,
         law: &ContactLaw,
         k: &StickKernel,
-        a: &Arrays,
+        a: &ContactBeads,
         force: &mut [Vec3],
         torque: &mut [Vec3],
     ) -> Result<(usize, usize)> {
@@ -367,7 +345,13 @@ impl ContactList {
     /// Gathers the overlapping pairs of row `i` into `b` and drops the histories of the
     /// others; returns `false` (with `b` as before) if two centres coincide.
     #[inline(always)]
-    fn gather_row(&mut self, k: &StickKernel, a: &Arrays, i: usize, b: &mut ContactBlock) -> bool {
+    fn gather_row(
+        &mut self,
+        k: &StickKernel,
+        a: &ContactBeads,
+        i: usize,
+        b: &mut ContactBlock,
+    ) -> bool {
         let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
         let (xi, vi, wi) = (a.x[i], a.v[i], a.omega[i]);
         let m0 = b.m;
@@ -465,7 +449,7 @@ impl ContactList {
         &mut self,
         law: &ContactLaw,
         k: &StickKernel,
-        a: &Arrays,
+        a: &ContactBeads,
         i: usize,
         force: &mut [Vec3],
         torque: &mut [Vec3],
@@ -521,13 +505,39 @@ impl ContactList {
     }
 }
 
-/// The per-particle arrays of a contact evaluation: ids, positions (m), velocities (m/s),
-/// spins (rad/s).
-struct Arrays<'a> {
-    ids: &'a [u32],
-    x: &'a [Vec3],
-    v: &'a [Vec3],
-    omega: &'a [Vec3],
+/// The beads a contact phase reads, one row a bead in array order: ids, positions x (m),
+/// velocities v (m/s), spins ω (rad/s).
+#[derive(Debug, Clone, Copy)]
+pub struct ContactBeads<'a> {
+    /// The beads' ids (the keys of the contact histories).
+    pub ids: &'a [u32],
+    /// Centres, m.
+    pub x: &'a [Vec3],
+    /// Velocities, m/s.
+    pub v: &'a [Vec3],
+    /// Spins, rad/s.
+    pub omega: &'a [Vec3],
+}
+
+/// The contact law of one phase of a step: the law (Eqs. 2.2-22 .. 2.2-33), the beads'
+/// radius r (m, > 0) and the step Δt (s, > 0) the histories advance by.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactStep<'a> {
+    /// k_n, k_t, η_n, η_t, γ.
+    pub law: &'a ContactLaw,
+    /// The equal spheres' radius, m.
+    pub r: f64,
+    /// The time step, s.
+    pub dt: f64,
+}
+
+/// The per-bead sums a contact phase adds onto: forces (N) and torques (N·m).
+#[derive(Debug)]
+pub struct ForceSums<'a> {
+    /// Forces, N.
+    pub force: &'a mut [Vec3],
+    /// Torques, N·m.
+    pub torque: &'a mut [Vec3],
 }
 
 /// Contacts per block of [`ContactList::apply_isa`] (a settled bed has ≈ 3.5 overlapping
@@ -680,27 +690,23 @@ impl StickKernel {
     }
 }
 
-/// Adds the contact forces of the six walls of the box `lo ≤ x ≤ hi` (m) on spheres of radius
-/// `r` (m) to `force`, `torque` (the wall limit of Ch. 2.2.7: particle j of infinite radius
+/// Adds the contact forces of the six walls of the box `lo ≤ x ≤ hi` (m) on the `beads` of
+/// `step`'s radius r (m) to `sums` (the wall limit of Ch. 2.2.7: particle j of infinite radius
 /// and mass at rest, so `V = v_i`, `s = r ω_i`, `n̂` from the particle towards the wall), with
 /// one history per particle and wall in `hist` (order x-low, x-high, y-low, y-high, z-low,
 /// z-high), dropped when the sphere leaves the wall; bit w of `touch[i]` marks a possibly
 /// non-zero `hist[i][w]`. Returns `(contacts, sliding)`.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn apply_walls(
-    law: &ContactLaw,
-    r: f64,
-    dt: f64,
-    lo: Vec3,
-    hi: Vec3,
-    x: &[Vec3],
-    v: &[Vec3],
-    omega: &[Vec3],
+    step: &ContactStep,
+    (lo, hi): (Vec3, Vec3),
+    beads: &ContactBeads,
     hist: &mut [[Vec3; 6]],
     touch: &mut [u8],
-    force: &mut [Vec3],
-    torque: &mut [Vec3],
+    sums: ForceSums,
 ) -> (usize, usize) {
+    let (law, r, dt) = (step.law, step.r, step.dt);
+    let ContactBeads { x, v, omega, .. } = *beads;
+    let ForceSums { force, torque } = sums;
     let mut touching = 0;
     let mut sliding = 0;
     for i in 0..x.len() {

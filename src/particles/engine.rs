@@ -27,7 +27,10 @@
 
 use std::time::{Duration, Instant};
 
-use super::contacts::{ContactCounts, ContactList, HistoryRecord, apply_walls, history_key};
+use super::contacts::{
+    ContactBeads, ContactCounts, ContactList, ContactStep, ForceSums, HistoryRecord, apply_walls,
+    history_key,
+};
 use super::magnetic::{
     BedMagnetics, DipoleModel, aligned_dipole_forces, alpha_of, dipole_pair_forces,
     external_forces, interacting_moments_listed, non_interacting_moments,
@@ -521,36 +524,34 @@ impl Engine {
         let st = &mut self.state;
         let n = st.x.len();
         let (mut force, mut torque) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
-        let (pp, pp_slide) = self.contacts.apply_isa(
-            None,
-            &cfg.law_pp,
-            r,
-            cfg.dt,
-            &st.id,
-            &st.x,
-            &st.v,
-            &st.omega,
-            &mut force,
-            &mut torque,
-        )?;
-        let (pw, pw_slide) = if cfg.walls {
-            apply_walls(
-                &cfg.law_pw,
-                r,
-                cfg.dt,
-                cfg.domain.lo,
-                cfg.domain.hi,
-                &st.x,
-                &st.v,
-                &st.omega,
-                &mut st.wall_delta_t,
-                &mut st.wall_touch,
-                &mut force,
-                &mut torque,
-            )
-        } else {
-            (0, 0)
+        let beads = ContactBeads {
+            ids: &st.id,
+            x: &st.x,
+            v: &st.v,
+            omega: &st.omega,
         };
+        let pairs = ContactStep {
+            law: &cfg.law_pp,
+            r,
+            dt: cfg.dt,
+        };
+        let sums = ForceSums {
+            force: &mut force,
+            torque: &mut torque,
+        };
+        let (pp, pp_slide) = self.contacts.apply_isa(None, &pairs, &beads, sums)?;
+        let sums = ForceSums {
+            force: &mut force,
+            torque: &mut torque,
+        };
+        let (pw, pw_slide) = wall_phase(
+            &cfg,
+            r,
+            &beads,
+            &mut st.wall_delta_t,
+            &mut st.wall_touch,
+            sums,
+        );
         let counts = ContactCounts {
             particle_particle: pp,
             particle_wall: pw,
@@ -807,36 +808,35 @@ impl Engine {
             st.force.iter_mut().for_each(|f| *f = self.body_force);
             st.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
         }
-        let (pp, pp_slide) = self.contacts.apply(
-            &cfg.law_pp,
-            r,
-            cfg.dt,
-            &st.id,
-            &st.x,
-            &st.v,
-            &st.omega,
-            &mut st.force,
-            &mut st.torque,
-        )?;
-        let t2 = Instant::now();
-        let (pw, pw_slide) = if cfg.walls {
-            apply_walls(
-                &cfg.law_pw,
-                r,
-                cfg.dt,
-                cfg.domain.lo,
-                cfg.domain.hi,
-                &st.x,
-                &st.v,
-                &st.omega,
-                &mut st.wall_delta_t,
-                &mut st.wall_touch,
-                &mut st.force,
-                &mut st.torque,
-            )
-        } else {
-            (0, 0)
+        let beads = ContactBeads {
+            ids: &st.id,
+            x: &st.x,
+            v: &st.v,
+            omega: &st.omega,
         };
+        let pairs = ContactStep {
+            law: &cfg.law_pp,
+            r,
+            dt: cfg.dt,
+        };
+        let sums = ForceSums {
+            force: &mut st.force,
+            torque: &mut st.torque,
+        };
+        let (pp, pp_slide) = self.contacts.apply(&pairs, &beads, sums)?;
+        let t2 = Instant::now();
+        let sums = ForceSums {
+            force: &mut st.force,
+            torque: &mut st.torque,
+        };
+        let (pw, pw_slide) = wall_phase(
+            &cfg,
+            r,
+            &beads,
+            &mut st.wall_delta_t,
+            &mut st.wall_touch,
+            sums,
+        );
         report.counts = ContactCounts {
             particle_particle: pp,
             particle_wall: pw,
@@ -991,4 +991,33 @@ fn magnetic_phase(
         external_forces(moment, &mag.field.gradient, force);
     }
     Ok((pairs, sweeps))
+}
+
+/// The bead–wall phase of a step: the six walls' contacts of `beads` (radius r, m) with the
+/// wall law and Δt of `cfg` added onto `sums` ([`apply_walls`], histories `hist` and their
+/// marks `touch`), or nothing when the column has no walls. Returns `(contacts, sliding)`.
+fn wall_phase(
+    cfg: &EngineConfig,
+    r: f64,
+    beads: &ContactBeads,
+    hist: &mut [[Vec3; 6]],
+    touch: &mut [u8],
+    sums: ForceSums,
+) -> (usize, usize) {
+    if !cfg.walls {
+        return (0, 0);
+    }
+    let walls = ContactStep {
+        law: &cfg.law_pw,
+        r,
+        dt: cfg.dt,
+    };
+    apply_walls(
+        &walls,
+        (cfg.domain.lo, cfg.domain.hi),
+        beads,
+        hist,
+        touch,
+        sums,
+    )
 }

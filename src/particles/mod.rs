@@ -27,7 +27,7 @@ pub mod neighbours;
 pub mod state;
 
 pub use crate::collision::soft_sphere_force;
-pub use contacts::{ContactCounts, ContactList};
+pub use contacts::{ContactBeads, ContactCounts, ContactList, ContactStep, ForceSums};
 pub use engine::{Engine, EngineConfig, EngineSnapshot, PhaseTimes, StepReport};
 
 pub use magnetic::{AppliedField, BedMagnetics, DipoleModel};
