@@ -116,7 +116,7 @@ pub fn voidage_from_height(positions: &[Vec3], case: &Case) -> Result<f64, RunEr
 }
 
 /// The packing of a bed's interior: the box two diameters in from the side walls, the floor
-/// and the 95 % bed height ([`bed_height_95`], [`crate::run::settle::interior_box`]), solid
+/// and the 95 % bed height ([`bed_height_95`], [`interior_box`]), solid
 /// volumes cut exactly ([`crate::analysis::packing::packing_figures`]), with the box
 /// (`lo`, `hi`, m); `None` for a bed too shallow or narrow to have one.
 pub fn interior_packing(
@@ -129,15 +129,13 @@ pub fn interior_packing(
     let c = &case.column;
     let h = bed_height_95(positions, case)?;
     let r = case.particles.radius;
-    Ok(
-        match crate::run::settle::interior_box(r, c.width, c.depth, h) {
-            Some((lo, hi)) => Some((
-                crate::analysis::packing::packing_figures(positions, r, lo, hi)?,
-                [lo, hi],
-            )),
-            None => None,
-        },
-    )
+    Ok(match interior_box(r, c.width, c.depth, h) {
+        Some((lo, hi)) => Some((
+            crate::analysis::packing::packing_figures(positions, r, lo, hi)?,
+            [lo, hi],
+        )),
+        None => None,
+    })
 }
 
 /// The voidage of a bed's interior (the box of [`interior_packing`], solid volumes cut
@@ -159,7 +157,7 @@ pub(super) fn interior_voidage_below(
 ) -> Result<Option<f64>, RunError> {
     let c = &case.column;
     let r = case.particles.radius;
-    match crate::run::settle::interior_box(r, c.width, c.depth, height) {
+    match interior_box(r, c.width, c.depth, height) {
         Some((lo, hi)) if !positions.is_empty() => Ok(Some(crate::analysis::packing::box_voidage(
             positions, r, lo, hi,
         )?)),
@@ -303,4 +301,15 @@ pub(crate) fn assemble(case: &Case, positions: Vec<Vec3>) -> Result<Coupled, Run
             path: case.method.coupling_path,
         },
     )
+}
+
+/// The interior of a bed of beads of radius `r` (m) at `x` (m) in a column `width × depth`
+/// (m): two diameters in from the side walls and the floor, and two below the bed's surface
+/// (the 95 % height of [`voidage_from_height`]'s definition, `surface`, m) — where neither a
+/// wall's ordering nor the loose surface layer enters the figures. `None` if nothing is left.
+pub fn interior_box(r: f64, width: f64, depth: f64, surface: f64) -> Option<(Vec3, Vec3)> {
+    let margin = 4.0 * r;
+    let lo = Vec3::new(margin, margin, margin);
+    let hi = Vec3::new(width - margin, surface - margin, depth - margin);
+    (0..3).all(|a| hi[a] > lo[a]).then_some((lo, hi))
 }

@@ -18,12 +18,10 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::case_run::{
-    add_radial_frame_of, bed_height_95, column_domain, radial_axis, radial_map_of,
-    write_radial_map_of,
-};
+use super::assemble::{bed_height_95, column_domain};
 use super::checkpoint::{Checkpoint, CheckpointError, case_hash};
 use super::coupled::RunError;
+use super::frames::{add_radial_frame_of, radial_axis, radial_map_of, write_radial_map_of};
 use crate::Vec3;
 use crate::analysis::RadialMap;
 use crate::case::Case;

@@ -20,7 +20,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use super::case_run::{build, interior_packing, voidage_from_height};
+use super::assemble::{build, interior_packing, voidage_from_height};
 use super::coupled::{Coupled, RunError};
 use crate::Vec3;
 use crate::analysis::packing::PackingFigures;
@@ -95,7 +95,7 @@ pub struct SettleReport {
     pub kinetic: f64,
     /// The voidage from the bed's height ([`voidage_from_height`]).
     pub voidage_from_height: f64,
-    /// The packing of the bed's interior ([`interior_box`]); `None` for a bed too shallow or
+    /// The packing of the bed's interior ([`super::assemble::interior_box`]); `None` for a bed too shallow or
     /// narrow to have one.
     pub interior: Option<PackingFigures>,
     /// The interior box, m: `[lo, hi]`.
@@ -117,17 +117,6 @@ pub fn settling_case(case: &Case, fill_height: Option<f64>) -> Case {
     });
     c.method.initial_positions = InitialPositions::Random { height };
     c
-}
-
-/// The interior of a bed of beads of radius `r` (m) at `x` (m) in a column `width × depth`
-/// (m): two diameters in from the side walls and the floor, and two below the bed's surface
-/// (the 95 % height of [`voidage_from_height`]'s definition, `surface`, m) — where neither a
-/// wall's ordering nor the loose surface layer enters the figures. `None` if nothing is left.
-pub fn interior_box(r: f64, width: f64, depth: f64, surface: f64) -> Option<(Vec3, Vec3)> {
-    let margin = 4.0 * r;
-    let lo = Vec3::new(margin, margin, margin);
-    let hi = Vec3::new(width - margin, surface - margin, depth - margin);
-    (0..3).all(|a| hi[a] > lo[a]).then_some((lo, hi))
 }
 
 /// The kinetic energy per bead of a coupled bed over `m g' d_p`.
