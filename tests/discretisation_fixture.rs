@@ -31,7 +31,7 @@
 //! largest magnitude among that node's coefficients and the terms of b.
 
 use magbed::fluid::FluidSolver;
-use magbed::fluid::boundary::Formulation;
+use magbed::fluid::Formulation;
 use magbed::fluid::fixture::{
     DT, GRAVITY as GV, MU, RHO, SPACING, fixture_coefficients, fixture_solver,
     fixture_u_old as u_old,

@@ -16,23 +16,7 @@ use super::grid::{Field, Grid, for_each_in_box, with};
 use super::interpolate::Side;
 use super::momentum::Coefficients;
 use crate::error::{ModelError, Result, finite};
-use serde::{Deserialize, Serialize};
-
-/// K-3: which pair of pressure and gravity terms the fluid momentum carries (in a case
-/// file: `"thesis"` or `"consistent"`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Formulation {
-    /// The thesis's form (Anderson–Jackson model A): `ε∇P` and `ερf g` (Tables 4.1–4.3 as
-    /// printed, `φ_P = ε_P`). Default. With particles that feel only hydrostatic buoyancy and
-    /// a drag balancing the buoyant weight, steady uniform fluidization gives
-    /// `−dP/dy = ρf g + (1−ε)(ρ_P−ρf)g/ε`.
-    #[default]
-    Thesis,
-    /// The consistent partner of the thesis's particle forces (model B): `∇P` and `ρf g`
-    /// (`φ_P = 1`), giving the manometer value `−dP/dy = (1−ε)ρ_P g + ερf g`.
-    Consistent,
-}
+use serde::Serialize;
 
 /// The time dependence of the inlet velocity.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -7,9 +7,9 @@
 //! `fluid_coefficients` prints any node's coefficients
 //! (`cargo run --example fluid_coefficients -- y 2 2 2`).
 
-use super::boundary::Formulation;
 use super::grid::{Field, Grid};
 use super::momentum::Coefficients;
+use super::momentum::Formulation;
 use super::pressure::{assemble_pressure_correction, lambda};
 use super::{FluidConfig, FluidResult, FluidSolver, FluidState, Inlet, InletFactor};
 use crate::properties::Fluid;

@@ -16,7 +16,7 @@
 //! * [`momentum`] — Tables 4.1–4.3 coefficient by coefficient ([`momentum::Coefficients`]);
 //! * [`pressure`] — Table 4.4, the mass residual (Eq. 4.2-19, K-2) and Eq. 4.2-14..16;
 //! * [`sor`] — successive over-relaxation with cap and tolerances;
-//! * [`boundary`] — inlet, outlet, walls, voidage, K-3 [`boundary::Formulation`];
+//! * [`boundary`] — inlet, outlet, walls, voidage, [`momentum::Formulation`] (K-3) beside the momentum equations;
 //! * [`schedule`] — the inlet factor in time (App. B.5), built by the case reader;
 //! * [`simple`] — one SIMPLE pass per fluid step (outer passes optional).
 //!
@@ -38,9 +38,10 @@ pub mod schedule;
 pub mod simple;
 pub mod sor;
 
-pub use boundary::{Formulation, Inlet, InletFactor};
+pub use boundary::{Inlet, InletFactor};
 pub use grid::{Field, Grid};
 pub use momentum::Coefficients;
+pub use momentum::Formulation;
 pub use simple::{FluidConfig, FluidSolver, FluidState, PassSystems, StepReport};
 pub use sor::SorSettings;
 

@@ -26,14 +26,29 @@
 //! the two halves of the off-diagonal components (Eq. 2.1-11 τ_xy, Eq. 2.1-12 τ_xz, Eq. 2.1-13 τ_yz with K-1:
 //! `τ_yz = −μf (∂u_y/∂z + ∂u_z/∂y)`, not the printed `∂u_z/∂u_y`).
 
-use super::boundary::Formulation;
 use super::grid::{Field, Grid, for_each_in_box, shift, with};
 use super::interpolate::{
     Side, corner, eps_at_cv_normal_face, eps_at_edge, eps_at_face, u_at_cv_normal_face, u_at_edge,
 };
 use super::{Equation, FluidError, FluidResult};
 use crate::properties::Fluid;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+
+/// K-3: which pair of pressure and gravity terms the fluid momentum carries (in a case
+/// file: `"thesis"` or `"consistent"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Formulation {
+    /// The thesis's form (Anderson–Jackson model A): `ε∇P` and `ερf g` (Tables 4.1–4.3 as
+    /// printed, `φ_P = ε_P`). Default. With particles that feel only hydrostatic buoyancy and
+    /// a drag balancing the buoyant weight, steady uniform fluidization gives
+    /// `−dP/dy = ρf g + (1−ε)(ρ_P−ρf)g/ε`.
+    #[default]
+    Thesis,
+    /// The consistent partner of the thesis's particle forces (model B): `∇P` and `ρf g`
+    /// (`φ_P = 1`), giving the manometer value `−dP/dy = (1−ε)ρ_P g + ερf g`.
+    Consistent,
+}
 
 /// The assembled coefficients of one discrete equation on its array, with the box of
 /// unknown nodes. Outside the box the arrays hold 0.

@@ -15,10 +15,10 @@
 //! ghost coefficient are 0), and the outlet row `j = LJ` has no equation (`P' = 0`).
 
 use super::Equation;
-use super::boundary::Formulation;
 use super::grid::{Field, Grid, for_each_in_box, with};
 use super::interpolate::{Side, eps_at_face};
 use super::momentum::Coefficients;
+use super::momentum::Formulation;
 
 /// λ_d on every `u_d` node: `A/a_P` of the assembled (folded) momentum system on unknown
 /// nodes (Eq. 4.2-13), 0 on boundary faces (walls, inlet, outlet), m³·s/kg.

@@ -4,8 +4,9 @@
 //! (`P = P* + RELAXP·P'`). The thesis does one such pass per step (the default); more outer
 //! passes until the mass residual (Eq. 4.2-19, K-2) falls below a tolerance are an option.
 
-use super::boundary::{Formulation, Inlet, apply_velocity_bc, apply_voidage_bc, fold_ghosts};
+use super::boundary::{Inlet, apply_velocity_bc, apply_voidage_bc, fold_ghosts};
 use super::grid::{Field, Grid, for_each_in_box};
+use super::momentum::Formulation;
 use super::momentum::{Coefficients, MomentumInputs, assemble_momentum};
 use super::pressure::{
     assemble_pressure_correction, continuity, correct_velocity, lambda, mass_residual,
