@@ -116,22 +116,37 @@ fn slip_and_coefficient(u: Vec3, v: Vec3, drag: Vec3) -> (f64, f64) {
     (s, if s > 0.0 { k } else { 0.0 })
 }
 
-/// Stage 3's hand-over of bead `i` (at `x`, m; fluid velocity `u`, m/s) to the engine: its
-/// external force and torque, and its implicit drag coefficient (with the implicit particle
-/// drag: only `K u` then goes into the external force, the engine takes `−K v` at the new
-/// velocity) or, with an explicit particle drag, the stiffest `Δt K/m` so far.
+/// One bead's part in a sub-step's exchange: the fluid it met, its velocity before the
+/// step and its fluid forces.
+struct BeadExchange<'a> {
+    /// The fluid velocity at the bead, m/s.
+    u: Vec3,
+    /// The bead's velocity before the step, m/s.
+    v: Vec3,
+    /// The voidage at the bead.
+    eps: f64,
+    /// Its fluid forces (stage 3).
+    force: &'a FluidForce,
+    /// Its slip `|u − v|`, m/s.
+    slip: f64,
+    /// Its drag's coefficient `K = |F_D|/|u − v|`, kg/s (0 without slip).
+    k: f64,
+}
+
+/// Stage 3's hand-over of bead `i` (at `x`, m) to the engine: its external force and torque,
+/// and its implicit drag coefficient (with the implicit particle drag: only `K u` then goes
+/// into the external force, the engine takes `−K v` at the new velocity) or, with an
+/// explicit particle drag, the stiffest `Δt K/m` so far.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn hand_to_engine(
     engine: &mut Engine,
     sub: &SubStep,
     stiffest: &mut Option<DragStiffness>,
     i: usize,
     x: Vec3,
-    u: Vec3,
-    f: &FluidForce,
-    (slip, k): (f64, f64),
+    bead: &BeadExchange,
 ) {
+    let (f, slip, k) = (bead.force, bead.slip, bead.k);
     let k_particle = if sub.implicit_particles && slip > 0.0 {
         k
     } else {
@@ -151,42 +166,39 @@ fn hand_to_engine(
     }
     let (f_ext, t_ext) = engine.external_mut();
     f_ext[i] = if k_particle > 0.0 {
-        k_particle * u + f.lift
+        k_particle * bead.u + f.lift
     } else {
         f.drag + f.lift
     };
     t_ext[i] = f.torque;
 }
 
-/// Stage 5 for one bead (velocity `v` before the step, m/s; voidage `eps` at it): the
-/// reaction `−(drag + lift)` tallied and given to the momentum CVs through `at` — with the
-/// implicit drag `K v − F_L` and `K` (`−F_D = −K (u − v)`: K into a_P, K v into b), else the
-/// reaction itself and, with slip, the linearised coefficient `n K` to the cell centres
-/// (n of [`crate::fluid_forces::drag::di_felice::drag_exponent`]).
+/// Stage 5 for one bead: the reaction `−(drag + lift)` tallied and given to the momentum
+/// CVs through `at` — with the implicit drag `K v − F_L` and `K` (`−F_D = −K (u − v)`: K into
+/// a_P, K v into b), else the reaction itself and, with slip, the linearised coefficient
+/// `n K` to the cell centres (n of [`crate::fluid_forces::drag::di_felice::drag_exponent`]
+/// at the bead's Re_p and voidage).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn give_reaction(
     tally: &mut Tally,
     sub: &SubStep,
     accumulated: &mut Reactions,
     exchange: &mut Field,
     at: &impl GiveReaction,
-    v: Vec3,
-    eps: f64,
-    f: &FluidForce,
-    (slip, k): (f64, f64),
+    bead: &BeadExchange,
 ) -> Result<(), RunError> {
+    let (f, slip, k) = (bead.force, bead.slip, bead.k);
     tally.lift_skipped += usize::from(f.lift_skipped);
     tally.torque_extrapolated += usize::from(f.torque_extrapolated);
     let reaction = f.on_fluid();
     tally.total += reaction;
     tally.scale += reaction.abs().sum();
     if sub.implicit_drag && slip > 0.0 {
-        at.force_and_coefficient(k * v - f.lift, k, accumulated);
+        at.force_and_coefficient(k * bead.v - f.lift, k, accumulated);
     } else {
         at.force(reaction, accumulated);
         if slip > 0.0 {
-            let n = crate::fluid_forces::drag::di_felice::drag_exponent(f.re_p, eps)?;
+            let n = crate::fluid_forces::drag::di_felice::drag_exponent(f.re_p, bead.eps)?;
             at.centre().distribute(n * k, &mut exchange.data);
         }
     }
@@ -253,27 +265,23 @@ impl Coupled {
                 let u = lane(&inputs.u, l);
                 let st = self.engine.state();
                 let (x, v) = (st.positions()[i], st.velocities()[i]);
+                let bead = BeadExchange {
+                    u,
+                    v,
+                    eps: inputs.eps[l],
+                    force: f,
+                    slip: slip_k[l].0,
+                    k: slip_k[l].1,
+                };
                 give_reaction(
                     tally,
                     sub,
                     &mut self.accumulated,
                     &mut self.exchange,
                     &(&block, l),
-                    v,
-                    inputs.eps[l],
-                    f,
-                    slip_k[l],
+                    &bead,
                 )?;
-                hand_to_engine(
-                    &mut self.engine,
-                    sub,
-                    &mut tally.explicit_drag,
-                    i,
-                    x,
-                    u,
-                    f,
-                    slip_k[l],
-                );
+                hand_to_engine(&mut self.engine, sub, &mut tally.explicit_drag, i, x, &bead);
             }
         }
         Ok(())
@@ -338,16 +346,15 @@ impl Coupled {
             let f = fluid_force_composed(&self.config.forces, &fluid, d_p, &b.bead)?;
             let slip_k = slip_and_coefficient(b.bead.u, b.bead.v, f.drag);
             let x = self.engine.state().positions()[i];
-            hand_to_engine(
-                &mut self.engine,
-                sub,
-                &mut tally.explicit_drag,
-                i,
-                x,
-                b.bead.u,
-                &f,
-                slip_k,
-            );
+            let bead = BeadExchange {
+                u: b.bead.u,
+                v: b.bead.v,
+                eps: b.bead.eps,
+                force: &f,
+                slip: slip_k.0,
+                k: slip_k.1,
+            };
+            hand_to_engine(&mut self.engine, sub, &mut tally.explicit_drag, i, x, &bead);
             out.push(BeadForce {
                 f,
                 slip: slip_k.0,
@@ -367,16 +374,21 @@ impl Coupled {
         tally: &mut Tally,
     ) -> Result<(), RunError> {
         for (b, f) in beads.iter().zip(forces) {
+            let bead = BeadExchange {
+                u: b.bead.u,
+                v: b.bead.v,
+                eps: b.bead.eps,
+                force: &f.f,
+                slip: f.slip,
+                k: f.k,
+            };
             give_reaction(
                 tally,
                 sub,
                 &mut self.accumulated,
                 &mut self.exchange,
                 &b.at,
-                b.bead.v,
-                b.bead.eps,
-                &f.f,
-                (f.slip, f.k),
+                &bead,
             )?;
         }
         Ok(())
@@ -489,16 +501,21 @@ impl Coupled {
                 ..FluidForce::default()
             };
             let slip_k = slip_and_coefficient(b.fluid_velocity, b.velocity, b.drag);
+            let bead = BeadExchange {
+                u: b.fluid_velocity,
+                v: b.velocity,
+                eps: b.voidage,
+                force: &f,
+                slip: slip_k.0,
+                k: slip_k.1,
+            };
             give_reaction(
                 &mut tally,
                 &sub,
                 &mut self.accumulated,
                 &mut self.exchange,
                 &at,
-                b.velocity,
-                b.voidage,
-                &f,
-                slip_k,
+                &bead,
             )?;
         }
         self.reaction_to_fluid();
