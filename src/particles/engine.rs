@@ -856,78 +856,7 @@ impl Engine {
         }
         let t4 = Instant::now();
         let step_no = self.step + 1;
-        let inv_m = 1.0 / sp.mass();
-        let inv_i = 1.0 / sp.inertia();
-        let dt = cfg.dt;
-        // Only Adams–Bashforth needs the previous step (Euler skips the three writes).
-        let keep_history = cfg.integrator == Integrator::AdamsBashforth2;
-        let ab2 = keep_history && st.has_history;
-        let (lo, hi) = (cfg.domain.lo, cfg.domain.hi);
-        let implicit = st.k_ext.len() == st.x.len();
-        for k in 0..st.x.len() {
-            let bad = |quantity: &'static str, position: Vec3| ParticleError::NonFinite {
-                id: st.id[k],
-                quantity,
-                position,
-                step: step_no,
-            };
-            let (f, t) = (st.force[k], st.torque[k]);
-            if !(f.iter().all(|c| c.is_finite())) {
-                return Err(bad("F", st.x[k]));
-            }
-            if !(t.iter().all(|c| c.is_finite())) {
-                return Err(bad("T", st.x[k]));
-            }
-            let a = f * inv_m;
-            let alpha = t * inv_i;
-            let v_old = st.v[k];
-            if ab2 {
-                st.v[k] = adams_bashforth2(v_old, a, st.a_prev[k], dt);
-                st.omega[k] = adams_bashforth2(st.omega[k], alpha, st.alpha_prev[k], dt);
-                st.x[k] = adams_bashforth2(st.x[k], v_old, st.v_prev[k], dt);
-            } else {
-                let drag_k = if implicit { st.k_ext[k] } else { 0.0 };
-                if drag_k > 0.0 {
-                    // m v' = m v + Δt (F − K v'): the implicit drag (the caller put K u in F).
-                    let v_new = euler(v_old, a, dt) / (1.0 + dt * drag_k * inv_m);
-                    st.v[k] = v_new;
-                    st.force[k] -= drag_k * v_new;
-                } else {
-                    st.v[k] = euler(v_old, a, dt);
-                }
-                st.omega[k] = euler(st.omega[k], alpha, dt);
-                st.x[k] = euler(st.x[k], st.v[k], dt);
-            }
-            if keep_history {
-                st.a_prev[k] = a;
-                st.alpha_prev[k] = alpha;
-                st.v_prev[k] = v_old;
-            }
-            let x = st.x[k];
-            if !(x.iter().all(|c| c.is_finite())) {
-                return Err(bad("x", x));
-            }
-            if !(st.v[k].iter().all(|c| c.is_finite())) {
-                return Err(bad("v", x));
-            }
-            if !(st.omega[k].iter().all(|c| c.is_finite())) {
-                return Err(bad("omega", x));
-            }
-            if !(x.x >= lo.x
-                && x.x <= hi.x
-                && x.y >= lo.y
-                && x.y <= hi.y
-                && x.z >= lo.z
-                && x.z <= hi.z)
-            {
-                return Err(ParticleError::LeftDomain {
-                    id: st.id[k],
-                    position: x,
-                    step: step_no,
-                });
-            }
-        }
-        st.has_history = true;
+        integrate(st, &cfg, &sp, step_no)?;
         let t5 = Instant::now();
         self.times.neighbours += t1 - t0;
         self.times.contacts += t2 - t1;
@@ -1020,4 +949,86 @@ fn wall_phase(
         touch,
         sums,
     )
+}
+
+/// Phase 5 of a step: each particle's acceleration from its force and torque sums and its
+/// integration over Δt (Eq. 4.2-22 forward Euler, with the implicit drag `K` when given,
+/// or Eq. 4.2-23 Adams–Bashforth 2 after the first step), then the checks of the new state.
+/// Errors: a non-finite force, torque or new state ([`ParticleError::NonFinite`]) or a
+/// centre outside the column ([`ParticleError::LeftDomain`]), naming the particle and
+/// `step_no`.
+fn integrate(
+    st: &mut ParticleState,
+    cfg: &EngineConfig,
+    sp: &Particle,
+    step_no: u64,
+) -> Result<()> {
+    let inv_m = 1.0 / sp.mass();
+    let inv_i = 1.0 / sp.inertia();
+    let dt = cfg.dt;
+    // Only Adams–Bashforth needs the previous step (Euler skips the three writes).
+    let keep_history = cfg.integrator == Integrator::AdamsBashforth2;
+    let ab2 = keep_history && st.has_history;
+    let (lo, hi) = (cfg.domain.lo, cfg.domain.hi);
+    let implicit = st.k_ext.len() == st.x.len();
+    for k in 0..st.x.len() {
+        let bad = |quantity: &'static str, position: Vec3| ParticleError::NonFinite {
+            id: st.id[k],
+            quantity,
+            position,
+            step: step_no,
+        };
+        let (f, t) = (st.force[k], st.torque[k]);
+        if !(f.iter().all(|c| c.is_finite())) {
+            return Err(bad("F", st.x[k]));
+        }
+        if !(t.iter().all(|c| c.is_finite())) {
+            return Err(bad("T", st.x[k]));
+        }
+        let a = f * inv_m;
+        let alpha = t * inv_i;
+        let v_old = st.v[k];
+        if ab2 {
+            st.v[k] = adams_bashforth2(v_old, a, st.a_prev[k], dt);
+            st.omega[k] = adams_bashforth2(st.omega[k], alpha, st.alpha_prev[k], dt);
+            st.x[k] = adams_bashforth2(st.x[k], v_old, st.v_prev[k], dt);
+        } else {
+            let drag_k = if implicit { st.k_ext[k] } else { 0.0 };
+            if drag_k > 0.0 {
+                // m v' = m v + Δt (F − K v'): the implicit drag (the caller put K u in F).
+                let v_new = euler(v_old, a, dt) / (1.0 + dt * drag_k * inv_m);
+                st.v[k] = v_new;
+                st.force[k] -= drag_k * v_new;
+            } else {
+                st.v[k] = euler(v_old, a, dt);
+            }
+            st.omega[k] = euler(st.omega[k], alpha, dt);
+            st.x[k] = euler(st.x[k], st.v[k], dt);
+        }
+        if keep_history {
+            st.a_prev[k] = a;
+            st.alpha_prev[k] = alpha;
+            st.v_prev[k] = v_old;
+        }
+        let x = st.x[k];
+        if !(x.iter().all(|c| c.is_finite())) {
+            return Err(bad("x", x));
+        }
+        if !(st.v[k].iter().all(|c| c.is_finite())) {
+            return Err(bad("v", x));
+        }
+        if !(st.omega[k].iter().all(|c| c.is_finite())) {
+            return Err(bad("omega", x));
+        }
+        if !(x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y && x.z >= lo.z && x.z <= hi.z)
+        {
+            return Err(ParticleError::LeftDomain {
+                id: st.id[k],
+                position: x,
+                step: step_no,
+            });
+        }
+    }
+    st.has_history = true;
+    Ok(())
 }
