@@ -119,17 +119,7 @@ impl Stage {
             Stage::FluidForces => &["drag", "lift", "torque"],
             Stage::Contacts => &["force", "torque", "pairs", "springs", "wall_springs"],
             Stage::Dipoles => &["force", "moments"],
-            Stage::DemStep => &[
-                "positions",
-                "velocities",
-                "spins",
-                "force",
-                "torque",
-                "moments",
-                "pairs",
-                "springs",
-                "wall_springs",
-            ],
+            Stage::DemStep => &DEM_STEP_OUTPUTS,
             Stage::Reaction => &[
                 "force_x",
                 "force_y",
@@ -183,6 +173,20 @@ const FLUID_STEP_INPUTS: [&str; 13] = [
     "clock",
 ];
 
+/// `dem_step`'s outputs: the bed after the step, the step's force and torque, the moments
+/// and the contact history.
+const DEM_STEP_OUTPUTS: [&str; 9] = [
+    "positions",
+    "velocities",
+    "spins",
+    "force",
+    "torque",
+    "moments",
+    "pairs",
+    "springs",
+    "wall_springs",
+];
+
 /// `coupled_step`'s inputs: the bead state and the fluid's fields at the step's start (ε the
 /// voidage the previous step left, which becomes ε_old; the particle force and coefficients
 /// are the step's own, from its sub-steps).
@@ -204,15 +208,15 @@ const COUPLED_STEP_INPUTS: [&str; 12] = [
 /// `coupled_step`'s outputs: the bed after the step (as `dem_step`'s) and the fluid after it
 /// (ε of the last sub-step, the sub-steps' mean reaction and coefficients, p, u, the clock).
 const COUPLED_STEP_OUTPUTS: [&str; 21] = [
-    "positions",
-    "velocities",
-    "spins",
-    "force",
-    "torque",
-    "moments",
-    "pairs",
-    "springs",
-    "wall_springs",
+    DEM_STEP_OUTPUTS[0],
+    DEM_STEP_OUTPUTS[1],
+    DEM_STEP_OUTPUTS[2],
+    DEM_STEP_OUTPUTS[3],
+    DEM_STEP_OUTPUTS[4],
+    DEM_STEP_OUTPUTS[5],
+    DEM_STEP_OUTPUTS[6],
+    DEM_STEP_OUTPUTS[7],
+    DEM_STEP_OUTPUTS[8],
     "eps",
     "force_x",
     "force_y",
