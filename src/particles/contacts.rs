@@ -263,8 +263,9 @@ impl ContactList {
         let a = *beads;
         let Some(isa) = isa else {
             let mut counts = (0, 0);
+            let mut sums = ForceSums { force, torque };
             for i in 0..n {
-                self.row_pairwise(law, &k, &a, i, force, torque, &mut counts)?;
+                self.row_pairwise(law, &k, &a, i, &mut sums, &mut counts)?;
             }
             return Ok(counts);
         };
@@ -321,24 +322,25 @@ impl ContactList {
     ) -> Result<(usize, usize)> {
         let mut b = ContactBlock::new();
         let mut counts = (0, 0);
+        let mut sums = ForceSums { force, torque };
         // Rows `first..i` are in the block (possibly without contacts), not yet scattered.
         let mut first = 0;
         let n = a.x.len();
         for i in 0..n {
             let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
             if b.m + (e - s) > CONTACT_BLOCK {
-                self.flush(law, k, &mut b, first, i, force, torque, &mut counts);
+                self.flush(law, k, &mut b, first..i, &mut sums, &mut counts);
                 first = i;
             }
             if e - s > CONTACT_BLOCK || !self.gather_row(k, a, i, &mut b) {
                 // Pair by pair: a row too long for a block, or coincident centres (the error,
                 // raised at the same pair as the pair-by-pair loop).
-                self.flush(law, k, &mut b, first, i, force, torque, &mut counts);
-                self.row_pairwise(law, k, a, i, force, torque, &mut counts)?;
+                self.flush(law, k, &mut b, first..i, &mut sums, &mut counts);
+                self.row_pairwise(law, k, a, i, &mut sums, &mut counts)?;
                 first = i + 1;
             }
         }
-        self.flush(law, k, &mut b, first, n, force, torque, &mut counts);
+        self.flush(law, k, &mut b, first..n, &mut sums, &mut counts);
         Ok(counts)
     }
 
@@ -389,20 +391,20 @@ impl ContactList {
     }
 
     /// Evaluates the block (sticking law for all, [`soft_sphere_force`] again for the
-    /// sliding ones), scatters it in list order over the rows `first..end` and empties it.
-    #[allow(clippy::too_many_arguments)]
+    /// sliding ones), scatters it in list order over the rows `rows` into `sums` and empties
+    /// it.
     #[inline(always)]
     fn flush(
         &mut self,
         law: &ContactLaw,
         k: &StickKernel,
         b: &mut ContactBlock,
-        first: usize,
-        end: usize,
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
+        rows: std::ops::Range<usize>,
+        sums: &mut ForceSums,
         counts: &mut (usize, usize),
     ) {
+        let (first, end) = (rows.start, rows.end);
+        let (force, torque) = (&mut *sums.force, &mut *sums.torque);
         let m = b.m;
         let sliding = k.stick(b);
         if sliding > 0 {
@@ -443,18 +445,18 @@ impl ContactList {
         b.m = 0;
     }
 
-    /// Row `i` pair by pair with [`soft_sphere_force`] (the reference loop).
-    #[allow(clippy::too_many_arguments)]
+    /// Row `i` pair by pair with [`soft_sphere_force`] (the reference loop), added onto
+    /// `sums`.
     fn row_pairwise(
         &mut self,
         law: &ContactLaw,
         k: &StickKernel,
         a: &ContactBeads,
         i: usize,
-        force: &mut [Vec3],
-        torque: &mut [Vec3],
+        sums: &mut ForceSums,
         counts: &mut (usize, usize),
     ) -> Result<()> {
+        let (force, torque) = (&mut *sums.force, &mut *sums.torque);
         let r = k.r;
         let (s, e) = (self.list.start[i] as usize, self.list.start[i + 1] as usize);
         let (xi, vi, wi) = (a.x[i], a.v[i], a.omega[i]);
