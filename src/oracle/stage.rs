@@ -737,21 +737,7 @@ pub fn evaluate(
                 })
                 .collect();
             c.stage_reaction(&beads).map_err(run_error(stage))?;
-            let s = &c.fluid().state;
-            let mut out = Vec::new();
-            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                out.push((
-                    format!("force_{axis}"),
-                    Array::new(&s.force[d].dims, s.force[d].data.clone()),
-                ));
-            }
-            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                out.push((
-                    format!("coefficient_{axis}"),
-                    Array::new(&s.drag[d].dims, s.drag[d].data.clone()),
-                ));
-            }
-            out
+            particle_force_outputs(&c.fluid().state)
         }
         Stage::Coefficients => {
             set_fluid_inputs(c, input, FluidInputs::Step)?;
@@ -804,23 +790,32 @@ pub fn evaluate(
                 "eps".to_string(),
                 Array::new(&s.eps.dims, s.eps.data.clone()),
             ));
-            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                out.push((
-                    format!("force_{axis}"),
-                    Array::new(&s.force[d].dims, s.force[d].data.clone()),
-                ));
-            }
-            for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
-                out.push((
-                    format!("coefficient_{axis}"),
-                    Array::new(&s.drag[d].dims, s.drag[d].data.clone()),
-                ));
-            }
+            out.extend(particle_force_outputs(s));
             out.extend(fluid_outputs(s));
             out
         }
     };
     Ok((out, run.parameters))
+}
+
+/// The particles' force and implicit coefficients the fluid's momentum nodes hold in the
+/// state `s`: `force_x`, `force_y`, `force_z`, then `coefficient_x`, `coefficient_y`,
+/// `coefficient_z`.
+fn particle_force_outputs(s: &crate::fluid::FluidState) -> Vec<(String, Array)> {
+    let mut out = Vec::new();
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        out.push((
+            format!("force_{axis}"),
+            Array::new(&s.force[d].dims, s.force[d].data.clone()),
+        ));
+    }
+    for (d, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        out.push((
+            format!("coefficient_{axis}"),
+            Array::new(&s.drag[d].dims, s.drag[d].data.clone()),
+        ));
+    }
+    out
 }
 
 /// The fluid step's outputs of the state `s`: `p`, `u_x`, `u_y`, `u_z` and `clock`
