@@ -144,6 +144,45 @@ fn the_campaign_spec_is_104_runs_in_about_ten_cpu_hours() {
     let full = group("full");
     assert_eq!((full.runs, full.beads), (4, 48_750));
     assert_eq!(p.beds.len(), 4);
+    // The column: the thesis's 0.45 m (90 cells of 5 mm) except at 14 LPM, whose loosest
+    // bed (0A, ε 0.824 measured) is 7800 · π (2.63 mm)³/6 / (0.04 · 0.02 m²) = 0.09287 m of
+    // solid, 0.5277 m high, and needs 0.6208 m to fill at most 85 % of its column: 125
+    // cells, 0.625 m. By hand, the tallest bed below 14 LPM is 10LPM 5A (ε 0.755): 0.3791 m,
+    // 0.4460 m at 85 %, which the 0.45 m column holds.
+    for j in &p.jobs {
+        let (height, cells) = if j.condition.flow_lpm == 14 {
+            (0.625, 125)
+        } else {
+            (0.45, 90)
+        };
+        assert_eq!(
+            (j.case.column.height, j.case.column.cells[1]),
+            (height, cells),
+            "{}",
+            j.name
+        );
+    }
+    // The settled beds are poured in the thesis's column (the first job of each bed).
+    for b in &p.beds {
+        assert_eq!(b.case.column.height, 0.45, "{}", b.name);
+    }
+}
+
+#[test]
+fn max_fill_raises_the_column_only_where_a_measured_bed_would_not_fit() {
+    // Without the limit (max_fill 1) a bed may fill its whole column: 14 LPM's 0.5277 m
+    // needs 106 cells (0.53 m). A limit of 0.5 raises 10 LPM too (0.3791 m / 0.5 = 0.758 m:
+    // 152 cells) and leaves 4 LPM (ε ≤ 0.53, 0.1976 m / 0.5 = 0.395 m) in the 0.45 m one.
+    let height = |fill: f64, flow: u32| {
+        let text = format!("[section]\nmax_fill = {fill}\n");
+        let r = spec::read_spec(&text, "spec.toml", Path::new(".")).unwrap();
+        plan::column_height(&r, flow, [0.04, 0.02], 7800)
+    };
+    assert!((height(1.0, 14) - 0.53).abs() < 1e-12);
+    assert!((height(0.5, 10) - 0.76).abs() < 1e-12);
+    assert_eq!(height(0.5, 4), 0.45);
+    // A flow rate Table 5.1 does not hold keeps the spec's column.
+    assert_eq!(height(0.5, 3), 0.45);
 }
 
 #[test]

@@ -7,6 +7,7 @@
 #   sh validation/campaign.sh appendix_e # App. E's maps at 8 LPM from the runs' checkpoints
 #   sh validation/campaign.sh collect    # copy the completed runs into validation/results/campaign/
 #   sh validation/campaign.sh report     # collect, then the report into validation/results/campaign/
+#   sh validation/campaign.sh park       # stop the runs and keep what is to go on (another machine)
 #
 # Environment: RUNS (the sweep's folder, default runs/campaign, outside git), JOBS (runs at
 # once, default 2), NICE (default 19).
@@ -19,7 +20,9 @@
 #   validation/results/campaign/runs/<job>/ and committed; on a fresh machine they are put
 #   back into RUNS before the jobs run, so `magbed sweep job` finds them completed (the runs
 #   are deterministic: the same binary and case give the same files);
-# - an interrupted job resumes from its checkpoint in RUNS (same machine only);
+# - an interrupted job resumes from its checkpoint in RUNS; `park` keeps the newest checkpoint
+#   of each run still to go on under validation/results/campaign/parked/ for another machine,
+#   and a kept run that still drifts without its checkpoint here runs again from its start;
 # - the settled beds are settled again where missing (deterministic: the same bed).
 set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -49,18 +52,99 @@ freeze() {
     echo "$commit" > "$RUNS/bin/COMMIT"
 }
 
-restore() {
-    [ -d "$KEEP/runs" ] || return 0
-    for kept in "$KEEP"/runs/*/; do
-        job=$(basename "$kept")
-        dest=$RUNS/$job
-        [ -f "$dest/case.toml" ] || { echo "campaign.sh: kept run $job is not in the plan" >&2; exit 1; }
-        cmp -s "$kept/case.toml" "$dest/case.toml" || { echo "campaign.sh: kept run $job has another case.toml than the plan's" >&2; exit 1; }
-        [ -f "$dest/summary.json" ] && continue
-        gzip -dc "$kept/timeseries.csv.gz" > "$dest/timeseries.csv"
-        cp "$kept/summary.json" "$dest/summary.json"
-        touch "$dest/summary.json"   # newer than the series: completed, not running
+drifting() {
+    # whether kept run $1 still drifts (by the kept report) and would be carried on by extend
+    awk -F, -v j="$1" -v d="${DRIFT:-0.01}" -v s="${STEP:-4}" -v m="${MAX_TIME:-24}" '
+        NR > 1 && $1 == j && $10 == "completed" && $11 == "false" && $27 != "" &&
+        ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { found = 1 }
+        END { exit !found }' "$KEEP/report.csv" 2>/dev/null
+}
+
+unpark() {
+    # parked run $1 back into RUNS: its newest checkpoint, its series up to there and, for a
+    # completed run that still drifts, its summary (newer than both: completed, not running)
+    parked=$KEEP/parked/$1
+    dest=$RUNS/$1
+    cmp -s "$parked/case.toml" "$dest/case.toml" || { echo "campaign.sh: parked run $1 has another case.toml than the plan's" >&2; exit 1; }
+    mkdir -p "$dest/checkpoints"
+    for ck in "$parked"/*.mbck.gz; do
+        gzip -dc "$ck" > "$dest/checkpoints/$(basename "$ck" .gz)"
     done
+    gzip -dc "$parked/timeseries.csv.gz" > "$dest/timeseries.csv"
+    if [ -f "$parked/summary.json" ]; then
+        cp "$parked/summary.json" "$dest/summary.json"
+        touch "$dest/summary.json"
+    fi
+    echo "campaign.sh: $1 goes on from its parked checkpoint" >&2
+}
+
+restore() {
+    # the kept runs and the parked ones back into a freshly planned RUNS
+    if [ -d "$KEEP/runs" ]; then
+        for kept in "$KEEP"/runs/*/; do
+            job=$(basename "$kept")
+            dest=$RUNS/$job
+            [ -f "$dest/case.toml" ] || { echo "campaign.sh: kept run $job is not in the plan" >&2; exit 1; }
+            cmp -s "$kept/case.toml" "$dest/case.toml" || { echo "campaign.sh: kept run $job has another case.toml than the plan's" >&2; exit 1; }
+            [ -f "$dest/summary.json" ] && continue
+            [ -d "$KEEP/parked/$job" ] && continue
+            if drifting "$job"; then
+                # to be carried on, but its checkpoints stayed on another machine: it runs
+                # again from its start (the same run, deterministic), then extend carries it on
+                echo "campaign.sh: $job still drifts and has no checkpoint here: it runs again" >&2
+                continue
+            fi
+            gzip -dc "$kept/timeseries.csv.gz" > "$dest/timeseries.csv"
+            cp "$kept/summary.json" "$dest/summary.json"
+            touch "$dest/summary.json"   # newer than the series: completed, not running
+        done
+    fi
+    [ -d "$KEEP/parked" ] || return 0
+    for parked in "$KEEP"/parked/*/; do
+        job=$(basename "$parked")
+        [ -f "$RUNS/$job/case.toml" ] || { echo "campaign.sh: parked run $job is not in the plan" >&2; exit 1; }
+        [ -d "$RUNS/$job/checkpoints" ] && continue
+        unpark "$job"
+    done
+}
+
+park() {
+    # Before a session ends: stop the runs (a signal makes each write a checkpoint), then keep
+    # the newest checkpoint, the series and the summary of every run that is to go on
+    # (interrupted, or completed and still drifting) under validation/results/campaign/parked/,
+    # so that a later session on another machine carries them on (restore puts them back).
+    # Parked copies of runs that no longer need them go.
+    for pid in $(pgrep -f "validation/campaign.sh" || true); do
+        [ "$pid" = "$$" ] || kill -TERM "$pid" 2>/dev/null || true
+    done
+    pkill -TERM -f "parallel .*--joblog $RUNS/" 2>/dev/null || true
+    pkill -TERM -f "^$BIN " 2>/dev/null || true
+    while pgrep -f "^$BIN " > /dev/null; do sleep 1; done
+    "$BIN" sweep report "$RUNS" > /dev/null
+    awk -F, -v d="${DRIFT:-0.01}" -v s="${STEP:-4}" -v m="${MAX_TIME:-24}" '
+        NR > 1 && ($10 == "interrupted" || $10 == "running") { print $1 }
+        NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
+        ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { print $1 }' "$RUNS/report/report.csv" > "$RUNS/park.txt"
+    mkdir -p "$KEEP/parked"
+    for parked in "$KEEP"/parked/*/; do
+        [ -d "$parked" ] || continue
+        grep -qx "$(basename "$parked")" "$RUNS/park.txt" || { rm -rf "$parked"; echo "unparked $(basename "$parked")"; }
+    done
+    while read -r job; do
+        dir=$RUNS/$job
+        ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+        [ -n "$ck" ] || continue
+        dest=$KEEP/parked/$job
+        [ -f "$dest/$(basename "$ck").gz" ] && continue
+        rm -rf "$dest"; mkdir -p "$dest"
+        cp "$dir/case.toml" "$dest/"
+        gzip -9n < "$ck" > "$dest/$(basename "$ck").gz"
+        gzip -9n < "$dir/timeseries.csv" > "$dest/timeseries.csv.gz"
+        if grep -q '"status": *"completed"' "$dir/summary.json" 2>/dev/null; then
+            cp "$dir/summary.json" "$dest/"
+        fi
+        echo "parked $job at $(basename "$ck")"
+    done < "$RUNS/park.txt"
 }
 
 settle() {
@@ -94,18 +178,25 @@ extend() {
     # Runs whose bed height still drifts more than DRIFT (default 0.01) across the window go
     # on from their last checkpoint by STEP s (default 4), up to MAX_TIME s (default 24),
     # until they hold still: VALIDATION's "long enough that the bed height drifts ≤ 1 %".
+    # An extension writes checkpoints at its job's interval (its jobs.txt line's
+    # --checkpoint-every), so the next one goes on from its end; an interrupted extension
+    # goes on from its newest checkpoint to the end time stored in it.
     drift=${DRIFT:-0.01}
     step=${STEP:-4}
     max=${MAX_TIME:-24}
     while :; do
         "$BIN" sweep report "$RUNS" > /dev/null
-        awk -F, -v d="$drift" -v s="$step" -v m="$max" -v runs="$RUNS" -v bin="$BIN" '
+        awk -F, -v d="$drift" -v s="$step" -v m="$max" -v runs="$RUNS" '
+            NR > 1 && $10 == "interrupted" { printf "%s/%s -\n", runs, $1 }
             NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
             ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 {
-                printf "%s %s/%s %.6g\n", bin, runs, $1, $12 + s
-            }' "$RUNS/report/report.csv" | while read -r exe dir to; do
+                printf "%s/%s %.6g\n", runs, $1, $12 + s
+            }' "$RUNS/report/report.csv" | while read -r dir to; do
             ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
-            [ -n "$ck" ] && echo "exec $exe run --restart $ck --end-time $to"
+            every=$(grep -E " job $dir( |\$)" "$RUNS/jobs.txt" | sed -n 's/.*--checkpoint-every \([^ ]*\).*/\1/p')
+            [ -n "$ck" ] || continue
+            line="exec $BIN run --restart $ck${every:+ --checkpoint-every $every}"
+            [ "$to" = "-" ] && echo "$line" || echo "$line --end-time $to"
         done > "$RUNS/extend_jobs.txt"
         [ -s "$RUNS/extend_jobs.txt" ] || break
         nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/joblog_extend.txt" < "$RUNS/extend_jobs.txt" || true
@@ -178,10 +269,17 @@ report() {
     cp "$KEEP/report.csv" "$ROOT/validation/results/campaign.csv"
 }
 
+case $what in all|extend)
+    command -v parallel > /dev/null || {
+        echo "campaign.sh: GNU parallel runs the campaign's jobs and is not installed (Debian: apt-get install parallel)" >&2; exit 1; } ;;
+esac
+
 case $what in
     all)
         freeze
-        "$BIN" sweep plan "$SPEC" --out "$RUNS"
+        # planned by the work tree's magbed (it knows the spec's keys), run by the campaign's
+        (cd "$ROOT" && cargo build --release --bin magbed)
+        "${CARGO_TARGET_DIR:-$ROOT/target}/release/magbed" sweep plan "$SPEC" --out "$RUNS" --magbed "$BIN"
         restore
         settle reduced
         run reduced || true   # a failed run is reported by status and report, not fatal
@@ -199,5 +297,6 @@ case $what in
     extend) extend; collect ;;
     appendix_e) appendix_e ;;
     report) collect; report ;;
-    *) echo "campaign.sh: expected no argument, extend, appendix_e, collect or report, not $what" >&2; exit 2 ;;
+    park) park; collect ;;
+    *) echo "campaign.sh: expected no argument, extend, appendix_e, collect, report or park, not $what" >&2; exit 2 ;;
 esac

@@ -129,7 +129,7 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
                    seed: u64|
      -> Result<(), SweepError> {
         let bed = format!("{section}_seed{seed}");
-        let mut case = section_case(resolved, area, beads, seed);
+        let mut case = section_case(resolved, area, beads, seed, c.flow_lpm);
         if !beds.iter().any(|b| b.name == bed) {
             beds.push(bed_job(resolved, &bed, &case));
         }
@@ -242,17 +242,61 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
     })
 }
 
-/// The base case on a section of `area` (width × depth, m) with `beads` beads and `seed`:
-/// the column, the grid, the inventory, the end time, the outputs.
-fn section_case(resolved: &Resolved, area: [f64; 2], beads: usize, seed: u64) -> Case {
+/// The column height of the runs at `flow_lpm` on a section of `area` (width × depth, m)
+/// with `beads` beads, m: the spec's height, raised where the loosest bed of Table 5.1 at
+/// that flow rate would fill more than [`Section::max_fill`](super::spec::Section::max_fill)
+/// of it at its measured voidage, `h = N V_p / (A (1 − ε))`, to the fewest whole cells
+/// (a multiple of the cell ratio) that hold `h / max_fill`. Every condition of a flow rate
+/// gets the same column, whichever of them are planned.
+///
+/// ```
+/// # use magbed::sweep::{plan::column_height, spec::read_spec};
+/// let r = read_spec("", "spec.toml", std::path::Path::new(".")).unwrap();
+/// // 7800 beads of 2.63 mm on 0.04 × 0.02 m²: 0.0929 m of solid; at 14 LPM 0A (ε 0.824)
+/// // a 0.528 m bed, which needs 0.621 m at 85 %: 125 cells of 5 mm.
+/// assert!((column_height(&r, 14, [0.04, 0.02], 7800) - 0.625).abs() < 1e-12);
+/// // 10 LPM 5A (ε 0.755) needs 0.446 m: the thesis's 0.45 m holds it.
+/// assert_eq!(column_height(&r, 10, [0.04, 0.02], 7800), 0.45);
+/// ```
+pub fn column_height(resolved: &Resolved, flow_lpm: u32, area: [f64; 2], beads: usize) -> f64 {
+    let r = resolved.base.particles.radius;
+    let solid = beads as f64 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) / (area[0] * area[1]);
+    let loosest = crate::bed::experiment::table_5_1()
+        .iter()
+        .filter(|c| c.flow_lpm == flow_lpm)
+        .map(|c| c.voidage)
+        .fold(f64::NAN, f64::max);
+    if !loosest.is_finite() {
+        return resolved.height;
+    }
+    let need = solid / (1.0 - loosest) / resolved.spec.section.max_fill;
+    if need <= resolved.height {
+        return resolved.height;
+    }
+    let step = resolved.cell_ratio.max(1);
+    let cells = (need / resolved.cell_size - 1e-9).ceil() as usize;
+    cells.div_ceil(step) as f64 * step as f64 * resolved.cell_size
+}
+
+/// The base case on a section of `area` (width × depth, m) with `beads` beads and `seed`,
+/// for the conditions at `flow_lpm`: the column ([`column_height`]), the grid, the
+/// inventory, the end time, the outputs.
+fn section_case(
+    resolved: &Resolved,
+    area: [f64; 2],
+    beads: usize,
+    seed: u64,
+    flow_lpm: u32,
+) -> Case {
     let spec = &resolved.spec;
     let mut case = resolved.base.clone();
+    let height = column_height(resolved, flow_lpm, area, beads);
     let c = &mut case.column;
     c.width = area[0];
     c.depth = area[1];
-    c.height = resolved.height;
+    c.height = height;
     let cells = |l: f64| (l / resolved.cell_size).round() as usize;
-    c.cells = [cells(area[0]), cells(resolved.height), cells(area[1])];
+    c.cells = [cells(area[0]), cells(height), cells(area[1])];
     c.cell_ratio = resolved.cell_ratio;
     case.particles.count = beads;
     case.method.seed = seed;
@@ -546,6 +590,25 @@ pub fn plan_markdown(plan: &Plan, dir: &Path) -> String {
         plan.resolved.height,
         spec.section.beads_per_area
     );
+    let mut raised: Vec<(u32, f64)> = Vec::new();
+    for j in &plan.jobs {
+        let key = (j.condition.flow_lpm, j.case.column.height);
+        if key.1 != plan.resolved.height && !raised.contains(&key) {
+            raised.push(key);
+        }
+    }
+    if !raised.is_empty() {
+        let list: Vec<String> = raised
+            .iter()
+            .map(|(f, h)| format!("{f} LPM in {h} m"))
+            .collect();
+        let _ = writeln!(
+            md,
+            "Taller columns: a flow rate whose loosest bed of Table 5.1 would fill more than {} of the column at its measured voidage runs all its conditions in a column raised to hold it (`section.max_fill`; the settled bed is the same): {}.\n",
+            spec.section.max_fill,
+            list.join(", ")
+        );
+    }
     let d = dir.display();
     let _ = writeln!(md, "## Workflow\n");
     let _ = writeln!(

@@ -126,7 +126,20 @@ pub struct Section {
     /// by the area).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub particles: Option<usize>,
+    /// The largest share of the column's height a bed may fill at the measured voidage of
+    /// Table 5.1, `N V_p / (A (1 − ε)) ≤ max_fill · height`, in (0, 1]. A flow rate whose
+    /// loosest condition would fill more runs in a column raised to hold it (the same one
+    /// for every condition of that flow rate; [`crate::sweep::plan::column_height`]).
+    pub max_fill: f64,
 }
+
+/// The default [`Section::max_fill`]: a bed at the measured voidage fills at most 85 % of
+/// its column, so that its top, which rises and falls by a few per cent of its height,
+/// stays clear of the outlet. In the thesis's 0.45 m column with its 48 750 beads per
+/// 0.005 m² (App. B.4) the beds at 14 LPM would fill 88–117 % of it (ε 0.766–0.824); run
+/// there, the 0–10 A beds pressed against the outlet (the fluid carried 1.04–1.10 of their
+/// weight) and lost beads through it (validation/README.md).
+pub const MAX_FILL: f64 = 0.85;
 
 impl Default for Section {
     fn default() -> Self {
@@ -138,6 +151,7 @@ impl Default for Section {
             cell_ratio: None,
             beads_per_area: THESIS_BEADS_PER_AREA,
             particles: None,
+            max_fill: MAX_FILL,
         }
     }
 }
@@ -445,6 +459,13 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             "section.beads_per_area",
             s.beads_per_area.to_string(),
             "> 0 beads per m²".into(),
+        );
+    }
+    if !(s.max_fill > 0.0 && s.max_fill <= 1.0) {
+        bad(
+            "section.max_fill",
+            s.max_fill.to_string(),
+            "a share of the column's height in (0, 1]".into(),
         );
     }
     if s.particles == Some(0) {
