@@ -539,3 +539,78 @@ const SIM_TIME: f64 = 0.6;
 /// is 0.23 away), one the floor carries as the mirror's did, or one blown apart (ε above
 /// 0.81); the reduced and full sections of the campaign are where the model is tested.
 const NO_FIELD_TOLERANCE: f64 = 0.12;
+
+/// A report row of `case` with only the figures the headline reads: the height ratios from
+/// the 95 % height and the interior, and the drift.
+fn headline_row(
+    case: &str,
+    correction: bool,
+    ratios: (f64, f64),
+    drift: f64,
+) -> magbed::sweep::report::Row {
+    magbed::sweep::report::Row {
+        job: format!("reduced_{case}_{correction}"),
+        case: case.into(),
+        section: "reduced".into(),
+        correction,
+        seed: 2005,
+        flow_lpm: 8,
+        u0: 0.027,
+        b0: 0.0,
+        chain_strength: 0.0,
+        status: "completed".into(),
+        partial: false,
+        simulated_s: 8.0,
+        window: [6.0, 8.0],
+        voidage_measured: 0.68,
+        voidage_model: None,
+        voidage_height: None,
+        voidage_interior: None,
+        voidage_probe: None,
+        weight_carried: None,
+        bed_height: None,
+        height_drift: Some(drift),
+        height_ratio: Some(ratios.0),
+        height_ratio_se: None,
+        height_ratio_model: None,
+        height_ratio_interior: Some(ratios.1),
+    }
+}
+
+#[test]
+fn the_headline_counts_the_interiors_agreement_and_the_runs_that_hold_still() {
+    // Four corrected runs, by hand: A within 10 % by both estimators and still (drift
+    // 0.5 %); B within by the interior only (0.95) and still (−1 %: the bound counts);
+    // C within by the interior (1.09) but drifting (+3 %); D outside by both (0.85), still.
+    // Two uncorrected runs: E +20 % by the interior, +12 % by the height; F +15 %, +18 %.
+    let rows = vec![
+        headline_row("A", true, (0.97, 1.01), 0.005),
+        headline_row("B", true, (0.88, 0.95), -0.01),
+        headline_row("C", true, (0.85, 1.09), 0.03),
+        headline_row("D", true, (0.80, 0.85), 0.0),
+        headline_row("E", false, (1.12, 1.20), 0.0),
+        headline_row("F", false, (1.18, 1.15), 0.0),
+    ];
+    let h = report::headline(&rows, "reduced");
+    assert_eq!((h.corrected, h.corrected_within), (4, 1));
+    assert_eq!(h.interior_corrected_within, 3);
+    assert_eq!(
+        (h.steady_corrected, h.steady_interior_corrected_within),
+        (3, 2)
+    );
+    let (v, c) = h.interior_largest_over_expansion.unwrap();
+    assert!((v - 0.20).abs() < 1e-12 && c == "E");
+    let (v, c) = h.largest_over_expansion.unwrap();
+    assert!((v - 0.18).abs() < 1e-12 && c == "F");
+    let md = report::markdown(&report::Report {
+        rows,
+        missing: vec![],
+    });
+    assert!(
+        md.contains("3 of 4 completed conditions within 10 % of the measured bed height from the interior's voidage")
+            && md.contains("2 of the 3 that hold still")
+            && md.contains("from the 95 % height 1;")
+            && md.contains("the largest over-expansion from the interior's voidage +20.0 % at E (from the 95 % height +18.0 % at F)"),
+        "{md}"
+    );
+}

@@ -373,7 +373,16 @@ pub struct Headline {
     pub interior_corrected_within: usize,
     /// The largest over-expansion from the interior's voidage.
     pub interior_largest_over_expansion: Option<(f64, String)>,
+    /// Runs with the correction whose bed holds still (`|height_drift| ≤`
+    /// [`STEADY_DRIFT`]) and that have an interior height ratio.
+    pub steady_corrected: usize,
+    /// Of those, within 10 % of the measured height from the interior's voidage.
+    pub steady_interior_corrected_within: usize,
 }
+
+/// The largest `|height_drift|` of a run that counts as holding still: VALIDATION's "long
+/// enough that its bed height drifts ≤ 1 % across the averaging window".
+pub const STEADY_DRIFT: f64 = 0.01;
 
 /// The [`Headline`] of the rows of `section` (the first seed of each condition only; runs
 /// that have not reached their end time left out).
@@ -423,7 +432,20 @@ pub fn headline(rows: &[Row], section: &str) -> Headline {
             .filter(|r| r.correction && within(r, |r| r.height_ratio_interior))
             .count(),
         interior_largest_over_expansion: largest(|r| r.height_ratio_interior),
+        steady_corrected: chosen
+            .iter()
+            .filter(|r| r.correction && steady(r) && r.height_ratio_interior.is_some())
+            .count(),
+        steady_interior_corrected_within: chosen
+            .iter()
+            .filter(|r| r.correction && steady(r) && within(r, |r| r.height_ratio_interior))
+            .count(),
     }
+}
+
+/// Whether a run's bed holds still across its window ([`STEADY_DRIFT`]).
+fn steady(r: &Row) -> bool {
+    r.height_drift.is_some_and(|d| d.abs() <= STEADY_DRIFT)
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -550,24 +572,30 @@ pub fn markdown(report: &Report) -> String {
         let _ = writeln!(md, "## {section} section\n");
         let _ = writeln!(
             md,
-            "- with the correction: {} of {} completed conditions within {:.0} % of the measured bed height ({} from the interior's voidage; the steady-bed model: {} of them);",
-            h.corrected_within,
+            "- with the correction: {} of {} completed conditions within {:.0} % of the measured bed height from the interior's voidage (the headline: the experiment's ε is the bed interior's, read by the pressure probe); {} of the {} that hold still (|drift| ≤ {:.0} %); from the 95 % height {}; the steady-bed model: {} of them;",
+            h.interior_corrected_within,
             h.corrected,
             100.0 * AGREEMENT,
-            h.interior_corrected_within,
+            h.steady_interior_corrected_within,
+            h.steady_corrected,
+            100.0 * STEADY_DRIFT,
+            h.corrected_within,
             h.model_corrected_within
         );
         match (&h.largest_over_expansion, &h.model_largest_over_expansion) {
             (Some((v, c)), model) => {
+                let lead = match &h.interior_largest_over_expansion {
+                    Some((i, ic)) => format!(
+                        "from the interior's voidage {} at {ic} (from the 95 % height {} at {c})",
+                        pct(*i),
+                        pct(*v)
+                    ),
+                    None => format!("from the 95 % height {} at {c}", pct(*v)),
+                };
                 let _ = writeln!(
                     md,
-                    "- without it ({} runs with a field): the largest over-expansion {} at {c}{}{}.\n",
+                    "- without it ({} runs with a field): the largest over-expansion {lead}{}.\n",
                     h.uncorrected,
-                    pct(*v),
-                    h.interior_largest_over_expansion.as_ref().map_or(
-                        String::new(),
-                        |(i, ic)| format!(" (from the interior's voidage {} at {ic})", pct(*i))
-                    ),
                     model.as_ref().map_or(String::new(), |(m, mc)| format!(
                         " (the steady-bed model: {} at {mc})",
                         pct(*m)
