@@ -3,7 +3,7 @@
 # machine through GNU parallel, resumable across sessions and machines.
 #
 #   sh validation/campaign.sh            # all of it: build, plan, settle, run, collect, report
-#   sh validation/campaign.sh extend     # carry on the runs whose bed still drifts (> 1 %)
+#   sh validation/campaign.sh extend     # every job again: the runs whose bed still drifts (> 1 %) go on
 #   sh validation/campaign.sh appendix_e # App. E's maps at 8 LPM from the runs' checkpoints
 #   sh validation/campaign.sh collect    # copy the completed runs into validation/results/campaign/
 #   sh validation/campaign.sh report     # collect, then the report into validation/results/campaign/
@@ -23,7 +23,9 @@
 # - an interrupted job resumes from its checkpoint in RUNS; `park` keeps the newest checkpoint
 #   of each run still to go on under validation/results/campaign/parked/ for another machine,
 #   and a kept run that still drifts without its checkpoint here runs again from its start;
-# - the settled beds are settled again where missing (deterministic: the same bed).
+# - the settled beds are settled again where missing (deterministic: the same bed);
+# - each job is run to a bed that holds still before the next starts (`one`), so a session
+#   that ends leaves at most JOBS runs under way.
 set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 RUNS=${RUNS:-$ROOT/runs/campaign}
@@ -32,6 +34,9 @@ NICE=${NICE:-19}
 KEEP=$ROOT/validation/results/campaign
 SPEC=$ROOT/fixtures/sweep/good/campaign.toml
 BIN=$RUNS/bin/magbed
+drift=${DRIFT:-0.01}
+step=${STEP:-4}
+max=${MAX_TIME:-24}
 what=${1:-all}
 
 freeze() {
@@ -54,7 +59,7 @@ freeze() {
 
 drifting() {
     # whether kept run $1 still drifts (by the kept report) and would be carried on by extend
-    awk -F, -v j="$1" -v d="${DRIFT:-0.01}" -v s="${STEP:-4}" -v m="${MAX_TIME:-24}" '
+    awk -F, -v j="$1" -v d="$drift" -v s="$step" -v m="$max" '
         NR > 1 && $1 == j && $10 == "completed" && $11 == "false" && $27 != "" &&
         ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { found = 1 }
         END { exit !found }' "$KEEP/report.csv" 2>/dev/null
@@ -121,7 +126,7 @@ park() {
     pkill -TERM -f "^$BIN " 2>/dev/null || true
     while pgrep -f "^$BIN " > /dev/null; do sleep 1; done
     "$BIN" sweep report "$RUNS" > /dev/null
-    awk -F, -v d="${DRIFT:-0.01}" -v s="${STEP:-4}" -v m="${MAX_TIME:-24}" '
+    awk -F, -v d="$drift" -v s="$step" -v m="$max" '
         NR > 1 && ($10 == "interrupted" || $10 == "running") { print $1 }
         NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
         ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { print $1 }' "$RUNS/report/report.csv" > "$RUNS/park.txt"
@@ -170,37 +175,43 @@ run() {
     } > "$RUNS/jobs_ordered.txt"
     [ "$(wc -l < "$RUNS/jobs_ordered.txt")" -eq "$(wc -l < "$jobs")" ] || {
         echo "campaign.sh: jobs_ordered.txt does not hold every line of jobs.txt once" >&2; exit 1; }
-    grep -E "/$1_" "$RUNS/jobs_ordered.txt" > "$RUNS/jobs_$1.txt" || true
+    grep -E "/$1_" "$RUNS/jobs_ordered.txt" | sed 's/.* job \([^ ]*\).*/\1/' | while read -r dir; do
+        echo "RUNS='$RUNS' DRIFT=$drift STEP=$step MAX_TIME=$max sh '$ROOT/validation/campaign.sh' one '$dir'"
+    done > "$RUNS/jobs_$1.txt"
     nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/joblog_$1.txt" < "$RUNS/jobs_$1.txt"
 }
 
-extend() {
-    # Runs whose bed height still drifts more than DRIFT (default 0.01) across the window go
-    # on from their last checkpoint by STEP s (default 4), up to MAX_TIME s (default 24),
-    # until they hold still: VALIDATION's "long enough that the bed height drifts ≤ 1 %".
-    # An extension writes checkpoints at its job's interval (its jobs.txt line's
-    # --checkpoint-every), so the next one goes on from its end; an interrupted extension
-    # goes on from its newest checkpoint to the end time stored in it.
-    drift=${DRIFT:-0.01}
-    step=${STEP:-4}
-    max=${MAX_TIME:-24}
+one() {
+    # Job $1 (its folder) to its end: its jobs.txt line, then, while its bed height still
+    # drifts more than DRIFT (default 0.01) across the window, on from its last checkpoint
+    # by STEP s (default 4) up to MAX_TIME s (default 24): VALIDATION's "long enough that
+    # the bed height drifts ≤ 1 %". One run is done with before the next starts, so a
+    # session that ends leaves at most JOBS runs under way (`park`). The drift is the
+    # report's, of this job alone (a folder holding a link to it).
+    dir=$1
+    line=$(grep -E " job $dir( |\$)" "$RUNS/jobs.txt")
+    every=$(echo "$line" | sed -n 's/.*--checkpoint-every \([^ ]*\).*/\1/p')
+    sh -c "$line" || return 0   # a failed run is reported by status and report
+    alone=$RUNS/alone/$(basename "$dir")
+    mkdir -p "$alone"
+    ln -sfn "$dir" "$alone/$(basename "$dir")"
     while :; do
-        "$BIN" sweep report "$RUNS" > /dev/null
-        awk -F, -v d="$drift" -v s="$step" -v m="$max" -v runs="$RUNS" '
-            NR > 1 && $10 == "interrupted" { printf "%s/%s -\n", runs, $1 }
-            NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
-            ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 {
-                printf "%s/%s %.6g\n", runs, $1, $12 + s
-            }' "$RUNS/report/report.csv" | while read -r dir to; do
-            ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
-            every=$(grep -E " job $dir( |\$)" "$RUNS/jobs.txt" | sed -n 's/.*--checkpoint-every \([^ ]*\).*/\1/p')
-            [ -n "$ck" ] || continue
-            line="exec $BIN run --restart $ck${every:+ --checkpoint-every $every}"
-            [ "$to" = "-" ] && echo "$line" || echo "$line --end-time $to"
-        done > "$RUNS/extend_jobs.txt"
-        [ -s "$RUNS/extend_jobs.txt" ] || break
-        nice -n "$NICE" parallel -j "$JOBS" --joblog "$RUNS/joblog_extend.txt" < "$RUNS/extend_jobs.txt" || true
+        "$BIN" sweep report "$alone" > /dev/null
+        to=$(awk -F, -v d="$drift" -v s="$step" -v m="$max" '
+            NR == 2 && $10 == "completed" && $11 == "false" && $27 != "" &&
+            ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { printf "%.6g\n", $12 + s }
+        ' "$alone/report/report.csv")
+        [ -n "$to" ] || return 0   # steady, at MAX_TIME, failed or stopped by a signal
+        ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+        [ -n "$ck" ] || return 0
+        "$BIN" run --restart "$ck" ${every:+--checkpoint-every "$every"} --end-time "$to" || return 0
     done
+}
+
+extend() {
+    # every job through `one` again: those whose bed still drifts go on, the others are done
+    run reduced || true
+    run full || true
 }
 
 appendix_e() {
@@ -241,6 +252,11 @@ appendix_e() {
         --title "App. E at 8 LPM: chain signature against B0 (T)" --out "$out/signature.png"
 }
 
+simulated() {
+    # the simulated time in run folder $1's summary.json, s
+    sed -n 's/^  "time": *\([0-9.eE+-]*\),*$/\1/p' "$1/summary.json"
+}
+
 collect() {
     mkdir -p "$KEEP/runs"
     for dir in "$RUNS"/*/; do
@@ -249,6 +265,12 @@ collect() {
         grep -q '"status": *"completed"' "$dir/summary.json" || continue
         dest=$KEEP/runs/$job
         [ -f "$dest/summary.json" ] && cmp -s "$dir/summary.json" "$dest/summary.json" && continue
+        # the same final state (a run again from its start, deterministic): the kept one stays
+        [ -f "$dest/summary.json" ] && [ "$(grep '"state_sha256"' "$dir/summary.json")" = "$(grep '"state_sha256"' "$dest/summary.json")" ] && continue
+        # a run again from its start does not replace its kept longer self until it is past it
+        if [ -f "$dest/summary.json" ] && [ "$(awk -v a="$(simulated "$dir")" -v b="$(simulated "$dest")" 'BEGIN { print (a < b) }')" = 1 ]; then
+            continue
+        fi
         mkdir -p "$dest"
         cp "$dir/case.toml" "$dir/summary.json" "$dest/"
         gzip -9n < "$dir/timeseries.csv" > "$dest/timeseries.csv.gz"
@@ -269,7 +291,7 @@ report() {
     cp "$KEEP/report.csv" "$ROOT/validation/results/campaign.csv"
 }
 
-case $what in all|extend)
+case $what in all|extend|one)
     command -v parallel > /dev/null || {
         echo "campaign.sh: GNU parallel runs the campaign's jobs and is not installed (Debian: apt-get install parallel)" >&2; exit 1; } ;;
 esac
@@ -282,19 +304,17 @@ case $what in
         "${CARGO_TARGET_DIR:-$ROOT/target}/release/magbed" sweep plan "$SPEC" --out "$RUNS" --magbed "$BIN"
         restore
         settle reduced
-        run reduced || true   # a failed run is reported by status and report, not fatal
-        collect
-        extend
+        run reduced || true   # each run to a bed that holds still (one); a failed run is reported by status and report
         collect
         appendix_e
         settle full           # the full section last: its bed alone settles for about 30 min
         run full || true
-        extend
         collect
         report
         ;;
     collect) collect ;;
     extend) extend; collect ;;
+    one) one "$2" ;;
     appendix_e) appendix_e ;;
     report) collect; report ;;
     park) park; collect ;;
