@@ -25,7 +25,7 @@ use magbed::oracle::npy::{self, Array};
 use magbed::run::coupled::Coupled;
 
 mod common;
-use common::stage::{bits, histories, run_stage, vbits, vectors, write_case};
+use common::stage::{bits, run_stage, vbits, write_bead_state, write_case};
 
 fn case(integrator: Integrator, implicit_drag: bool) -> Case {
     let mut case = Case::default_case();
@@ -37,23 +37,7 @@ fn case(integrator: Integrator, implicit_drag: bool) -> Case {
 
 /// The coupled step's inputs of the state of `run` into `input`.
 fn write_state(input: &Path, case: &Case, run: &Coupled) {
-    write_case(input, case);
-    let engine = run.engine();
-    let st = engine.state();
-    npy::write(input, "positions", &vectors(st.positions())).unwrap();
-    npy::write(input, "velocities", &vectors(st.velocities())).unwrap();
-    npy::write(input, "spins", &vectors(st.spins())).unwrap();
-    let (pairs, springs, walls) = histories(engine);
-    npy::write(input, "pairs", &pairs).unwrap();
-    npy::write(input, "springs", &springs).unwrap();
-    npy::write(input, "wall_springs", &walls).unwrap();
-    if let Some((a, alpha, v)) = st.previous_step()
-        && engine.config().integrator == Integrator::AdamsBashforth2
-    {
-        npy::write(input, "previous_acceleration", &vectors(a)).unwrap();
-        npy::write(input, "previous_angular_acceleration", &vectors(alpha)).unwrap();
-        npy::write(input, "previous_velocity", &vectors(v)).unwrap();
-    }
+    write_bead_state(input, case, run.engine());
     let s = &run.fluid().state;
     let put = |name: &str, f: &magbed::fluid::Field| {
         npy::write(input, name, &Array::new(&f.dims, f.data.clone())).unwrap()

@@ -20,7 +20,9 @@ use magbed::oracle::npy::{self, Array};
 use magbed::particles::{Domain, Engine, SplitMix64, state::random_without_overlap};
 
 mod common;
-use common::stage::{bits, dir, histories, rows, run_stage, stage, vbits, vectors, write_case};
+use common::stage::{
+    bits, dir, rows, run_stage, stage, vbits, vectors, write_bead_state, write_case,
+};
 
 fn case(integrator: Integrator) -> Case {
     let mut case = Case::default_case();
@@ -56,22 +58,7 @@ fn settled(case: &Case, steps: u64) -> Engine {
 /// Writes the state of `engine` (positions, velocities, spins, histories, and for dem_step
 /// the external force, torque and drag coefficient) into `input`.
 fn write_state(input: &Path, case: &Case, engine: &mut Engine) {
-    write_case(input, case);
-    let st = engine.state();
-    npy::write(input, "positions", &vectors(st.positions())).unwrap();
-    npy::write(input, "velocities", &vectors(st.velocities())).unwrap();
-    npy::write(input, "spins", &vectors(st.spins())).unwrap();
-    let (pairs, springs, walls) = histories(engine);
-    npy::write(input, "pairs", &pairs).unwrap();
-    npy::write(input, "springs", &springs).unwrap();
-    npy::write(input, "wall_springs", &walls).unwrap();
-    if let Some((a, alpha, v)) = engine.state().previous_step()
-        && engine.config().integrator == Integrator::AdamsBashforth2
-    {
-        npy::write(input, "previous_acceleration", &vectors(a)).unwrap();
-        npy::write(input, "previous_angular_acceleration", &vectors(alpha)).unwrap();
-        npy::write(input, "previous_velocity", &vectors(v)).unwrap();
-    }
+    write_bead_state(input, case, engine);
     let k = engine.implicit_drag_mut().to_vec();
     let (f, t) = engine.external_mut();
     npy::write(input, "external_force", &vectors(f)).unwrap();

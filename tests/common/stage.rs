@@ -7,7 +7,8 @@ use std::process::Command;
 
 use magbed::Vec3;
 use magbed::case::Case;
-use magbed::oracle::npy::Array;
+use magbed::integrators::Integrator;
+use magbed::oracle::npy::{self, Array};
 use magbed::particles::Engine;
 
 /// A fresh, empty folder for the stage test `tag` of this process.
@@ -72,6 +73,28 @@ pub fn run_stage(name: &str, input: &Path, output: &Path) {
 pub fn write_case(input: &Path, case: &Case) {
     std::fs::create_dir_all(input).unwrap();
     std::fs::write(input.join("case.toml"), toml::to_string(case).unwrap()).unwrap();
+}
+
+/// The state of the beads of `engine` into `input`, as every bead stage reads it: `case`,
+/// `positions`, `velocities`, `spins`, the contact histories ([`histories`]) and, under
+/// Adams–Bashforth 2 after a first step, the previous step's accelerations and velocities.
+pub fn write_bead_state(input: &Path, case: &Case, engine: &Engine) {
+    write_case(input, case);
+    let st = engine.state();
+    npy::write(input, "positions", &vectors(st.positions())).unwrap();
+    npy::write(input, "velocities", &vectors(st.velocities())).unwrap();
+    npy::write(input, "spins", &vectors(st.spins())).unwrap();
+    let (pairs, springs, walls) = histories(engine);
+    npy::write(input, "pairs", &pairs).unwrap();
+    npy::write(input, "springs", &springs).unwrap();
+    npy::write(input, "wall_springs", &walls).unwrap();
+    if let Some((a, alpha, v)) = st.previous_step()
+        && engine.config().integrator == Integrator::AdamsBashforth2
+    {
+        npy::write(input, "previous_acceleration", &vectors(a)).unwrap();
+        npy::write(input, "previous_angular_acceleration", &vectors(alpha)).unwrap();
+        npy::write(input, "previous_velocity", &vectors(v)).unwrap();
+    }
 }
 
 /// The engine's non-zero pair histories as `pairs`, `springs` (array indices, i < j, δ_t seen
