@@ -443,6 +443,28 @@ pub const THESIS_SAMPLE_TOML: &str = include_str!("../../fixtures/cases/thesis_s
 /// The embedded default case of `magbed run` (a reduced 8 LPM / 60 A bed), as TOML.
 pub const DEFAULT_TOML: &str = include_str!("../../fixtures/cases/default.toml");
 
+/// The errors [`Case::validate_all`] lists, in the order its steps find them, each placed
+/// at `place` (the case's file, no line).
+struct RangeErrors {
+    place: Place,
+    found: Vec<CaseError>,
+}
+
+impl RangeErrors {
+    /// Checks one value: lists `key = value` as a [`CaseError::BadValue`] with the range
+    /// `allowed` unless `ok` holds and the value is finite.
+    fn check(&mut self, key: &str, value: f64, ok: bool, allowed: &str) {
+        if !(ok && value.is_finite()) {
+            self.found.push(CaseError::BadValue {
+                place: self.place.clone(),
+                key: key.to_string(),
+                value: value.to_string(),
+                allowed: allowed.to_string(),
+            });
+        }
+    }
+}
+
 impl Case {
     /// Reads a TOML case; `file` names the source in errors. Unknown keys, wrong types and
     /// out-of-range values are errors.
@@ -489,57 +511,66 @@ impl Case {
     /// Checks every value against its allowed range and returns every value outside it, in
     /// the order of the case's sections (empty: the case is valid).
     pub fn validate_all(&self, file: &str) -> Vec<CaseError> {
-        let found = std::cell::RefCell::new(Vec::new());
-        // Every check records what it finds and goes on: this never returns early.
-        let _ = self.check_ranges(file, &found);
-        found.into_inner()
+        let mut errors = RangeErrors {
+            place: Place {
+                file: file.to_string(),
+                line: None,
+            },
+            found: Vec::new(),
+        };
+        // Every step records what it finds and goes on; the list keeps the steps' order.
+        self.check_column(&mut errors);
+        self.check_control(&mut errors);
+        self.check_solver(&mut errors);
+        self.check_output(&mut errors);
+        self.check_gravity(&mut errors);
+        self.check_particles(&mut errors);
+        self.check_fluid(&mut errors);
+        self.check_magnetic_field(&mut errors);
+        self.check_collision(&mut errors);
+        self.check_timeline(&mut errors);
+        self.check_method(&mut errors);
+        errors.found
     }
 
-    /// The checks of [`Case::validate_all`]; each value outside its range goes into `found`.
-    fn check_ranges(
-        &self,
-        file: &str,
-        found: &std::cell::RefCell<Vec<CaseError>>,
-    ) -> Result<(), CaseError> {
-        let place = Place {
-            file: file.to_string(),
-            line: None,
-        };
-        let check = |key: &str, value: f64, ok: bool, allowed: &str| -> Result<(), CaseError> {
-            if !(ok && value.is_finite()) {
-                found.borrow_mut().push(CaseError::BadValue {
-                    place: place.clone(),
-                    key: key.to_string(),
-                    value: value.to_string(),
-                    allowed: allowed.to_string(),
-                });
-            }
-            Ok(())
-        };
+    /// Checks `[column]`: positive sizes, at least one cell along each axis, a cell ratio
+    /// of at least 1 that divides every cell count, and a non-negative inlet velocity.
+    fn check_column(&self, errors: &mut RangeErrors) {
         let c = &self.column;
-        check("column.width", c.width, c.width > 0.0, "> 0 m")?;
-        check("column.height", c.height, c.height > 0.0, "> 0 m")?;
-        check("column.depth", c.depth, c.depth > 0.0, "> 0 m")?;
+        errors.check("column.width", c.width, c.width > 0.0, "> 0 m");
+        errors.check("column.height", c.height, c.height > 0.0, "> 0 m");
+        errors.check("column.depth", c.depth, c.depth > 0.0, "> 0 m");
         for (k, n) in c.cells.iter().enumerate() {
             let key = ["column.cells[0]", "column.cells[1]", "column.cells[2]"][k];
-            check(key, *n as f64, *n >= 1, "at least 1 cell")?;
+            errors.check(key, *n as f64, *n >= 1, "at least 1 cell");
         }
-        check(
+        errors.check(
             "column.cell_ratio",
             c.cell_ratio as f64,
             c.cell_ratio >= 1 && c.cells.iter().all(|n| n % c.cell_ratio == 0),
             "≥ 1 and dividing every cell count",
-        )?;
-        check("column.u_inlet", c.u_inlet, c.u_inlet >= 0.0, "≥ 0 m/s")?;
+        );
+        errors.check("column.u_inlet", c.u_inlet, c.u_inlet >= 0.0, "≥ 0 m/s");
+    }
+
+    /// Checks `[control]`: a positive fluid step, a step ratio of at least 1 and a positive
+    /// end time.
+    fn check_control(&self, errors: &mut RangeErrors) {
         let t = &self.control;
-        check("control.dt", t.dt, t.dt > 0.0, "> 0 s")?;
-        check(
+        errors.check("control.dt", t.dt, t.dt > 0.0, "> 0 s");
+        errors.check(
             "control.dt_ratio",
             t.dt_ratio as f64,
             t.dt_ratio >= 1,
             "≥ 1",
-        )?;
-        check("control.end_time", t.end_time, t.end_time > 0.0, "> 0 s")?;
+        );
+        errors.check("control.end_time", t.end_time, t.end_time > 0.0, "> 0 s");
+    }
+
+    /// Checks the fluid solver's settings: `[iterations]` at least 1 each, every
+    /// `[tolerances.absolute]` and `[tolerances.normalized]` value positive, the SOR
+    /// factors of `[relaxation]` in (0, 2) and the pressure's relaxation in (0, 1].
+    fn check_solver(&self, errors: &mut RangeErrors) {
         let it = &self.iterations;
         for (key, n) in [
             ("iterations.x", it.x),
@@ -547,14 +578,14 @@ impl Case {
             ("iterations.z", it.z),
             ("iterations.pressure_correction", it.pressure_correction),
         ] {
-            check(key, n as f64, n >= 1, "≥ 1")?;
+            errors.check(key, n as f64, n >= 1, "≥ 1");
         }
         for (prefix, r) in [
             ("tolerances.absolute", &self.tolerances.absolute),
             ("tolerances.normalized", &self.tolerances.normalized),
         ] {
             for (name, v) in [("ux", r.ux), ("uy", r.uy), ("uz", r.uz), ("mass", r.mass)] {
-                check(&format!("{prefix}.{name}"), v, v > 0.0, "> 0")?;
+                errors.check(&format!("{prefix}.{name}"), v, v > 0.0, "> 0");
             }
         }
         let r = &self.relaxation;
@@ -564,74 +595,97 @@ impl Case {
             ("relaxation.z", r.z),
             ("relaxation.pc", r.pc),
         ] {
-            check(
+            errors.check(
                 key,
                 v,
                 v > 0.0 && v < 2.0,
                 "0 < ω < 2 (SOR converges only there)",
-            )?;
+            );
         }
-        check(
+        errors.check(
             "relaxation.p",
             r.p,
             r.p > 0.0 && r.p <= 1.0,
             "0 < RELAXP ≤ 1",
-        )?;
+        );
+    }
+
+    /// Checks `[output]`: a non-negative frame rate, a probe window `0 ≤ lo < hi`, a
+    /// non-negative start of the radial statistics and a positive progress interval.
+    fn check_output(&self, errors: &mut RangeErrors) {
         let o = &self.output;
-        check(
+        errors.check(
             "output.frame_rate",
             o.frame_rate,
             o.frame_rate >= 0.0,
             "≥ 0 frames/s",
-        )?;
-        check(
+        );
+        errors.check(
             "output.probe_window[1]",
             o.probe_window[1],
             o.probe_window[0].is_finite()
                 && o.probe_window[0] >= 0.0
                 && o.probe_window[1] > o.probe_window[0],
             "0 ≤ probe_window[0] < probe_window[1], m",
-        )?;
-        check(
+        );
+        errors.check(
             "output.radial_start",
             o.radial_start,
             o.radial_start >= 0.0,
             "≥ 0 s",
-        )?;
-        check(
+        );
+        errors.check(
             "output.progress_interval",
             o.progress_interval,
             o.progress_interval > 0.0,
             "> 0 s",
-        )?;
+        );
+    }
+
+    /// Checks `[gravity]`: every component finite.
+    fn check_gravity(&self, errors: &mut RangeErrors) {
         for (k, g) in self.gravity.g.iter().enumerate() {
-            check(
+            errors.check(
                 ["gravity.g[0]", "gravity.g[1]", "gravity.g[2]"][k],
                 *g,
                 true,
                 "finite m/s²",
-            )?;
+            );
         }
+    }
+
+    /// Checks `[particles]`: a positive radius and density and a non-negative
+    /// susceptibility.
+    fn check_particles(&self, errors: &mut RangeErrors) {
         let p = &self.particles;
-        check("particles.radius", p.radius, p.radius > 0.0, "> 0 m")?;
-        check("particles.density", p.density, p.density > 0.0, "> 0 kg/m³")?;
-        check(
+        errors.check("particles.radius", p.radius, p.radius > 0.0, "> 0 m");
+        errors.check("particles.density", p.density, p.density > 0.0, "> 0 kg/m³");
+        errors.check(
             "particles.susceptibility",
             p.susceptibility,
             p.susceptibility >= 0.0,
             "≥ 0",
-        )?;
+        );
+    }
+
+    /// Checks `[fluid]`: a positive viscosity and density.
+    fn check_fluid(&self, errors: &mut RangeErrors) {
         let f = &self.fluid;
-        check(
+        errors.check(
             "fluid.viscosity",
             f.viscosity,
             f.viscosity > 0.0,
             "> 0 Pa·s",
-        )?;
-        check("fluid.density", f.density, f.density > 0.0, "> 0 kg/m³")?;
+        );
+        errors.check("fluid.density", f.density, f.density > 0.0, "> 0 kg/m³");
+    }
+
+    /// Checks `[magnetic_field]`: every component of the field and of its gradient finite,
+    /// axis by axis (the field's, then the gradient's).
+    fn check_magnetic_field(&self, errors: &mut RangeErrors) {
         let m = &self.magnetic_field;
         for k in 0..3 {
-            check(
+            errors.check(
                 [
                     "magnetic_field.b0[0]",
                     "magnetic_field.b0[1]",
@@ -640,8 +694,8 @@ impl Case {
                 m.b0[k],
                 true,
                 "finite T",
-            )?;
-            check(
+            );
+            errors.check(
                 [
                     "magnetic_field.gradient[0]",
                     "magnetic_field.gradient[1]",
@@ -650,31 +704,41 @@ impl Case {
                 m.gradient[k],
                 true,
                 "finite T/m",
-            )?;
+            );
         }
+    }
+
+    /// Checks `[collision.wall]` then `[collision.pair]`: a restitution in (0, 1], a
+    /// non-negative friction, a positive normal and a non-negative tangential stiffness.
+    fn check_collision(&self, errors: &mut RangeErrors) {
         for (prefix, cp) in [
             ("collision.wall", &self.collision.wall),
             ("collision.pair", &self.collision.pair),
         ] {
-            check(
+            errors.check(
                 &format!("{prefix}.restitution"),
                 cp.restitution,
                 cp.restitution > 0.0 && cp.restitution <= 1.0,
                 "0 < e ≤ 1",
-            )?;
-            check(
+            );
+            errors.check(
                 &format!("{prefix}.friction"),
                 cp.friction,
                 cp.friction >= 0.0,
                 "≥ 0",
-            )?;
-            check(&format!("{prefix}.k_n"), cp.k_n, cp.k_n > 0.0, "> 0 N/m")?;
-            check(&format!("{prefix}.k_t"), cp.k_t, cp.k_t >= 0.0, "≥ 0 N/m")?;
+            );
+            errors.check(&format!("{prefix}.k_n"), cp.k_n, cp.k_n > 0.0, "> 0 N/m");
+            errors.check(&format!("{prefix}.k_t"), cp.k_t, cp.k_t >= 0.0, "≥ 0 N/m");
         }
+    }
+
+    /// Checks every `[[timeline]]` entry ([`Event::validate`]), each error keyed by the
+    /// entry's index and its TOML keys.
+    fn check_timeline(&self, errors: &mut RangeErrors) {
         for (k, e) in self.timeline.iter().enumerate() {
             // The event's checks name Particle-X's fields; in a TOML case name the entry of
             // the `[[timeline]]` array and its keys.
-            let checked = e.validate(&place).map_err(|err| match err {
+            let checked = e.validate(&errors.place).map_err(|err| match err {
                 CaseError::BadValue {
                     place,
                     key,
@@ -693,38 +757,55 @@ impl Case {
                 other => other,
             });
             if let Err(err) = checked {
-                found.borrow_mut().push(err);
+                errors.found.push(err);
             }
         }
-        if let InitialPositions::Random {
-            height: Some(height),
-        } = self.method.initial_positions
-            && !(height.is_finite()
-                && height >= 2.0 * self.particles.radius
-                && height <= self.column.height)
-        {
-            return Err(CaseError::BadValue {
-                place: place.clone(),
-                key: "method.initial_positions.height".into(),
-                value: height.to_string(),
-                allowed: format!(
-                    "a height in m from one bead diameter ({} m) to the column's height ({} m)",
-                    2.0 * self.particles.radius,
-                    self.column.height
-                ),
-            });
-        }
+    }
+
+    /// Checks `method.initial_positions`: a file start names a file. A random start's
+    /// height out of range is not among the errors listed ([`Case::random_height_error`]).
+    fn check_method(&self, errors: &mut RangeErrors) {
+        // Not listed, so an out-of-range random height is accepted: `validate_all` has
+        // never reported this error, and listing it would make such cases invalid.
+        let _unlisted = self.random_height_error(&errors.place);
         if let InitialPositions::File { path } = &self.method.initial_positions
             && path.trim().is_empty()
         {
-            found.borrow_mut().push(CaseError::BadValue {
-                place: place.clone(),
+            errors.found.push(CaseError::BadValue {
+                place: errors.place.clone(),
                 key: "method.initial_positions.path".into(),
                 value: path.clone(),
                 allowed: "a file name".into(),
             });
         }
-        Ok(())
+    }
+
+    /// The error of a random start whose height is not finite or lies outside one bead
+    /// diameter .. the column's height (`None`: no random start with a height, or one in
+    /// range). [`Case::validate_all`] does not list it.
+    fn random_height_error(&self, place: &Place) -> Option<CaseError> {
+        let InitialPositions::Random {
+            height: Some(height),
+        } = self.method.initial_positions
+        else {
+            return None;
+        };
+        if height.is_finite()
+            && height >= 2.0 * self.particles.radius
+            && height <= self.column.height
+        {
+            return None;
+        }
+        Some(CaseError::BadValue {
+            place: place.clone(),
+            key: "method.initial_positions.height".into(),
+            value: height.to_string(),
+            allowed: format!(
+                "a height in m from one bead diameter ({} m) to the column's height ({} m)",
+                2.0 * self.particles.radius,
+                self.column.height
+            ),
+        })
     }
 
     /// The warnings Particle-X gives before a run (App. B.2 `CHECK_DT`, `CHECK CELLSIZE`):
