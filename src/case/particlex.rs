@@ -371,60 +371,110 @@ pub fn read_input_file(path: &std::path::Path) -> Result<ParticlexCase, CaseErro
 /// Reads Particle-X's input file text (App. B.4); `file` names it in errors. A timeline is
 /// read separately ([`super::Timeline::from_particlex`]) and put into `case.timeline`.
 pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
-    let mut table = Table::new();
-    let mut notes = Vec::new();
-    let mut seen: Vec<&'static str> = Vec::new();
-    let mut positions_from_file = false;
-    // Where each case value came from (case key, Particle-X key, line): a range error of
-    // the case validation is reported at the Particle-X key and line that set it.
-    let mut origin: Vec<(&'static str, &'static str, Place)> = Vec::new();
+    let mut keys = InputKeys::default();
     let mut section: Option<String> = None;
     for (place, line) in content_lines(text, file) {
         if let Some(name) = line.strip_prefix('[') {
-            let Some(name) = name.strip_suffix(']') else {
-                return Err(CaseError::Syntax {
-                    place,
-                    text: line.to_string(),
-                    expected: "[Section Name]".into(),
-                });
-            };
-            let name = name.trim();
-            if !KEYS.iter().any(|(s, _, _)| s.eq_ignore_ascii_case(name)) {
-                let mut sections: Vec<&str> = KEYS.iter().map(|(s, _, _)| *s).collect();
-                sections.dedup();
-                return Err(CaseError::UnknownKey {
-                    place,
-                    key: format!("[{name}]"),
-                    allowed: sections.join(", "),
-                });
-            }
-            section = Some(name.to_string());
-            continue;
+            section = Some(section_header(name, line, place)?);
+        } else {
+            keys.read_line(section.as_deref(), line, place)?;
         }
+    }
+    check_required(&keys.seen, file)?;
+    let case = assemble_case(keys.table, &keys.origin, file)?;
+    Ok(ParticlexCase {
+        case,
+        notes: keys.notes,
+        positions_from_file: keys.positions_from_file,
+    })
+}
+
+/// What the `KEY = VALUE` lines of a Particle-X input have given so far.
+#[derive(Default)]
+struct InputKeys {
+    /// The case's values at their TOML paths.
+    table: Table,
+    /// One line per accepted-but-unused key.
+    notes: Vec<String>,
+    /// The keys read, by their names in [`KEYS`].
+    seen: Vec<&'static str>,
+    /// Whether `CHOICEPARTICLEPOSITION = 3` was given.
+    positions_from_file: bool,
+    /// Where each case value came from (case key, Particle-X key, line): a range error of
+    /// the case validation is reported at the Particle-X key and line that set it.
+    origin: Vec<(&'static str, &'static str, Place)>,
+}
+
+/// Checks a `[Section]` header (`name`: the `line` after its `[`): closed by `]` and naming
+/// a section of [`KEYS`], without regard to case. Returns the name, trimmed.
+fn section_header(name: &str, line: &str, place: Place) -> Result<String, CaseError> {
+    let Some(name) = name.strip_suffix(']') else {
+        return Err(CaseError::Syntax {
+            place,
+            text: line.to_string(),
+            expected: "[Section Name]".into(),
+        });
+    };
+    let name = name.trim();
+    if !KEYS.iter().any(|(s, _, _)| s.eq_ignore_ascii_case(name)) {
+        let mut sections: Vec<&str> = KEYS.iter().map(|(s, _, _)| *s).collect();
+        sections.dedup();
+        return Err(CaseError::UnknownKey {
+            place,
+            key: format!("[{name}]"),
+            allowed: sections.join(", "),
+        });
+    }
+    Ok(name.to_string())
+}
+
+/// Checks that `key` is a key of `section` in [`KEYS`] (both without regard to case);
+/// returns its name there and its target, else the error listing the section's keys.
+fn find_key(
+    section: &str,
+    key: String,
+    place: &Place,
+) -> Result<(&'static str, Target), CaseError> {
+    let found = KEYS
+        .iter()
+        .find(|(s, k, _)| s.eq_ignore_ascii_case(section) && k.eq_ignore_ascii_case(&key));
+    match found {
+        Some((_, canonical, target)) => Ok((canonical, *target)),
+        None => {
+            let allowed: Vec<&str> = KEYS
+                .iter()
+                .filter(|(s, _, _)| s.eq_ignore_ascii_case(section))
+                .map(|(_, k, _)| *k)
+                .collect();
+            Err(CaseError::UnknownKey {
+                place: place.clone(),
+                key,
+                allowed: format!("in [{section}]: {}", allowed.join(", ")),
+            })
+        }
+    }
+}
+
+impl InputKeys {
+    /// Reads one `KEY = VALUE` line under `section` into the case. Errors, in this order:
+    /// a line that is not `KEY = VALUE`, a key before any section header, a key not in its
+    /// section, a key given twice, a value its target does not accept.
+    fn read_line(
+        &mut self,
+        section: Option<&str>,
+        line: &str,
+        place: Place,
+    ) -> Result<(), CaseError> {
         let (key, value) = split_key_value(line, &place)?;
-        let Some(current) = section.as_deref() else {
+        let Some(current) = section else {
             return Err(CaseError::Syntax {
                 place,
                 text: line.to_string(),
                 expected: "a [Section] header before the first key".into(),
             });
         };
-        let Some((_, canonical, target)) = KEYS
-            .iter()
-            .find(|(s, k, _)| s.eq_ignore_ascii_case(current) && k.eq_ignore_ascii_case(&key))
-        else {
-            let allowed: Vec<&str> = KEYS
-                .iter()
-                .filter(|(s, _, _)| s.eq_ignore_ascii_case(current))
-                .map(|(_, k, _)| *k)
-                .collect();
-            return Err(CaseError::UnknownKey {
-                place,
-                key,
-                allowed: format!("in [{current}]: {}", allowed.join(", ")),
-            });
-        };
-        if seen.contains(canonical) {
+        let (canonical, target) = find_key(current, key, &place)?;
+        if self.seen.contains(&canonical) {
             return Err(CaseError::BadValue {
                 place,
                 key: canonical.to_string(),
@@ -432,96 +482,147 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
                 allowed: "each key once".into(),
             });
         }
-        seen.push(canonical);
-        let bad = |allowed: &str| CaseError::BadValue {
-            place: place.clone(),
-            key: canonical.to_string(),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
+        self.seen.push(canonical);
+        let given = Given {
+            canonical,
+            value,
+            place: &place,
         };
-        let real = || parse_real(value).ok_or_else(|| bad("a real number"));
-        let count = || {
-            value
-                .trim()
-                .parse::<u64>()
-                .ok()
-                .and_then(|c| i64::try_from(c).ok())
-                .ok_or_else(|| bad("a non-negative integer"))
-        };
-        let logical = || parse_logical(value).ok_or_else(|| bad(".TRUE. or .FALSE. (.T, .F)"));
-        if let Target::Real(path) | Target::Count(path) | Target::Logical(path) = *target {
-            origin.push((path, canonical, place.clone()));
+        if let Target::Real(path) | Target::Count(path) | Target::Logical(path) = target {
+            self.origin.push((path, canonical, place.clone()));
         }
-        match *target {
-            Target::Real(path) => set(&mut table, path, Value::Float(real()?)),
-            Target::Count(path) => set(&mut table, path, Value::Integer(count()?)),
-            Target::Logical(path) => set(&mut table, path, Value::Boolean(logical()?)),
-            Target::Ignored(why) => notes.push(format!("{canonical} = {value} ({why})")),
-            Target::Special => match *canonical {
-                "CHOICEPARTICLEPOSITION" => {
-                    let kind = match count()? {
-                        1 => "close-pack",
-                        2 => "random",
-                        3 => {
-                            positions_from_file = true;
-                            notes.push(format!(
-                                "{canonical} = 3: positions from INPUTPARTLOC.TXT if it exists, else close pack (App. B.2); give method.initial_positions in a TOML case to read a file"
-                            ));
-                            "close-pack"
-                        }
-                        _ => {
-                            return Err(bad(
-                                "1 (close pack), 2 (random in the bed volume) or 3 (from INPUTPARTLOC.TXT)",
-                            ));
-                        }
-                    };
-                    let mut t = Table::new();
-                    t.insert("kind".into(), Value::String(kind.into()));
-                    set(&mut table, "method.initial_positions", Value::Table(t));
-                }
-                "CHOICEPMINTEGRATION" => {
-                    let name = match count()? {
-                        1 => "euler",
-                        2 => "adams-bashforth2",
-                        _ => return Err(bad("1 (forward Euler) or 2 (Adams–Bashforth 2)")),
-                    };
-                    set(&mut table, "method.integrator", Value::String(name.into()));
-                }
-                "RANDOMIZE" => {
-                    if logical()? {
-                        return Err(bad(
-                            ".FALSE. (a clock-based seed makes runs irreproducible; set method.seed in a TOML case instead)",
+        match target {
+            Target::Real(path) => set(&mut self.table, path, Value::Float(given.real()?)),
+            Target::Count(path) => set(&mut self.table, path, Value::Integer(given.count()?)),
+            Target::Logical(path) => {
+                set(&mut self.table, path, Value::Boolean(given.logical()?));
+            }
+            Target::Ignored(why) => self.notes.push(format!("{canonical} = {value} ({why})")),
+            Target::Special => self.read_special(&given)?,
+        }
+        Ok(())
+    }
+
+    /// Reads a key with its own rule ([`Target::Special`], see the module doc): the start,
+    /// the integrator, `RANDOMIZE` and `INPUTDISTPLATE` only `.FALSE.`, `EXTMAGFLD` 0 or 1,
+    /// and `BXCONSTF`, `BYCONSTF`, `BZCONSTF` only 0.
+    fn read_special(&mut self, given: &Given) -> Result<(), CaseError> {
+        match given.canonical {
+            "CHOICEPARTICLEPOSITION" => self.read_initial_positions(given)?,
+            "CHOICEPMINTEGRATION" => {
+                let name = match given.count()? {
+                    1 => "euler",
+                    2 => "adams-bashforth2",
+                    _ => return Err(given.bad("1 (forward Euler) or 2 (Adams–Bashforth 2)")),
+                };
+                set(&mut self.table, "method.integrator", Value::String(name.into()));
+            }
+            "RANDOMIZE" => given.refuse_true(
+                ".FALSE. (a clock-based seed makes runs irreproducible; set method.seed in a TOML case instead)",
+            )?,
+            "INPUTDISTPLATE" => given.refuse_true(
+                ".FALSE. (a distributor-plate file is not read from Particle-X input; set method.distributor_plate in a TOML case)",
+            )?,
+            "EXTMAGFLD" => {
+                let on = match given.count()? {
+                    0 => false,
+                    1 => true,
+                    _ => {
+                        return Err(given.bad(
+                            "0 (no field) or 1 (uniform field with linear gradients); the thesis does not describe 2–4",
                         ));
                     }
+                };
+                set(&mut self.table, "magnetic_field.enabled", Value::Boolean(on));
+            }
+            _ => {
+                // BXCONSTF, BYCONSTF, BZCONSTF: not described by the thesis.
+                if given.real()? != 0.0 {
+                    return Err(given.bad("0 (the thesis does not describe this term)"));
                 }
-                "INPUTDISTPLATE" => {
-                    if logical()? {
-                        return Err(bad(
-                            ".FALSE. (a distributor-plate file is not read from Particle-X input; set method.distributor_plate in a TOML case)",
-                        ));
-                    }
-                }
-                "EXTMAGFLD" => {
-                    let on = match count()? {
-                        0 => false,
-                        1 => true,
-                        _ => {
-                            return Err(bad(
-                                "0 (no field) or 1 (uniform field with linear gradients); the thesis does not describe 2–4",
-                            ));
-                        }
-                    };
-                    set(&mut table, "magnetic_field.enabled", Value::Boolean(on));
-                }
-                _ => {
-                    // BXCONSTF, BYCONSTF, BZCONSTF: not described by the thesis.
-                    if real()? != 0.0 {
-                        return Err(bad("0 (the thesis does not describe this term)"));
-                    }
-                }
-            },
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads `CHOICEPARTICLEPOSITION`: 1 the close pack, 2 a random start, 3 the close pack
+    /// with a note and [`ParticlexCase::positions_from_file`] set; anything else is an error.
+    fn read_initial_positions(&mut self, given: &Given) -> Result<(), CaseError> {
+        let kind = match given.count()? {
+            1 => "close-pack",
+            2 => "random",
+            3 => {
+                self.positions_from_file = true;
+                self.notes.push(format!(
+                    "{} = 3: positions from INPUTPARTLOC.TXT if it exists, else close pack (App. B.2); give method.initial_positions in a TOML case to read a file",
+                    given.canonical
+                ));
+                "close-pack"
+            }
+            _ => {
+                return Err(given.bad(
+                    "1 (close pack), 2 (random in the bed volume) or 3 (from INPUTPARTLOC.TXT)",
+                ));
+            }
+        };
+        let mut t = Table::new();
+        t.insert("kind".into(), Value::String(kind.into()));
+        set(&mut self.table, "method.initial_positions", Value::Table(t));
+        Ok(())
+    }
+}
+
+/// One `KEY = VALUE` of the input: the key's name in [`KEYS`], the value's text and the
+/// line it is on.
+struct Given<'a> {
+    canonical: &'static str,
+    value: &'a str,
+    place: &'a Place,
+}
+
+impl Given<'_> {
+    /// The error of this value, which lies outside `allowed`.
+    fn bad(&self, allowed: &str) -> CaseError {
+        CaseError::BadValue {
+            place: self.place.clone(),
+            key: self.canonical.to_string(),
+            value: self.value.to_string(),
+            allowed: allowed.to_string(),
         }
     }
+
+    /// Checks that the value is a finite real (Fortran's `2.0E-4`, `1D0` too) and returns it.
+    fn real(&self) -> Result<f64, CaseError> {
+        parse_real(self.value).ok_or_else(|| self.bad("a real number"))
+    }
+
+    /// Checks that the value is a non-negative integer within `i64` and returns it.
+    fn count(&self) -> Result<i64, CaseError> {
+        self.value
+            .trim()
+            .parse::<u64>()
+            .ok()
+            .and_then(|c| i64::try_from(c).ok())
+            .ok_or_else(|| self.bad("a non-negative integer"))
+    }
+
+    /// Checks that the value is a Fortran logical and returns it.
+    fn logical(&self) -> Result<bool, CaseError> {
+        parse_logical(self.value).ok_or_else(|| self.bad(".TRUE. or .FALSE. (.T, .F)"))
+    }
+
+    /// Checks that the value is a logical and false; true is the error `allowed`.
+    fn refuse_true(&self, allowed: &str) -> Result<(), CaseError> {
+        if self.logical()? {
+            return Err(self.bad(allowed));
+        }
+        Ok(())
+    }
+}
+
+/// Checks that every key of [`REQUIRED`] was given; the first missing one (in that list's
+/// order) is the error, naming its section.
+fn check_required(seen: &[&'static str], file: &str) -> Result<(), CaseError> {
     for key in REQUIRED {
         if !seen.contains(key) {
             let section = KEYS
@@ -538,11 +639,31 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
             });
         }
     }
+    Ok(())
+}
+
+/// The case of the values read: Particle-X's array defaults filled in, the table converted
+/// ([`missing_key`] names a field no key gave) and the case checked as a TOML case is
+/// ([`Case::validate`]), a range error placed at the key and line that set the value
+/// ([`at_particlex_key`]).
+fn assemble_case(
+    mut table: Table,
+    origin: &[(&'static str, &'static str, Place)],
+    file: &str,
+) -> Result<Case, CaseError> {
     fill_array_defaults(&mut table);
     let case: Case = Value::Table(table)
         .try_into()
         .map_err(|e: toml::de::Error| missing_key(file, &e.to_string()))?;
-    case.validate(file).map_err(|e| match e {
+    case.validate(file)
+        .map_err(|e| at_particlex_key(e, origin))?;
+    Ok(case)
+}
+
+/// A range error of the case validation at the Particle-X key and line that set the value
+/// (`KEY (case.key)`), where `origin` holds one; any other error as it is.
+fn at_particlex_key(e: CaseError, origin: &[(&'static str, &'static str, Place)]) -> CaseError {
+    match e {
         CaseError::BadValue {
             place,
             key,
@@ -563,12 +684,7 @@ pub fn read_input(text: &str, file: &str) -> Result<ParticlexCase, CaseError> {
             },
         },
         other => other,
-    })?;
-    Ok(ParticlexCase {
-        case,
-        notes,
-        positions_from_file,
-    })
+    }
 }
 
 /// The error of a case table that does not convert: a field the schema needs and no
