@@ -26,19 +26,20 @@ use magbed::properties::Particle;
 const R: f64 = 1.315e-3;
 const DT: f64 = 2e-4;
 
-/// The reference: the list's rows in order, each pair with `soft_sphere_force`, the row's
-/// sum added at its end. Returns the counts or the index of the coincident pair.
-#[allow(clippy::too_many_arguments)]
-fn reference(
-    law: &ContactLaw,
-    list: &NeighbourList,
-    h: &mut [Vec3],
-    x: &[Vec3],
-    v: &[Vec3],
-    w: &[Vec3],
-    force: &mut [Vec3],
-    torque: &mut [Vec3],
-) -> Result<(usize, usize), ()> {
+/// What [`reference`] advances and adds onto: every listed pair's history, the forces and
+/// the torques.
+struct Outputs<'a> {
+    h: &'a mut [Vec3],
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+}
+
+/// The reference on `c`'s beads, law and list: the list's rows in order, each pair with
+/// `soft_sphere_force`, the row's sum added at its end. Returns the counts, or `Err` at the
+/// first coincident pair.
+fn reference(c: &Case, out: Outputs) -> Result<(usize, usize), ()> {
+    let (law, list, x, v, w) = (&c.law, &c.list, &c.x, &c.v, &c.w);
+    let Outputs { h, force, torque } = out;
     let (mut touching, mut sliding, mut p) = (0, 0, 0);
     for i in 0..x.len() {
         let (mut fi, mut ti) = (Vec3::zeros(), Vec3::zeros());
@@ -200,6 +201,36 @@ fn bits(a: &[Vec3]) -> Vec<[u64; 3]> {
         .collect()
 }
 
+/// `cl.apply_isa` for `isa` on `c`'s beads (ids `ids`) with `c`'s law, radius [`R`] and
+/// step [`DT`], adding onto `f` and `t`.
+fn apply(
+    cl: &mut ContactList,
+    isa: Option<Isa>,
+    c: &Case,
+    ids: &[u32],
+    f: &mut [Vec3],
+    t: &mut [Vec3],
+) -> magbed::particles::Result<(usize, usize)> {
+    cl.apply_isa(
+        isa,
+        &ContactStep {
+            law: &c.law,
+            r: R,
+            dt: DT,
+        },
+        &ContactBeads {
+            ids,
+            x: &c.x,
+            v: &c.v,
+            omega: &c.w,
+        },
+        ForceSums {
+            force: f,
+            torque: t,
+        },
+    )
+}
+
 /// Every path on `c`, compared bit for bit with [`reference`]; returns the reference counts.
 fn check(c: &Case, what: &str) -> Result<(usize, usize), ()> {
     let n = c.x.len();
@@ -207,30 +238,18 @@ fn check(c: &Case, what: &str) -> Result<(usize, usize), ()> {
     let mut h_ref = c.h.clone();
     let (mut f_ref, mut t_ref) = (c.f0.clone(), c.f0.clone());
     let counts = reference(
-        &c.law, &c.list, &mut h_ref, &c.x, &c.v, &c.w, &mut f_ref, &mut t_ref,
+        c,
+        Outputs {
+            h: &mut h_ref,
+            force: &mut f_ref,
+            torque: &mut t_ref,
+        },
     );
     let paths = std::iter::once(None).chain(Isa::supported().into_iter().map(Some));
     for isa in paths {
         let mut cl = ContactList::new(c.list.clone(), c.h.clone()).unwrap();
         let (mut f, mut t) = (c.f0.clone(), c.f0.clone());
-        let got = cl.apply_isa(
-            isa,
-            &ContactStep {
-                law: &c.law,
-                r: R,
-                dt: DT,
-            },
-            &ContactBeads {
-                ids: &ids,
-                x: &c.x,
-                v: &c.v,
-                omega: &c.w,
-            },
-            ForceSums {
-                force: &mut f,
-                torque: &mut t,
-            },
-        );
+        let got = apply(&mut cl, isa, c, &ids, &mut f, &mut t);
         match (&counts, &got) {
             (Ok(a), Ok(b)) => assert_eq!(a, b, "{what}, {isa:?}: counts"),
             (Err(()), Err(_)) => {}
@@ -294,27 +313,7 @@ fn mismatched_lengths_are_errors_not_panics() {
     let mut cl = ContactList::new(c.list.clone(), c.h.clone()).unwrap();
     let (mut f, mut t) = (vec![Vec3::zeros(); 19], vec![Vec3::zeros(); 20]);
     for isa in [None, Some(Isa::best())] {
-        assert!(
-            cl.apply_isa(
-                isa,
-                &ContactStep {
-                    law: &c.law,
-                    r: R,
-                    dt: DT,
-                },
-                &ContactBeads {
-                    ids: &ids,
-                    x: &c.x,
-                    v: &c.v,
-                    omega: &c.w,
-                },
-                ForceSums {
-                    force: &mut f,
-                    torque: &mut t,
-                },
-            )
-            .is_err()
-        );
+        assert!(apply(&mut cl, isa, &c, &ids, &mut f, &mut t).is_err());
     }
     assert!(ContactList::new(c.list.clone(), vec![Vec3::zeros(); c.list.len() + 1]).is_err());
 }
