@@ -524,12 +524,13 @@ impl Engine {
         let st = &mut self.state;
         let n = st.x.len();
         let (mut force, mut torque) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
-        let beads = ContactBeads {
-            ids: &st.id,
-            x: &st.x,
-            v: &st.v,
-            omega: &st.omega,
-        };
+        // The phases add onto the zeroed `force` and `torque`, not the state's sums.
+        let ContactParts {
+            beads,
+            wall_delta_t,
+            wall_touch,
+            ..
+        } = contact_parts(st);
         let pairs = ContactStep {
             law: &cfg.law_pp,
             r,
@@ -544,14 +545,7 @@ impl Engine {
             force: &mut force,
             torque: &mut torque,
         };
-        let (pw, pw_slide) = wall_phase(
-            &cfg,
-            r,
-            &beads,
-            &mut st.wall_delta_t,
-            &mut st.wall_touch,
-            sums,
-        );
+        let (pw, pw_slide) = wall_phase(&cfg, r, &beads, wall_delta_t, wall_touch, sums);
         let counts = ContactCounts {
             particle_particle: pp,
             particle_wall: pw,
@@ -808,35 +802,26 @@ impl Engine {
             st.force.iter_mut().for_each(|f| *f = self.body_force);
             st.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
         }
-        let beads = ContactBeads {
-            ids: &st.id,
-            x: &st.x,
-            v: &st.v,
-            omega: &st.omega,
-        };
+        let ContactParts {
+            beads,
+            force,
+            torque,
+            wall_delta_t,
+            wall_touch,
+        } = contact_parts(st);
         let pairs = ContactStep {
             law: &cfg.law_pp,
             r,
             dt: cfg.dt,
         };
         let sums = ForceSums {
-            force: &mut st.force,
-            torque: &mut st.torque,
+            force: &mut *force,
+            torque: &mut *torque,
         };
         let (pp, pp_slide) = self.contacts.apply(&pairs, &beads, sums)?;
         let t2 = Instant::now();
-        let sums = ForceSums {
-            force: &mut st.force,
-            torque: &mut st.torque,
-        };
-        let (pw, pw_slide) = wall_phase(
-            &cfg,
-            r,
-            &beads,
-            &mut st.wall_delta_t,
-            &mut st.wall_touch,
-            sums,
-        );
+        let sums = ForceSums { force, torque };
+        let (pw, pw_slide) = wall_phase(&cfg, r, &beads, wall_delta_t, wall_touch, sums);
         report.counts = ContactCounts {
             particle_particle: pp,
             particle_wall: pw,
@@ -920,6 +905,32 @@ fn magnetic_phase(
         external_forces(moment, &mag.field.gradient, force);
     }
     Ok((pairs, sweeps))
+}
+
+/// A particle state borrowed apart for the contact phases: the beads they read (ids,
+/// positions, velocities, spins) beside the sums and the wall springs they write.
+struct ContactParts<'a> {
+    beads: ContactBeads<'a>,
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    wall_delta_t: &'a mut [[Vec3; 6]],
+    wall_touch: &'a mut [u8],
+}
+
+/// The [`ContactParts`] of `st`: its own arrays, nothing copied.
+fn contact_parts(st: &mut ParticleState) -> ContactParts<'_> {
+    ContactParts {
+        beads: ContactBeads {
+            ids: &st.id,
+            x: &st.x,
+            v: &st.v,
+            omega: &st.omega,
+        },
+        force: &mut st.force,
+        torque: &mut st.torque,
+        wall_delta_t: &mut st.wall_delta_t,
+        wall_touch: &mut st.wall_touch,
+    }
 }
 
 /// The bead–wall phase of a step: the six walls' contacts of `beads` (radius r, m) with the
