@@ -762,12 +762,11 @@ impl Case {
         }
     }
 
-    /// Checks `method.initial_positions`: a file start names a file. A random start's
-    /// height out of range is not among the errors listed ([`Case::random_height_error`]).
+    /// Checks `method.initial_positions`: a random start's height lies between one bead
+    /// diameter and the column's height ([`Case::random_height_error`]); a file start names
+    /// a file.
     fn check_method(&self, errors: &mut RangeErrors) {
-        // Not listed, so an out-of-range random height is accepted: `validate_all` has
-        // never reported this error, and listing it would make such cases invalid.
-        let _unlisted = self.random_height_error(&errors.place);
+        errors.found.extend(self.random_height_error(&errors.place));
         if let InitialPositions::File { path } = &self.method.initial_positions
             && path.trim().is_empty()
         {
@@ -782,7 +781,7 @@ impl Case {
 
     /// The error of a random start whose height is not finite or lies outside one bead
     /// diameter .. the column's height (`None`: no random start with a height, or one in
-    /// range). [`Case::validate_all`] does not list it.
+    /// range).
     fn random_height_error(&self, place: &Place) -> Option<CaseError> {
         let InitialPositions::Random {
             height: Some(height),
