@@ -15,7 +15,8 @@
 //! and each range test its model's `check`; this file composes them, the table's branches,
 //! and evaluates the composition for a block of beads at once ([`fluid_forces`]).
 
-use crate::fluid_forces::drag::di_felice::{drag_check, drag_eval};
+use crate::fluid_forces::Slip;
+use crate::fluid_forces::drag::di_felice::{BedSlip, drag_check, drag_eval};
 use crate::fluid_forces::drag::{DragCorrection, drag_force};
 use crate::fluid_forces::lift::magnus::{magnus_check, magnus_eval};
 use crate::fluid_forces::lift::mei::{
@@ -23,13 +24,13 @@ use crate::fluid_forces::lift::mei::{
 };
 use crate::fluid_forces::lift::saffman::{saffman_check, saffman_eval};
 use crate::fluid_forces::lift::{
-    magnus, relative_spin, relative_spin_eval, rotation_reynolds, rotation_reynolds_check,
-    rotation_reynolds_eval, saffman_mei,
+    RelativeSpin, Shear, magnus, relative_spin, relative_spin_eval, rotation_reynolds,
+    rotation_reynolds_check, rotation_reynolds_eval, saffman_mei,
 };
-use crate::fluid_forces::torque::ViscousTorque;
+use crate::fluid_forces::torque::{TorqueTerms, ViscousTorque};
 use crate::kernels::Isa;
 use crate::properties::{Fluid, Particle};
-use crate::real::{AllHold, Check, Real, norm3, scale3, select3, sub3};
+use crate::real::{AllHold, Check, Real, scale3, select3};
 use crate::{ModelError, Result, Vec3};
 
 /// Which fluid forces act besides drag, and the drag factor Д.
@@ -203,22 +204,14 @@ fn lane(
     let mut ok = AllHold::new();
     let zero = [0.0; 3];
 
-    let slip = sub3(u, v);
-    let speed = norm3(slip);
+    let bead = BedSlip {
+        eps,
+        slip: Slip::new(u, v),
+    };
+    let (slip, speed) = (bead.slip.slip, bead.slip.speed);
     let moving = speed != 0.0;
     let d = drag_eval(fluid, d_p, eps, model.drag_factor, slip, speed);
-    drag_check(
-        &mut ok,
-        true,
-        fluid,
-        d_p,
-        eps,
-        model.drag_factor,
-        u,
-        v,
-        speed,
-        &d,
-    );
+    drag_check(&mut ok, true, fluid, d_p, model.drag_factor, &bead, &d);
     let mut out = LaneForce {
         drag: select3(moving, d.force, zero),
         re_p: f64::select(moving, d.re_p, 0.0),
@@ -229,21 +222,20 @@ fn lane(
         return out;
     }
 
-    let omega_r = relative_spin_eval(omega, curl_u);
-    let spin = norm3(omega_r);
+    let relative = RelativeSpin::new(relative_spin_eval(omega, curl_u));
+    let (omega_r, spin) = (relative.omega_r, relative.spin);
     let re_omega = rotation_reynolds_eval(fluid, d_p, spin);
 
     if lift_on {
         // saffman_mei: ω finite, Saffman's F_SL,0; where sheared, Λ, Re_ω and Mei's factor.
-        let vorticity = norm3(curl_u);
+        let shear = Shear::new(curl_u);
+        let vorticity = shear.vorticity;
         let sheared = vorticity != 0.0 && moving;
         ok.finite_vec(true, "Eq. 2.2-14 Saffman-Mei lift", "omega", omega);
         let f0 = saffman_eval(fluid, d_p, slip, curl_u, vorticity);
-        saffman_check(
-            &mut ok, true, fluid, d_p, u, v, curl_u, vorticity, speed, f0,
-        );
+        saffman_check(&mut ok, true, fluid, d_p, &bead.slip, &shear, f0);
         let lambda = shear_parameter_eval(d_p, vorticity, speed);
-        shear_parameter_check(&mut ok, sheared, d_p, u, v, curl_u, speed, lambda);
+        shear_parameter_check(&mut ok, sheared, d_p, &bead.slip, &shear, lambda);
         rotation_reynolds_check(&mut ok, sheared, fluid, d_p, omega_r, re_omega);
         let inside = mei_covers(lambda);
         let factor = mei_factor_eval(lambda, re_omega);
@@ -255,18 +247,7 @@ fn lane(
         let mut lift = [0, 1, 2].map(|k| 0.0 + f64::select(saffman, f0[k] * factor, 0.0));
 
         let f_ml = magnus_eval(fluid.rho_f, d_p, slip, speed, omega_r, spin);
-        magnus_check(
-            &mut ok,
-            true,
-            fluid.rho_f,
-            d_p,
-            u,
-            v,
-            omega_r,
-            speed,
-            spin,
-            f_ml,
-        );
+        magnus_check(&mut ok, true, fluid.rho_f, d_p, &bead.slip, &relative, f_ml);
         let spinning = moving && spin != 0.0;
         let f_ml = select3(spinning, f_ml, zero);
         for k in 0..3 {
@@ -288,9 +269,12 @@ fn lane(
         // Dennis's range test holds by its branch (20 ≤ Re_ω ≤ 1000) or is not asked
         // (beyond); the low law's tests are Dennis's without it.
         let law = ViscousTorque::LowReynolds;
-        law.check(
-            &mut ok, turning, fluid, d_p, omega_r, re_omega, false, torque,
-        );
+        let terms = TorqueTerms {
+            omega_r,
+            re_omega,
+            t: torque,
+        };
+        law.check(&mut ok, turning, fluid, d_p, &terms, false);
         out.torque = select3(turning, torque, zero);
         out.torque_extrapolated = turning && beyond;
     }

@@ -13,3 +13,34 @@
 pub mod drag;
 pub mod lift;
 pub mod torque;
+
+use crate::real::{Real, norm3, sub3};
+
+/// A bead's velocity relative to the fluid at its centre, in lanes of a [`Real`]: the two
+/// velocities the drag and lift laws take, with the slip `u − v` and its magnitude `|u − v|`
+/// they share (Eq. 2.2-8's `|u − v|`; Eqs. 2.2-11, 2.2-13, 2.2-15, 2.2-18 use both).
+#[derive(Debug, Clone, Copy)]
+pub struct Slip<R> {
+    /// Fluid velocity `u` at the centre (interstitial in a bed), m/s.
+    pub u: [R; 3],
+    /// The bead's velocity `v`, m/s.
+    pub v: [R; 3],
+    /// The slip velocity `u − v`, m/s.
+    pub slip: [R; 3],
+    /// Its magnitude `|u − v|`, m/s.
+    pub speed: R,
+}
+
+impl<R: Real> Slip<R> {
+    /// `u`, `v`, the slip `u − v` ([`sub3`]) and `|u − v|` (its [`norm3`]), in that order.
+    #[inline(always)]
+    pub fn new(u: [R; 3], v: [R; 3]) -> Self {
+        let slip = sub3(u, v);
+        Slip {
+            u,
+            v,
+            slip,
+            speed: norm3(slip),
+        }
+    }
+}

@@ -77,8 +77,13 @@ impl ViscousTorque {
         let omega_r = arr(omega_r);
         let re_omega = rotation_reynolds_eval(fluid, d_p, norm3(omega_r));
         let t = scale3(omega_r, self.factor(fluid, d_p, re_omega));
+        let terms = TorqueTerms {
+            omega_r,
+            re_omega,
+            t,
+        };
         let mut c = FirstError::new();
-        self.check(&mut c, true, fluid, d_p, omega_r, re_omega, checked, t);
+        self.check(&mut c, true, fluid, d_p, &terms, checked);
         c.result()?;
         Ok(vec3(t))
     }
@@ -109,8 +114,7 @@ impl ViscousTorque {
     /// The tests of [`ViscousTorque::torque`] where `gate` holds, in its order: ρf, μf, d_p
     /// finite and > 0, ω_r finite; for Dennis, `Re_ω` as [`crate::fluid_forces::lift::rotation_reynolds`]
     /// checks it and, where `in_range` holds, within `20 ≤ Re_ω ≤ 1000`; then `T`
-    /// (`ω_r` times [`ViscousTorque::factor`]) finite.
-    #[allow(clippy::too_many_arguments)]
+    /// (`ω_r` times [`ViscousTorque::factor`]) finite. `terms` holds ω_r, `Re_ω` and `T`.
     #[inline(always)]
     pub fn check<R: Real, C: Check<R>>(
         self,
@@ -118,11 +122,14 @@ impl ViscousTorque {
         gate: R::Mask,
         fluid: &Fluid,
         d_p: f64,
-        omega_r: [R; 3],
-        re_omega: R,
+        terms: &TorqueTerms<R>,
         in_range: R::Mask,
-        t: [R; 3],
     ) {
+        let TorqueTerms {
+            omega_r,
+            re_omega,
+            t,
+        } = *terms;
         let model = match self {
             ViscousTorque::LowReynolds => "Eq. 2.2-20 viscous torque",
             ViscousTorque::Dennis => "Eq. 2.2-21 Dennis viscous torque",
@@ -138,4 +145,17 @@ impl ViscousTorque {
         }
         c.finite_vec(gate, model, "T", t);
     }
+}
+
+/// The numbers of [`ViscousTorque::torque`] for one bead, in lanes of a [`Real`]: the
+/// relative spin, its Reynolds number and the torque computed from them (Eqs. 2.2-16,
+/// 2.2-17, 2.2-20, 2.2-21), what [`ViscousTorque::check`] tests.
+#[derive(Debug, Clone, Copy)]
+pub struct TorqueTerms<R> {
+    /// Relative spin `ω_r = ω − ½∇×u` (Eq. 2.2-16), rad/s.
+    pub omega_r: [R; 3],
+    /// Rotation Reynolds number `Re_ω = ρf d_p² |ω_r| / (4 μf)` (Eq. 2.2-17), 1.
+    pub re_omega: R,
+    /// Viscous torque `T`, `ω_r` times [`ViscousTorque::factor`], N·m.
+    pub t: [R; 3],
 }

@@ -23,8 +23,9 @@ use std::f64::consts::PI;
 use super::single_sphere::{SingleSphere, dallavalle, dallavalle_covers};
 use crate::elementary;
 use crate::error::{finite, positive, voidage};
+use crate::fluid_forces::Slip;
 use crate::properties::Fluid;
-use crate::real::{Check, FirstError, Real, arr, norm3, scale3, sub3, vec3};
+use crate::real::{Check, FirstError, Real, arr, scale3, vec3};
 use crate::{Result, Vec3};
 
 /// Di Felice's voidage exponent, Eq. 2.2-12:
@@ -139,14 +140,16 @@ pub fn drag_force(
     v: Vec3,
     drag_factor: f64,
 ) -> Result<DragForce> {
-    let (u, v) = (arr(u), arr(v));
-    let slip = sub3(u, v);
-    let speed = norm3(slip);
-    let d = drag_eval(fluid, d_p, eps, drag_factor, slip, speed);
+    let bead = BedSlip {
+        eps,
+        slip: Slip::new(arr(u), arr(v)),
+    };
+    let s = &bead.slip;
+    let d = drag_eval(fluid, d_p, eps, drag_factor, s.slip, s.speed);
     let mut c = FirstError::new();
-    drag_check(&mut c, true, fluid, d_p, eps, drag_factor, u, v, speed, &d);
+    drag_check(&mut c, true, fluid, d_p, drag_factor, &bead, &d);
     c.result()?;
-    Ok(if speed == 0.0 {
+    Ok(if s.speed == 0.0 {
         DragForce {
             force: Vec3::zeros(),
             re_p: 0.0,
@@ -178,9 +181,9 @@ pub struct DragTerms<R> {
 }
 
 /// The formula of [`drag_force`] (Eqs. 2.2-8, 2.2-10..12, 5.2-4) without its checks, over
-/// any [`Real`]: `slip` = u − v (m/s) and `speed` = |u − v| (m/s, its [`norm3`]), the
-/// other arguments as [`drag_force`]'s. Every operation is the one the formula writes, in
-/// its order, so a lane gives the scalar's bits.
+/// any [`Real`]: `slip` = u − v (m/s) and `speed` = |u − v| (m/s, its
+/// [`norm3`](crate::real::norm3)), the other arguments as [`drag_force`]'s. Every operation
+/// is the one the formula writes, in its order, so a lane gives the scalar's bits.
 #[inline(always)]
 pub fn drag_eval<R: Real>(
     fluid: &Fluid,
@@ -208,25 +211,37 @@ pub fn drag_eval<R: Real>(
     }
 }
 
+/// What [`drag_force`] takes of one bead, in lanes of a [`Real`]: the voidage around it and
+/// its velocity relative to the interstitial fluid (Eqs. 2.2-8, 2.2-11).
+#[derive(Debug, Clone, Copy)]
+pub struct BedSlip<R> {
+    /// Local voidage ε at the bead's centre, 1 (`0 < ε ≤ 1`).
+    pub eps: R,
+    /// The interstitial fluid velocity `u` (m/s), the bead's `v` (m/s), `u − v` and
+    /// `|u − v|` (m/s).
+    pub slip: Slip<R>,
+}
+
 /// The valid-range tests of [`drag_force`], in its order, with its errors' evidence (where
 /// `gate` holds): ρf, μf, d_p finite and > 0, `0 < ε ≤ 1`, `0 < Д ≤ 1`, u, v and `|u−v|`
 /// finite; then, for `|u−v| > 0`, `Re_p` finite (Eq. 2.2-8), within Dallavalle's
-/// `0 < Re_p < 2·10⁵` (Table 2.1), `C_D0`, `C_D` and `F_D` finite. `d` is [`drag_eval`]'s.
-#[allow(clippy::too_many_arguments)]
+/// `0 < Re_p < 2·10⁵` (Table 2.1), `C_D0`, `C_D` and `F_D` finite. `bead` holds ε, u, v
+/// and `|u−v|`; `d` is [`drag_eval`]'s; the other arguments are [`drag_force`]'s.
 #[inline(always)]
 pub fn drag_check<R: Real, C: Check<R>>(
     c: &mut C,
     gate: R::Mask,
     fluid: &Fluid,
     d_p: f64,
-    eps: R,
     drag_factor: f64,
-    u: [R; 3],
-    v: [R; 3],
-    speed: R,
+    bead: &BedSlip<R>,
     d: &DragTerms<R>,
 ) {
     const MODEL: &str = "Eq. 2.2-11 Di Felice drag force";
+    let BedSlip {
+        eps,
+        slip: Slip { u, v, speed, .. },
+    } = *bead;
     super::fluid_check(c, gate, MODEL, fluid);
     c.positive(gate, MODEL, "d_p", R::of(d_p));
     c.voidage(gate, MODEL, eps);

@@ -11,9 +11,11 @@
 
 use std::f64::consts::PI;
 
+use super::RelativeSpin;
 use crate::error::{finite, finite_vec, positive};
+use crate::fluid_forces::Slip;
 use crate::properties::Fluid;
-use crate::real::{Check, FirstError, Real, arr, cross3, norm3, scale3, sub3, vec3};
+use crate::real::{Check, FirstError, Real, arr, cross3, scale3, vec3};
 use crate::{ModelError, Result, Vec3};
 
 /// Lift coefficient, Eq. 2.2-19 (a ramp capped at 0.5):
@@ -73,12 +75,12 @@ pub(crate) fn magnus_with_density(
     v: Vec3,
     omega_r: Vec3,
 ) -> Result<Vec3> {
-    let (u, v, omega_r) = (arr(u), arr(v), arr(omega_r));
-    let slip = sub3(u, v);
-    let (s, w) = (norm3(slip), norm3(omega_r));
-    let f = magnus_eval(rho_f, d_p, slip, s, omega_r, w);
+    let slip = Slip::new(arr(u), arr(v));
+    let spin = RelativeSpin::new(arr(omega_r));
+    let (s, w) = (slip.speed, spin.spin);
+    let f = magnus_eval(rho_f, d_p, slip.slip, s, spin.omega_r, w);
     let mut c = FirstError::new();
-    magnus_check(&mut c, true, rho_f, d_p, u, v, omega_r, s, w, f);
+    magnus_check(&mut c, true, rho_f, d_p, &slip, &spin, f);
     c.result()?;
     Ok(if s == 0.0 || w == 0.0 {
         Vec3::zeros()
@@ -108,22 +110,21 @@ pub fn magnus_eval<R: Real>(
 
 /// The tests of [`magnus`] where `gate` holds: ρf and d_p finite and > 0; u, v, ω_r, `s` =
 /// |u − v| and `w` = |ω_r| finite; for `s > 0` and `w > 0`, `F_ML` ([`magnus_eval`]'s `f`)
-/// finite. (Eq. 2.2-19's own tests hold there.)
-#[allow(clippy::too_many_arguments)]
+/// finite. (Eq. 2.2-19's own tests hold there.) `slip` holds u, v and `s`, `spin` ω_r and
+/// `w`; ρf (kg/m³) and d_p (m) are [`magnus`]'s.
 #[inline(always)]
 pub fn magnus_check<R: Real, C: Check<R>>(
     c: &mut C,
     gate: R::Mask,
     rho_f: f64,
     d_p: f64,
-    u: [R; 3],
-    v: [R; 3],
-    omega_r: [R; 3],
-    s: R,
-    w: R,
+    slip: &Slip<R>,
+    spin: &RelativeSpin<R>,
     f: [R; 3],
 ) {
     const MODEL: &str = "Eq. 2.2-18 Magnus lift";
+    let Slip { u, v, speed: s, .. } = *slip;
+    let RelativeSpin { omega_r, spin: w } = *spin;
     c.positive(gate, MODEL, "rho_f", R::of(rho_f));
     c.positive(gate, MODEL, "d_p", R::of(d_p));
     c.finite_vec(gate, MODEL, "u", u);

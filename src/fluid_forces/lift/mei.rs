@@ -17,10 +17,11 @@
 //! assert!(mei_factor(0.5, 10.0).is_err()); // Λ outside 0.005 < Λ < 0.4
 //! ```
 
-use super::{relative_spin, rotation_reynolds, saffman};
+use super::{Shear, relative_spin, rotation_reynolds, saffman};
 use crate::error::finite_vec;
+use crate::fluid_forces::Slip;
 use crate::properties::Fluid;
-use crate::real::{Check, FirstError, Real, arr, norm3, sub3};
+use crate::real::{Check, FirstError, Real, arr};
 use crate::{ModelError, Result, Vec3};
 
 /// Mei's correction factor `F_SL / F_SL,0`, Eq. 2.2-14 as the thesis writes it (K-4):
@@ -90,13 +91,13 @@ pub fn mei_factor_check<R: Real, C: Check<R>>(
 /// [`mei_factor`], not here. Errors: `Undefined` when `u = v` (Λ unbounded), `NonFinite`,
 /// `OutOfRange` for `d_p ≤ 0`.
 pub fn shear_parameter(d_p: f64, u: Vec3, v: Vec3, curl_u: Vec3) -> Result<f64> {
-    let (u, v, curl_u) = (arr(u), arr(v), arr(curl_u));
-    let speed = norm3(sub3(u, v));
-    let lambda = shear_parameter_eval(d_p, norm3(curl_u), speed);
+    let slip = Slip::new(arr(u), arr(v));
+    let shear = Shear::new(arr(curl_u));
+    let lambda = shear_parameter_eval(d_p, shear.vorticity, slip.speed);
     let mut c = FirstError::new();
-    shear_parameter_check(&mut c, true, d_p, u, v, curl_u, speed, lambda);
+    shear_parameter_check(&mut c, true, d_p, &slip, &shear, lambda);
     c.result()?;
-    if speed == 0.0 {
+    if slip.speed == 0.0 {
         return Err(ModelError::Undefined {
             model: "Eq. 2.2-15 shear parameter",
             reason: "Lambda is unbounded for zero slip velocity u - v".to_string(),
@@ -114,20 +115,20 @@ pub fn shear_parameter_eval<R: Real>(d_p: f64, vorticity: R, speed: R) -> R {
 
 /// The tests of [`shear_parameter`] where `gate` holds: d_p finite and > 0; u, v, ∇×u and
 /// `|u − v|` finite; for `|u − v| > 0`, Λ ([`shear_parameter_eval`]'s) finite. (`u = v`,
-/// where Λ is unbounded, is [`shear_parameter`]'s `Undefined`, after these.)
-#[allow(clippy::too_many_arguments)]
+/// where Λ is unbounded, is [`shear_parameter`]'s `Undefined`, after these.) `slip` holds
+/// u, v and `|u − v|`, `shear` ∇×u; d_p (m) is [`shear_parameter`]'s.
 #[inline(always)]
 pub fn shear_parameter_check<R: Real, C: Check<R>>(
     c: &mut C,
     gate: R::Mask,
     d_p: f64,
-    u: [R; 3],
-    v: [R; 3],
-    curl_u: [R; 3],
-    speed: R,
+    slip: &Slip<R>,
+    shear: &Shear<R>,
     lambda: R,
 ) {
     const MODEL: &str = "Eq. 2.2-15 shear parameter";
+    let Slip { u, v, speed, .. } = *slip;
+    let curl_u = shear.curl_u;
     c.positive(gate, MODEL, "d_p", R::of(d_p));
     c.finite_vec(gate, MODEL, "u", u);
     c.finite_vec(gate, MODEL, "v", v);

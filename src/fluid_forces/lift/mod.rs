@@ -44,6 +44,48 @@ pub fn relative_spin_eval<R: Real>(omega: [R; 3], curl_u: [R; 3]) -> [R; 3] {
     ]
 }
 
+/// The fluid's vorticity at a bead's centre, in lanes of a [`Real`], with its magnitude: what
+/// Saffman's lift (Eq. 2.2-13) and Mei's shear parameter (Eq. 2.2-15) take of the shear.
+#[derive(Debug, Clone, Copy)]
+pub struct Shear<R> {
+    /// Fluid vorticity `∇×u` at the centre, 1/s.
+    pub curl_u: [R; 3],
+    /// Its magnitude `|∇×u|`, 1/s.
+    pub vorticity: R,
+}
+
+impl<R: Real> Shear<R> {
+    /// `∇×u` and `|∇×u|` (its [`norm3`]).
+    #[inline(always)]
+    pub fn new(curl_u: [R; 3]) -> Self {
+        Shear {
+            curl_u,
+            vorticity: norm3(curl_u),
+        }
+    }
+}
+
+/// A bead's spin relative to the fluid (Eq. 2.2-16), in lanes of a [`Real`], with its
+/// magnitude: what the Magnus lift (Eqs. 2.2-18, 2.2-19) takes of the spin.
+#[derive(Debug, Clone, Copy)]
+pub struct RelativeSpin<R> {
+    /// Relative spin `ω_r = ω − ½∇×u`, rad/s.
+    pub omega_r: [R; 3],
+    /// Its magnitude `|ω_r|`, rad/s.
+    pub spin: R,
+}
+
+impl<R: Real> RelativeSpin<R> {
+    /// `ω_r` and `|ω_r|` (its [`norm3`]).
+    #[inline(always)]
+    pub fn new(omega_r: [R; 3]) -> Self {
+        RelativeSpin {
+            omega_r,
+            spin: norm3(omega_r),
+        }
+    }
+}
+
 /// Rotation Reynolds number, Eq. 2.2-17:
 ///
 /// `Re_ω = ρf d_p² |ω_r| / (4 μf)`.

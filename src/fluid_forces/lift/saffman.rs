@@ -9,9 +9,11 @@
 //! assert!(f.y > 0.0 && f.x == 0.0 && f.z == 0.0);
 //! ```
 
+use super::Shear;
+use crate::fluid_forces::Slip;
 use crate::fluid_forces::drag::fluid_check;
 use crate::properties::Fluid;
-use crate::real::{Check, FirstError, Real, arr, cross3, norm3, scale3, sub3, vec3};
+use crate::real::{Check, FirstError, Real, arr, cross3, scale3, vec3};
 use crate::{Result, Vec3};
 
 /// Saffman lift force `F_SL,0`, Eq. 2.2-13:
@@ -28,20 +30,20 @@ use crate::{Result, Vec3};
 /// ([`super::mei_factor`], or use [`super::saffman_mei`]).
 /// Errors: `NonFinite`, `OutOfRange` for non-positive properties or diameter.
 pub fn saffman(fluid: &Fluid, d_p: f64, u: Vec3, v: Vec3, curl_u: Vec3) -> Result<Vec3> {
-    let (u, v, curl_u) = (arr(u), arr(v), arr(curl_u));
-    let slip = sub3(u, v);
-    let (vorticity, speed) = (norm3(curl_u), norm3(slip));
-    let f = saffman_eval(fluid, d_p, slip, curl_u, vorticity);
+    let slip = Slip::new(arr(u), arr(v));
+    let shear = Shear::new(arr(curl_u));
+    let f = saffman_eval(fluid, d_p, slip.slip, shear.curl_u, shear.vorticity);
     let mut c = FirstError::new();
-    saffman_check(&mut c, true, fluid, d_p, u, v, curl_u, vorticity, speed, f);
+    saffman_check(&mut c, true, fluid, d_p, &slip, &shear, f);
     c.result()?;
-    let sheared = vorticity != 0.0 && speed != 0.0;
+    let sheared = shear.vorticity != 0.0 && slip.speed != 0.0;
     Ok(if sheared { vec3(f) } else { Vec3::zeros() })
 }
 
 /// The formula of [`saffman`] (Eq. 2.2-13) without its checks, over any [`Real`]:
 /// `1.61 d_p² (μf ρf / |∇×u|)^½ (u − v) × ∇×u` (N) from `slip` = u − v (m/s), ∇×u (1/s) and
-/// `vorticity` = |∇×u| (its [`norm3`]); meaningful for `|∇×u| > 0` and `u ≠ v`.
+/// `vorticity` = |∇×u| (its [`norm3`](crate::real::norm3)); meaningful for `|∇×u| > 0` and
+/// `u ≠ v`.
 #[inline(always)]
 pub fn saffman_eval<R: Real>(
     fluid: &Fluid,
@@ -56,21 +58,21 @@ pub fn saffman_eval<R: Real>(
 
 /// The tests of [`saffman`] where `gate` holds: ρf, μf, d_p finite and > 0; u, v, ∇×u
 /// finite; where `|∇×u| > 0` and `|u − v| > 0`, `F_SL` ([`saffman_eval`]'s `f`) finite.
-#[allow(clippy::too_many_arguments)]
+/// `slip` holds u, v and `|u − v|`, `shear` ∇×u and `|∇×u|`; `fluid` and d_p (m) are
+/// [`saffman`]'s.
 #[inline(always)]
 pub fn saffman_check<R: Real, C: Check<R>>(
     c: &mut C,
     gate: R::Mask,
     fluid: &Fluid,
     d_p: f64,
-    u: [R; 3],
-    v: [R; 3],
-    curl_u: [R; 3],
-    vorticity: R,
-    speed: R,
+    slip: &Slip<R>,
+    shear: &Shear<R>,
     f: [R; 3],
 ) {
     const MODEL: &str = "Eq. 2.2-13 Saffman lift";
+    let Slip { u, v, speed, .. } = *slip;
+    let Shear { curl_u, vorticity } = *shear;
     fluid_check(c, gate, MODEL, fluid);
     c.positive(gate, MODEL, "d_p", R::of(d_p));
     c.finite_vec(gate, MODEL, "u", u);
