@@ -40,18 +40,21 @@ use magbed::properties::Fluid;
 use magbed::{ModelError, Result, Vec3};
 use proptest::prelude::*;
 
-/// The former body of `fluid_force`, verbatim: the sub-models composed.
-#[allow(clippy::too_many_arguments)]
+/// The former body of `fluid_force`, verbatim (the bead's inputs unpacked): the sub-models
+/// composed.
 fn reference(
     model: &FluidForceModel,
     fluid: &Fluid,
     d_p: f64,
-    eps: f64,
-    u: Vec3,
-    curl_u: Vec3,
-    v: Vec3,
-    omega: Vec3,
+    bead: &BeadInFluid,
 ) -> Result<FluidForce> {
+    let BeadInFluid {
+        eps,
+        u,
+        curl_u,
+        v,
+        omega,
+    } = *bead;
     let d = drag_force(fluid, d_p, eps, u, v, model.drag_factor)?;
     let mut out = FluidForce {
         drag: d.force,
@@ -169,9 +172,7 @@ impl Input {
 /// Compares `fluid_force` with [`reference`] on `x`; returns the reference's result.
 fn check(x: &Input) -> std::result::Result<Result<FluidForce>, String> {
     let new = fluid_force(&x.model, &x.fluid, x.d_p, &x.bead());
-    let old = reference(
-        &x.model, &x.fluid, x.d_p, x.eps, x.u, x.curl_u, x.v, x.omega,
-    );
+    let old = reference(&x.model, &x.fluid, x.d_p, &x.bead());
     let same = match (&new, &old) {
         (Ok(a), Ok(b)) => ok_bits(a) == ok_bits(b),
         (Err(a), Err(b)) => err_key(a) == err_key(b),
@@ -457,9 +458,9 @@ fn fixed_seed_sweep_reaches_every_branch_with_equal_bits() {
                 }
             }
         }
-        if let Err(ModelError::OutOfRange { quantity: "Re", .. }) = reference(
-            &x.model, &x.fluid, x.d_p, x.eps, x.u, x.curl_u, x.v, x.omega,
-        ) {
+        if let Err(ModelError::OutOfRange { quantity: "Re", .. }) =
+            reference(&x.model, &x.fluid, x.d_p, &x.bead())
+        {
             seen.re_p_beyond += 1;
         }
     }
