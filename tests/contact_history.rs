@@ -42,21 +42,51 @@ fn scale(f: &Vec3) -> f64 {
     f.norm()
 }
 
+/// One overlapping pair of thesis beads as the proptest below draws it: bead i at the
+/// origin, bead j along `dir`.
+#[derive(Debug, Clone, Copy)]
+struct DrawnPair {
+    /// Direction from i to j, any length > 0 (normalised here), 1.
+    dir: Vec3,
+    /// Overlap `δ_n = 2r − |x_j − x_i|`, m.
+    overlap: f64,
+    /// Velocity `v_i` of bead i, m/s.
+    vi: Vec3,
+    /// Velocity `v_j` of bead j, m/s.
+    vj: Vec3,
+    /// Spin `ω_i` of bead i, rad/s.
+    wi: Vec3,
+    /// Spin `ω_j` of bead j, rad/s.
+    wj: Vec3,
+    /// Tangential spring `δ_t` carried into the step, m.
+    hist: Vec3,
+}
+
+/// The drawn parameters of the pair law (`k_n` = 80 N/m, the effective mass of two thesis
+/// beads).
+#[derive(Debug, Clone, Copy)]
+struct DrawnLaw {
+    /// Tangential stiffness `k_t`, N/m.
+    k_t: f64,
+    /// Restitution coefficient `e`, 1.
+    e: f64,
+    /// Sliding friction coefficient `γ`, 1.
+    gamma: f64,
+}
+
 /// The kernel against `try_pair_contact` on one overlapping pair (what the proptest below
 /// draws).
-#[allow(clippy::too_many_arguments)]
-fn kernel_against_reference(
-    dir: Vec3,
-    overlap: f64,
-    vi: Vec3,
-    vj: Vec3,
-    wi: Vec3,
-    wj: Vec3,
-    hist: Vec3,
-    k_t: f64,
-    e: f64,
-    gamma: f64,
-) -> Result<(), TestCaseError> {
+fn kernel_against_reference(pair: &DrawnPair, drawn: &DrawnLaw) -> Result<(), TestCaseError> {
+    let DrawnPair {
+        dir,
+        overlap,
+        vi,
+        vj,
+        wi,
+        wj,
+        hist,
+    } = *pair;
+    let DrawnLaw { k_t, e, gamma } = *drawn;
     let r = 1.315e-3;
     let m = Particle::thesis().mass();
     let law = ContactLaw::from_restitution(80.0, k_t, e, gamma, effective_mass(m, m)).unwrap();
@@ -126,7 +156,8 @@ proptest! {
         k_t in 0.0f64..80.0, e in 0.3f64..1.0, gamma in 0.0f64..1.0,
     ) {
         prop_assume!(dir.norm() > 1e-3);
-        kernel_against_reference(dir, overlap, vi, vj, wi, wj, hist, k_t, e, gamma)?;
+        let pair = DrawnPair { dir, overlap, vi, vj, wi, wj, hist };
+        kernel_against_reference(&pair, &DrawnLaw { k_t, e, gamma })?;
     }
 }
 
@@ -135,27 +166,29 @@ proptest! {
 /// apart relative, within the conditioned tolerance, and 2× outside the plain 10⁻¹³.
 #[test]
 fn kernel_equals_try_pair_contact_for_a_history_nearly_along_the_normal() {
-    kernel_against_reference(
-        Vec3::new(
+    let pair = DrawnPair {
+        dir: Vec3::new(
             0.05867713563963646,
             0.04915288291542544,
             -0.31814110216572783,
         ),
-        3.7178613022144164e-5,
-        Vec3::new(0.0, 0.08480535457626096, 0.0),
-        Vec3::new(0.0, 0.07789390725942053, 0.0),
-        Vec3::zeros(),
-        Vec3::zeros(),
-        Vec3::new(
+        overlap: 3.7178613022144164e-5,
+        vi: Vec3::new(0.0, 0.08480535457626096, 0.0),
+        vj: Vec3::new(0.0, 0.07789390725942053, 0.0),
+        wi: Vec3::zeros(),
+        wj: Vec3::zeros(),
+        hist: Vec3::new(
             -1.6662097114805332e-6,
             -1.3852564640751409e-6,
             8.995013083737362e-6,
         ),
-        0.0,
-        0.3,
-        0.0,
-    )
-    .unwrap();
+    };
+    let drawn = DrawnLaw {
+        k_t: 0.0,
+        e: 0.3,
+        gamma: 0.0,
+    };
+    kernel_against_reference(&pair, &drawn).unwrap();
 }
 
 fn bead() -> Particle {
