@@ -644,7 +644,6 @@ impl Beads {
 
     /// Adds two beads of radius `r` around `c` along the unit `n` overlapping by `overlap`
     /// (m; negative: a gap), the first at `c − n (r − overlap/2)`; returns their indices.
-    #[allow(clippy::too_many_arguments)]
     fn pair(
         &mut self,
         c: Vec3,
