@@ -31,8 +31,8 @@ use magbed::error::ModelError;
 use magbed::kernels::Isa;
 use magbed::magnetics::{interacting_moments_direct, pair_force};
 use magbed::particles::magnetic::{
-    AppliedField, BLOCK, aligned_dipole_forces, aligned_dipole_forces_isa, dipole_pair_forces,
-    interacting_moments_listed,
+    AppliedField, BLOCK, InteractingDipoles, aligned_dipole_forces, aligned_dipole_forces_isa,
+    dipole_pair_forces, interacting_moments_listed,
 };
 use magbed::particles::state::random_without_overlap;
 use magbed::particles::{
@@ -222,11 +222,13 @@ fn mismatched_lengths_are_errors_not_panics() {
         interacting_moments_listed(
             &x,
             &list,
-            0.01,
-            &field,
-            alpha(),
-            1e-9,
-            10,
+            &InteractingDipoles {
+                field,
+                alpha: alpha(),
+                cutoff: 0.01,
+                tol: 1e-9,
+                max_iter: 10,
+            },
             &mut m,
             &mut Vec::new()
         )
@@ -244,18 +246,15 @@ fn listed_jacobi_equals_dense_direct_solve() {
     let m0 = alpha() / MU0 * b0;
     let mut m = vec![m0; x.len()];
     let mut scratch = Vec::new();
-    let (sweeps, residual) = interacting_moments_listed(
-        &x,
-        &list,
-        1.0,
-        &field,
-        alpha(),
-        1e-13,
-        200,
-        &mut m,
-        &mut scratch,
-    )
-    .unwrap();
+    let dipoles = InteractingDipoles {
+        field,
+        alpha: alpha(),
+        cutoff: 1.0,
+        tol: 1e-13,
+        max_iter: 200,
+    };
+    let (sweeps, residual) =
+        interacting_moments_listed(&x, &list, &dipoles, &mut m, &mut scratch).unwrap();
     assert!(sweeps > 1 && residual <= 1e-13);
     let direct = interacting_moments_direct(&x, b0, b.chi_p, b.d_p).unwrap();
     for (a, d) in m.iter().zip(&direct) {
@@ -271,17 +270,14 @@ fn not_converged_is_typed() {
     let list = pairs_all_pairs(&x, 1.0);
     let field = AppliedField::uniform(Vec3::new(0.0, 0.0153, 0.0));
     let mut m = vec![Vec3::zeros(); x.len()];
-    let r = interacting_moments_listed(
-        &x,
-        &list,
-        1.0,
-        &field,
-        alpha(),
-        1e-15,
-        1,
-        &mut m,
-        &mut Vec::new(),
-    );
+    let dipoles = InteractingDipoles {
+        field,
+        alpha: alpha(),
+        cutoff: 1.0,
+        tol: 1e-15,
+        max_iter: 1,
+    };
+    let r = interacting_moments_listed(&x, &list, &dipoles, &mut m, &mut Vec::new());
     assert!(
         matches!(r, Err(ModelError::NotConverged { iter: 1, .. })),
         "{r:?}"

@@ -32,8 +32,8 @@ use super::contacts::{
     history_key,
 };
 use super::magnetic::{
-    BedMagnetics, DipoleModel, aligned_dipole_forces, alpha_of, dipole_pair_forces,
-    external_forces, interacting_moments_listed, non_interacting_moments,
+    BedMagnetics, DipoleModel, InteractingDipoles, aligned_dipole_forces, alpha_of,
+    dipole_pair_forces, external_forces, interacting_moments_listed, non_interacting_moments,
 };
 use super::neighbours::{AdaptiveSkin, CellGrid, NeighbourList, Verlet, pairs_cell_list};
 use super::state::{Domain, ParticleState, check_species};
@@ -907,9 +907,14 @@ fn magnetic_phase(
             // Moments first (from the local applied field, or self-consistently), then the
             // general pair kernel of Eq. 2.2-44.
             if let DipoleModel::Interacting { tol, max_iter } = model {
-                (sweeps, _) = interacting_moments_listed(
-                    x, mag_list, mag.cutoff, &mag.field, alpha, tol, max_iter, moment, scratch,
-                )?;
+                let dipoles = InteractingDipoles {
+                    field: mag.field,
+                    alpha,
+                    cutoff: mag.cutoff,
+                    tol,
+                    max_iter,
+                };
+                (sweeps, _) = interacting_moments_listed(x, mag_list, &dipoles, moment, scratch)?;
             } else {
                 non_interacting_moments(x, &mag.field, alpha, moment);
             }

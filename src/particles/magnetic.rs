@@ -437,6 +437,23 @@ pub fn dipole_pair_forces(
     Ok(count)
 }
 
+/// The interacting-dipole problem of [`interacting_moments_listed`] besides the positions and
+/// the partner list: the applied field and polarisability of Eq. 2.2-43, the cutoff of
+/// Eq. 2.2-49 and the Jacobi iteration's stopping rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InteractingDipoles {
+    /// Applied field `B0(x)` (T; its gradient T/m).
+    pub field: AppliedField,
+    /// Polarisability `α = χ_e V_p`, m³ ([`crate::magnetics::polarizability`]).
+    pub alpha: f64,
+    /// Centre distance `r_c` below which a pair interacts, m.
+    pub cutoff: f64,
+    /// Relative tolerance on a sweep's update, 1 (`> 0`).
+    pub tol: f64,
+    /// Sweep cap (`≥ 1`).
+    pub max_iter: usize,
+}
+
 /// Interacting dipole moments over the neighbour list, Eq. 2.2-43 with Eq. 2.2-49:
 ///
 /// ```text
@@ -457,22 +474,23 @@ pub fn dipole_pair_forces(
 /// residual (`moments` then holds the last iterate). A zero applied field returns zero moments
 /// after 0 sweeps.
 ///
-/// Arguments: `x` (m), `list` with pairs at least up to `cutoff` (m), `field` (T, T/m),
-/// `alpha` = χ_e V_p (m³, [`crate::magnetics::polarizability`]), `tol` > 0, `max_iter` ≥ 1.
-/// Returns `(sweeps, residual)`.
-#[allow(clippy::too_many_arguments)]
+/// Arguments: `x` (m), `list` with pairs at least up to `dipoles.cutoff` (m), `dipoles` the
+/// field, α, cutoff and stopping rule ([`InteractingDipoles`]). Returns `(sweeps, residual)`.
 pub fn interacting_moments_listed(
     x: &[Vec3],
     list: &NeighbourList,
-    cutoff: f64,
-    field: &AppliedField,
-    alpha: f64,
-    tol: f64,
-    max_iter: usize,
+    dipoles: &InteractingDipoles,
     moments: &mut [Vec3],
     scratch: &mut Vec<Vec3>,
 ) -> Result<(usize, f64)> {
     const WHAT: &str = "Eq. 2.2-43/49 interacting dipoles (neighbour list, Jacobi)";
+    let InteractingDipoles {
+        ref field,
+        alpha,
+        cutoff,
+        tol,
+        max_iter,
+    } = *dipoles;
     check_lengths(x.len(), list, &[moments.len()])?;
     let n = x.len();
     let a_mu = alpha / MU0;
