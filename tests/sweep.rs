@@ -614,3 +614,26 @@ fn the_headline_counts_the_interiors_agreement_and_the_runs_that_hold_still() {
         "{md}"
     );
 }
+
+#[test]
+fn the_trend_table_puts_each_condition_under_its_flow_rate_and_current() {
+    // By hand: 8 LPM at 0 A (with the correction only, as Table 5.1 has no uncorrected
+    // no-field run) and at 60 A both ways, one of them drifting; 10 LPM at 60 A with the
+    // correction only.
+    let at = |case: &str, flow: u32, correction: bool, interior: f64, drift: f64| {
+        let mut r = headline_row(case, correction, (1.0, interior), drift);
+        r.flow_lpm = flow;
+        r
+    };
+    let rows = vec![
+        at("8LPM 0A", 8, true, 0.96, 0.0),
+        at("8LPM 60A", 8, true, 0.981, 0.002),
+        at("8LPM 60A", 8, false, 1.149, 0.02),
+        at("10LPM 60A", 10, true, 1.004, 0.0),
+    ];
+    let t = report::trend_table(&rows, "reduced");
+    assert!(t.contains("| flow | 0 A | 60 A |"), "{t}");
+    assert!(t.contains("| 8 LPM | 0.96 | 0.98 / 1.15* |"), "{t}");
+    assert!(t.contains("| 10 LPM | – | 1.00 |"), "{t}");
+    assert_eq!(report::trend_table(&rows, "full"), "");
+}

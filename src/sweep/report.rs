@@ -443,6 +443,72 @@ pub fn headline(rows: &[Row], section: &str) -> Headline {
     }
 }
 
+/// The current of a Table 5.1 label (`"8LPM 30A"` → 30), A.
+fn current_of(case: &str) -> Option<u32> {
+    case.split_whitespace()
+        .nth(1)?
+        .strip_suffix('A')?
+        .parse()
+        .ok()
+}
+
+/// The trend with Б per flow rate as a Markdown table: a row per flow rate, a column per
+/// current (Б grows with it), each cell the interior's height ratio with the correction and
+/// without it (`on / off`; the first seed of each condition, runs that have not reached
+/// their end time left out; `*` marks a run whose bed still drifts by more than
+/// [`STEADY_DRIFT`]).
+pub fn trend_table(rows: &[Row], section: &str) -> String {
+    let chosen: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.section == section && !r.partial)
+        .collect();
+    let mut flows: Vec<u32> = chosen.iter().map(|r| r.flow_lpm).collect();
+    flows.sort_unstable();
+    flows.dedup();
+    let mut currents: Vec<u32> = chosen.iter().filter_map(|r| current_of(&r.case)).collect();
+    currents.sort_unstable();
+    currents.dedup();
+    if flows.is_empty() {
+        return String::new();
+    }
+    let cell = |flow: u32, amps: u32, correction: bool| {
+        chosen
+            .iter()
+            .find(|r| {
+                r.flow_lpm == flow
+                    && current_of(&r.case) == Some(amps)
+                    && r.correction == correction
+            })
+            .and_then(|r| {
+                r.height_ratio_interior
+                    .map(|h| format!("{h:.2}{}", if steady(r) { "" } else { "*" }))
+            })
+    };
+    let mut md = String::from(
+        "Bed height over the experiment's from the interior's voidage, with the correction / without it (`*`: still drifting by more than 1 %):\n\n| flow |",
+    );
+    for a in &currents {
+        let _ = write!(md, " {a} A |");
+    }
+    md.push_str("\n|---|");
+    md.push_str(&"---|".repeat(currents.len()));
+    md.push('\n');
+    for f in &flows {
+        let _ = write!(md, "| {f} LPM |");
+        for &a in &currents {
+            let on = cell(*f, a, true).unwrap_or_else(|| "–".into());
+            let text = match cell(*f, a, false) {
+                Some(off) => format!("{on} / {off}"),
+                None => on,
+            };
+            let _ = write!(md, " {text} |");
+        }
+        md.push('\n');
+    }
+    md.push('\n');
+    md
+}
+
 /// Whether a run's bed holds still across its window ([`STEADY_DRIFT`]).
 fn steady(r: &Row) -> bool {
     r.height_drift.is_some_and(|d| d.abs() <= STEADY_DRIFT)
@@ -606,6 +672,7 @@ pub fn markdown(report: &Report) -> String {
                 let _ = writeln!(md, "- without it: no run.\n");
             }
         }
+        md.push_str(&trend_table(&report.rows, section));
     }
     // The seeds: the spread of a condition's window means over its seeds against their
     // block standard errors.
