@@ -1,6 +1,7 @@
 //! The shell commands the documentation shows work as written.
 //!
-//! Every command of a ```sh block of `README.md` and `validation/README.md`, and the usage
+//! Every command of a ```sh block of `README.md`, `validation/README.md` and
+//! `docs/VALIDATION_EARLIER.md`, and the usage
 //! lines of `validation/vtk_readers.py`, is run by bash, line by line, exactly as written, in a
 //! temporary folder laid out like the project (its files linked, `runs/` and
 //! `validation/results/` fresh, so nothing in the checkout is overwritten). `cargo`, `magbed`,
@@ -271,6 +272,7 @@ fn readme_commands_work_as_written() {
 fn validation_commands_work_as_written() {
     let dir = project_copy("validation");
     let mut commands = markdown_commands("validation/README.md");
+    commands.extend(markdown_commands("docs/VALIDATION_EARLIER.md"));
     commands.extend(vtk_readers_usage());
     run_all(&dir, &commands);
     assert!(dir.join("validation/results/table_5_1_3d.csv").is_file());
