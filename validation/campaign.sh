@@ -203,7 +203,16 @@ one() {
         ' "$alone/report/report.csv")
         [ -n "$to" ] || return 0   # steady, at MAX_TIME, failed or stopped by a signal
         ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
-        [ -n "$ck" ] || return 0
+        if [ -z "$ck" ]; then
+            # put back from its kept copy, its checkpoints on another machine: again from its
+            # start (deterministic: the same run), then on
+            [ -z "${again:-}" ] || return 0
+            again=1
+            echo "campaign.sh: $(basename "$dir") still drifts and has no checkpoint here: it runs again" >&2
+            rm -f "$dir/summary.json" "$dir/timeseries.csv"
+            sh -c "$line" || return 0
+            continue
+        fi
         "$BIN" run --restart "$ck" ${every:+--checkpoint-every "$every"} --end-time "$to" || return 0
     done
 }
