@@ -263,12 +263,7 @@ pub fn read_spec_file(path: &Path) -> Result<Resolved, Vec<SweepError>> {
 /// error alone, as toml stops at it; else every value outside its range, in the order of
 /// the keys).
 pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<SweepError>> {
-    let spec: Spec = toml::from_str(text).map_err(|e| {
-        vec![SweepError::Toml {
-            file: file.to_string(),
-            message: e.to_string().trim_end().to_string(),
-        }]
-    })?;
+    let spec = parse_spec(text, file)?;
     let mut errors = Vec::new();
     let mut bad = |key: &str, value: String, allowed: String| {
         errors.push(SweepError::BadValue {
@@ -281,113 +276,10 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             allowed,
         });
     };
-    let base = match spec.base.as_str() {
-        "thesis-sample" => Some(Case::thesis_sample()),
-        "default" => Some(Case::default_case()),
-        other => {
-            let path: PathBuf = folder.join(other);
-            match Case::from_toml_file(&path) {
-                Ok(case) => Some(case),
-                Err(e) => {
-                    bad(
-                        "base",
-                        format!("\"{other}\""),
-                        format!(
-                            "\"thesis-sample\", \"default\" or a TOML case file that reads ({e})"
-                        ),
-                    );
-                    None
-                }
-            }
-        }
-    };
+    let base = resolve_base(&spec.base, folder, &mut bad);
     let table = crate::bed::experiment::table_5_1();
-    let labels = || {
-        format!(
-            "a label of Table 5.1, \"<flow>LPM <current>A\", from \"{}\" to \"{}\" (`magbed bed` lists the 56)",
-            table[0].case,
-            table[table.len() - 1].case
-        )
-    };
-    let known = |label: &str| table.iter().any(|c| c.case == label);
-    let conditions: Vec<Condition> = match &spec.conditions {
-        Conditions::Word(w) if w == "all" => table.clone(),
-        Conditions::Word(w) => {
-            bad(
-                "conditions",
-                format!("\"{w}\""),
-                format!("\"all\" or a list of labels, each {}", labels()),
-            );
-            Vec::new()
-        }
-        Conditions::List(list) => {
-            for (k, label) in list.iter().enumerate() {
-                if !known(label) {
-                    bad(
-                        &format!("conditions[{k}]"),
-                        format!("\"{label}\""),
-                        labels(),
-                    );
-                } else if list[..k].contains(label) {
-                    bad(
-                        &format!("conditions[{k}]"),
-                        format!("\"{label}\""),
-                        "each condition once".into(),
-                    );
-                }
-            }
-            if list.is_empty() {
-                bad(
-                    "conditions",
-                    "[]".into(),
-                    "\"all\" or at least one label".into(),
-                );
-            }
-            table
-                .iter()
-                .filter(|c| list.contains(&c.case))
-                .cloned()
-                .collect()
-        }
-    };
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !positive(spec.end_time) {
-        bad(
-            "end_time",
-            spec.end_time.to_string(),
-            "> 0 s (finite)".into(),
-        );
-    }
-    if !(positive(spec.window) && spec.window <= spec.end_time) {
-        bad(
-            "window",
-            spec.window.to_string(),
-            format!("> 0 s and at most end_time ({} s)", spec.end_time),
-        );
-    }
-    if !positive(spec.checkpoint_every) {
-        bad(
-            "checkpoint_every",
-            spec.checkpoint_every.to_string(),
-            "> 0 s (finite)".into(),
-        );
-    }
-    if let Some(f) = spec.frame_rate
-        && !(f.is_finite() && f >= 0.0)
-    {
-        bad(
-            "frame_rate",
-            f.to_string(),
-            "≥ 0 frames per simulated second".into(),
-        );
-    }
-    if !positive(spec.particle_steps_per_second) {
-        bad(
-            "particle_steps_per_second",
-            spec.particle_steps_per_second.to_string(),
-            "> 0 particle-steps per second".into(),
-        );
-    }
+    let conditions = resolve_conditions(&spec.conditions, &table, &mut bad);
+    check_run_times(&spec, &mut bad);
     let s = &spec.section;
     for (key, v) in [("section.width", s.width), ("section.depth", s.depth)] {
         if !positive(v) {
@@ -530,11 +422,11 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
         }
     }
     for (k, run) in spec.full_section.iter().enumerate() {
-        if !known(&run.condition) {
+        if !known(&table, &run.condition) {
             bad(
                 &format!("full_section[{k}].condition"),
                 format!("\"{}\"", run.condition),
-                labels(),
+                labels(&table),
             );
         }
     }
@@ -549,5 +441,159 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             cell_ratio,
         }),
         _ => Err(errors),
+    }
+}
+
+/// Parses the spec's text against the schema: a syntax error, an unknown key, a wrong type
+/// or a missing key of a `[[full_section]]` is toml's message (with its line), the only
+/// error returned.
+fn parse_spec(text: &str, file: &str) -> Result<Spec, Vec<SweepError>> {
+    toml::from_str(text).map_err(|e| {
+        vec![SweepError::Toml {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        }]
+    })
+}
+
+/// Whether `v` is finite and above zero.
+fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+/// What a label of Table 5.1 looks like, for the messages on `conditions`, `full_section`.
+fn labels(table: &[Condition]) -> String {
+    format!(
+        "a label of Table 5.1, \"<flow>LPM <current>A\", from \"{}\" to \"{}\" (`magbed bed` lists the 56)",
+        table[0].case,
+        table[table.len() - 1].case
+    )
+}
+
+/// Whether `label` is one of Table 5.1's.
+fn known(table: &[Condition], label: &str) -> bool {
+    table.iter().any(|c| c.case == label)
+}
+
+/// Resolves `base`: `"thesis-sample"` or `"default"` (the embedded cases), else a TOML case
+/// file read from `folder`; one that does not read is an error carrying the case's own
+/// message, and no base case.
+fn resolve_base(
+    base: &str,
+    folder: &Path,
+    bad: &mut impl FnMut(&str, String, String),
+) -> Option<Case> {
+    match base {
+        "thesis-sample" => Some(Case::thesis_sample()),
+        "default" => Some(Case::default_case()),
+        other => {
+            let path: PathBuf = folder.join(other);
+            match Case::from_toml_file(&path) {
+                Ok(case) => Some(case),
+                Err(e) => {
+                    bad(
+                        "base",
+                        format!("\"{other}\""),
+                        format!(
+                            "\"thesis-sample\", \"default\" or a TOML case file that reads ({e})"
+                        ),
+                    );
+                    None
+                }
+            }
+        }
+    }
+}
+
+/// Resolves `conditions` to the planned rows of Table 5.1, in the table's order: `"all"`
+/// (any other word is an error) or a non-empty list of the table's labels, each once
+/// (every unknown or repeated label is an error at its index).
+fn resolve_conditions(
+    conditions: &Conditions,
+    table: &[Condition],
+    bad: &mut impl FnMut(&str, String, String),
+) -> Vec<Condition> {
+    match conditions {
+        Conditions::Word(w) if w == "all" => table.to_vec(),
+        Conditions::Word(w) => {
+            bad(
+                "conditions",
+                format!("\"{w}\""),
+                format!("\"all\" or a list of labels, each {}", labels(table)),
+            );
+            Vec::new()
+        }
+        Conditions::List(list) => {
+            for (k, label) in list.iter().enumerate() {
+                if !known(table, label) {
+                    bad(
+                        &format!("conditions[{k}]"),
+                        format!("\"{label}\""),
+                        labels(table),
+                    );
+                } else if list[..k].contains(label) {
+                    bad(
+                        &format!("conditions[{k}]"),
+                        format!("\"{label}\""),
+                        "each condition once".into(),
+                    );
+                }
+            }
+            if list.is_empty() {
+                bad(
+                    "conditions",
+                    "[]".into(),
+                    "\"all\" or at least one label".into(),
+                );
+            }
+            table
+                .iter()
+                .filter(|c| list.contains(&c.case))
+                .cloned()
+                .collect()
+        }
+    }
+}
+
+/// Checks the run's times and rates: `end_time` > 0, `window` > 0 and at most `end_time`,
+/// `checkpoint_every` > 0, `frame_rate` (if given) ≥ 0, `particle_steps_per_second` > 0,
+/// each finite.
+fn check_run_times(spec: &Spec, bad: &mut impl FnMut(&str, String, String)) {
+    if !positive(spec.end_time) {
+        bad(
+            "end_time",
+            spec.end_time.to_string(),
+            "> 0 s (finite)".into(),
+        );
+    }
+    if !(positive(spec.window) && spec.window <= spec.end_time) {
+        bad(
+            "window",
+            spec.window.to_string(),
+            format!("> 0 s and at most end_time ({} s)", spec.end_time),
+        );
+    }
+    if !positive(spec.checkpoint_every) {
+        bad(
+            "checkpoint_every",
+            spec.checkpoint_every.to_string(),
+            "> 0 s (finite)".into(),
+        );
+    }
+    if let Some(f) = spec.frame_rate
+        && !(f.is_finite() && f >= 0.0)
+    {
+        bad(
+            "frame_rate",
+            f.to_string(),
+            "≥ 0 frames per simulated second".into(),
+        );
+    }
+    if !positive(spec.particle_steps_per_second) {
+        bad(
+            "particle_steps_per_second",
+            spec.particle_steps_per_second.to_string(),
+            "> 0 particle-steps per second".into(),
+        );
     }
 }
