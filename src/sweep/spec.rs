@@ -280,156 +280,16 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
     let table = crate::bed::experiment::table_5_1();
     let conditions = resolve_conditions(&spec.conditions, &table, &mut bad);
     check_run_times(&spec, &mut bad);
-    let s = &spec.section;
-    for (key, v) in [("section.width", s.width), ("section.depth", s.depth)] {
-        if !positive(v) {
-            bad(key, v.to_string(), "> 0 m".into());
-        }
-    }
-    let height = s
-        .height
-        .or(base.as_ref().map(|b| b.column.height))
-        .unwrap_or(f64::NAN);
-    if let Some(h) = s.height
-        && !positive(h)
-    {
-        bad("section.height", h.to_string(), "> 0 m".into());
-    }
-    let cell_size = s
-        .cell_size
-        .or(base
-            .as_ref()
-            .map(|b| b.column.width / b.column.cells[0] as f64))
-        .unwrap_or(f64::NAN);
-    let mut dims = vec![
-        ("section.width", s.width),
-        ("section.depth", s.depth),
-        ("section.height", height),
-    ];
-    if !spec.full_section.is_empty() {
-        dims.push(("the full section's width", THESIS_SECTION[0]));
-        dims.push(("the full section's depth", THESIS_SECTION[1]));
-    }
-    if !positive(cell_size) {
-        bad("section.cell_size", cell_size.to_string(), "> 0 m".into());
-    } else if positive(height) {
-        let misfit: Vec<String> = dims
-            .iter()
-            .filter(|(_, d)| positive(*d) && whole(d / cell_size).is_none())
-            .map(|(what, d)| format!("{what} {d} m"))
-            .collect();
-        if !misfit.is_empty() {
-            bad(
-                "section.cell_size",
-                cell_size.to_string(),
-                format!(
-                    "a cell edge in m dividing every length of the column (it does not divide: {})",
-                    misfit.join(", ")
-                ),
-            );
-        }
-    }
-    let cell_ratio = s
-        .cell_ratio
-        .or(base.as_ref().map(|b| b.column.cell_ratio))
-        .unwrap_or(1);
-    if positive(cell_size) {
-        let counts: Vec<usize> = dims
-            .iter()
-            .filter_map(|(_, d)| whole(d / cell_size))
-            .collect();
-        if cell_ratio == 0 || counts.iter().any(|n| n % cell_ratio != 0) {
-            bad(
-                "section.cell_ratio",
-                cell_ratio.to_string(),
-                format!("≥ 1 and dividing every cell count ({counts:?})"),
-            );
-        }
-    }
-    if !positive(s.beads_per_area) {
-        bad(
-            "section.beads_per_area",
-            s.beads_per_area.to_string(),
-            "> 0 beads per m²".into(),
-        );
-    }
-    if !(s.max_fill > 0.0 && s.max_fill <= 1.0) {
-        bad(
-            "section.max_fill",
-            s.max_fill.to_string(),
-            "a share of the column's height in (0, 1]".into(),
-        );
-    }
-    if s.particles == Some(0) {
-        bad(
-            "section.particles",
-            "0".into(),
-            "at least 1 bead (or leave it out to use beads_per_area)".into(),
-        );
-    }
-    if let (Some([lo, hi]), true) = (spec.probe_window, positive(height))
-        && !(lo.is_finite() && lo >= 0.0 && hi > lo && hi <= height)
-    {
-        bad(
-            "probe_window",
-            format!("[{lo}, {hi}]"),
-            format!("0 ≤ probe_window[0] < probe_window[1] ≤ the column's height ({height} m)"),
-        );
-    }
-    if let Some(f) = spec.settle.fill_height
-        && !(positive(f) && f <= height)
-    {
-        bad(
-            "settle.fill_height",
-            f.to_string(),
-            format!("> 0 m and at most the column's height ({height} m)"),
-        );
-    }
-    if !positive(spec.settle.max_time) {
-        bad(
-            "settle.max_time",
-            spec.settle.max_time.to_string(),
-            "> 0 s".into(),
-        );
-    }
-    if !positive(spec.settle.tolerance) {
-        bad(
-            "settle.tolerance",
-            spec.settle.tolerance.to_string(),
-            "> 0 (a kinetic energy per bead in m g' d_p)".into(),
-        );
-    }
-    for (k, label) in spec.seeds.conditions.iter().enumerate() {
-        if !conditions.iter().any(|c| &c.case == label) {
-            bad(
-                &format!("seeds.conditions[{k}]"),
-                format!("\"{label}\""),
-                "one of the planned conditions (`conditions`)".into(),
-            );
-        }
-    }
-    let base_seed = base.as_ref().map(|b| b.method.seed);
-    for (k, seed) in spec.seeds.extra.iter().enumerate() {
-        if Some(*seed) == base_seed || spec.seeds.extra[..k].contains(seed) {
-            bad(
-                &format!("seeds.extra[{k}]"),
-                seed.to_string(),
-                format!(
-                    "a seed other than the base case's ({}) and the other extra seeds",
-                    base_seed.unwrap_or_default()
-                ),
-            );
-        }
-    }
-    for (k, run) in spec.full_section.iter().enumerate() {
-        if !known(&table, &run.condition) {
-            bad(
-                &format!("full_section[{k}].condition"),
-                format!("\"{}\"", run.condition),
-                labels(&table),
-            );
-        }
-    }
+    check_section_lengths(&spec.section, &mut bad);
+    let height = resolve_height(&spec.section, base.as_ref(), &mut bad);
+    let dims = column_lengths(&spec, height);
+    let cell_size = resolve_cell_size(&spec.section, base.as_ref(), height, &dims, &mut bad);
+    let cell_ratio = resolve_cell_ratio(&spec.section, base.as_ref(), cell_size, &dims, &mut bad);
+    check_section_beads(&spec.section, &mut bad);
+    check_probe_window(spec.probe_window, height, &mut bad);
+    check_settle(&spec.settle, height, &mut bad);
+    check_seeds(&spec.seeds, &conditions, base.as_ref(), &mut bad);
+    check_full_sections(&spec.full_section, &table, &mut bad);
     match base {
         Some(base) if errors.is_empty() => Ok(Resolved {
             spec,
@@ -595,5 +455,237 @@ fn check_run_times(spec: &Spec, bad: &mut impl FnMut(&str, String, String)) {
             spec.particle_steps_per_second.to_string(),
             "> 0 particle-steps per second".into(),
         );
+    }
+}
+
+/// Checks the cross-section: `section.width` and `section.depth` > 0 m, finite.
+fn check_section_lengths(s: &Section, bad: &mut impl FnMut(&str, String, String)) {
+    for (key, v) in [("section.width", s.width), ("section.depth", s.depth)] {
+        if !positive(v) {
+            bad(key, v.to_string(), "> 0 m".into());
+        }
+    }
+}
+
+/// Resolves the column's height: `section.height` (> 0 m, finite) or else the base case's;
+/// NaN without either.
+fn resolve_height(
+    s: &Section,
+    base: Option<&Case>,
+    bad: &mut impl FnMut(&str, String, String),
+) -> f64 {
+    let height = s
+        .height
+        .or(base.map(|b| b.column.height))
+        .unwrap_or(f64::NAN);
+    if let Some(h) = s.height
+        && !positive(h)
+    {
+        bad("section.height", h.to_string(), "> 0 m".into());
+    }
+    height
+}
+
+/// The lengths the fluid cell edge must divide, named for its message: the section's width
+/// and depth and the column's `height`, and the full section's width and depth when there
+/// are `[[full_section]]` runs.
+fn column_lengths(spec: &Spec, height: f64) -> Vec<(&'static str, f64)> {
+    let s = &spec.section;
+    let mut dims = vec![
+        ("section.width", s.width),
+        ("section.depth", s.depth),
+        ("section.height", height),
+    ];
+    if !spec.full_section.is_empty() {
+        dims.push(("the full section's width", THESIS_SECTION[0]));
+        dims.push(("the full section's depth", THESIS_SECTION[1]));
+    }
+    dims
+}
+
+/// Resolves the fluid cell edge: `section.cell_size` or else the base case's cell width;
+/// it must be > 0 m and, when the height is known, divide every length of `dims` that is
+/// > 0 (the misfits are named in the error).
+fn resolve_cell_size(
+    s: &Section,
+    base: Option<&Case>,
+    height: f64,
+    dims: &[(&str, f64)],
+    bad: &mut impl FnMut(&str, String, String),
+) -> f64 {
+    let cell_size = s
+        .cell_size
+        .or(base.map(|b| b.column.width / b.column.cells[0] as f64))
+        .unwrap_or(f64::NAN);
+    if !positive(cell_size) {
+        bad("section.cell_size", cell_size.to_string(), "> 0 m".into());
+    } else if positive(height) {
+        let misfit: Vec<String> = dims
+            .iter()
+            .filter(|(_, d)| positive(*d) && whole(d / cell_size).is_none())
+            .map(|(what, d)| format!("{what} {d} m"))
+            .collect();
+        if !misfit.is_empty() {
+            bad(
+                "section.cell_size",
+                cell_size.to_string(),
+                format!(
+                    "a cell edge in m dividing every length of the column (it does not divide: {})",
+                    misfit.join(", ")
+                ),
+            );
+        }
+    }
+    cell_size
+}
+
+/// Resolves the fluid cells per voidage cell: `section.cell_ratio` or else the base case's
+/// (1 without either); with a cell edge > 0 it must be ≥ 1 and divide the cell count along
+/// every length of `dims` that the edge divides.
+fn resolve_cell_ratio(
+    s: &Section,
+    base: Option<&Case>,
+    cell_size: f64,
+    dims: &[(&str, f64)],
+    bad: &mut impl FnMut(&str, String, String),
+) -> usize {
+    let cell_ratio = s
+        .cell_ratio
+        .or(base.map(|b| b.column.cell_ratio))
+        .unwrap_or(1);
+    if positive(cell_size) {
+        let counts: Vec<usize> = dims
+            .iter()
+            .filter_map(|(_, d)| whole(d / cell_size))
+            .collect();
+        if cell_ratio == 0 || counts.iter().any(|n| n % cell_ratio != 0) {
+            bad(
+                "section.cell_ratio",
+                cell_ratio.to_string(),
+                format!("≥ 1 and dividing every cell count ({counts:?})"),
+            );
+        }
+    }
+    cell_ratio
+}
+
+/// Checks the section's beads: `section.beads_per_area` > 0 (finite), `section.max_fill`
+/// in (0, 1], `section.particles` (if given) at least 1.
+fn check_section_beads(s: &Section, bad: &mut impl FnMut(&str, String, String)) {
+    if !positive(s.beads_per_area) {
+        bad(
+            "section.beads_per_area",
+            s.beads_per_area.to_string(),
+            "> 0 beads per m²".into(),
+        );
+    }
+    if !(s.max_fill > 0.0 && s.max_fill <= 1.0) {
+        bad(
+            "section.max_fill",
+            s.max_fill.to_string(),
+            "a share of the column's height in (0, 1]".into(),
+        );
+    }
+    if s.particles == Some(0) {
+        bad(
+            "section.particles",
+            "0".into(),
+            "at least 1 bead (or leave it out to use beads_per_area)".into(),
+        );
+    }
+}
+
+/// Checks `probe_window` (if given, and the column's height is known): 0 ≤ its bottom < its
+/// top ≤ the column's height.
+fn check_probe_window(
+    probe_window: Option<[f64; 2]>,
+    height: f64,
+    bad: &mut impl FnMut(&str, String, String),
+) {
+    if let (Some([lo, hi]), true) = (probe_window, positive(height))
+        && !(lo.is_finite() && lo >= 0.0 && hi > lo && hi <= height)
+    {
+        bad(
+            "probe_window",
+            format!("[{lo}, {hi}]"),
+            format!("0 ≤ probe_window[0] < probe_window[1] ≤ the column's height ({height} m)"),
+        );
+    }
+}
+
+/// Checks `[settle]`: `fill_height` (if given) > 0 m and at most the column's height,
+/// `max_time` > 0 s, `tolerance` > 0, each finite.
+fn check_settle(settle: &Settle, height: f64, bad: &mut impl FnMut(&str, String, String)) {
+    if let Some(f) = settle.fill_height
+        && !(positive(f) && f <= height)
+    {
+        bad(
+            "settle.fill_height",
+            f.to_string(),
+            format!("> 0 m and at most the column's height ({height} m)"),
+        );
+    }
+    if !positive(settle.max_time) {
+        bad(
+            "settle.max_time",
+            settle.max_time.to_string(),
+            "> 0 s".into(),
+        );
+    }
+    if !positive(settle.tolerance) {
+        bad(
+            "settle.tolerance",
+            settle.tolerance.to_string(),
+            "> 0 (a kinetic energy per bead in m g' d_p)".into(),
+        );
+    }
+}
+
+/// Checks `[seeds]`: each of `seeds.conditions` among the planned `conditions`; each of
+/// `seeds.extra` other than the base case's seed and the extra seeds before it.
+fn check_seeds(
+    seeds: &Seeds,
+    conditions: &[Condition],
+    base: Option<&Case>,
+    bad: &mut impl FnMut(&str, String, String),
+) {
+    for (k, label) in seeds.conditions.iter().enumerate() {
+        if !conditions.iter().any(|c| &c.case == label) {
+            bad(
+                &format!("seeds.conditions[{k}]"),
+                format!("\"{label}\""),
+                "one of the planned conditions (`conditions`)".into(),
+            );
+        }
+    }
+    let base_seed = base.map(|b| b.method.seed);
+    for (k, seed) in seeds.extra.iter().enumerate() {
+        if Some(*seed) == base_seed || seeds.extra[..k].contains(seed) {
+            bad(
+                &format!("seeds.extra[{k}]"),
+                seed.to_string(),
+                format!(
+                    "a seed other than the base case's ({}) and the other extra seeds",
+                    base_seed.unwrap_or_default()
+                ),
+            );
+        }
+    }
+}
+
+/// Checks the `[[full_section]]` runs: each one's condition a label of Table 5.1.
+fn check_full_sections(
+    full_section: &[FullRun],
+    table: &[Condition],
+    bad: &mut impl FnMut(&str, String, String),
+) {
+    for (k, run) in full_section.iter().enumerate() {
+        if !known(table, &run.condition) {
+            bad(
+                &format!("full_section[{k}].condition"),
+                format!("\"{}\"", run.condition),
+                labels(table),
+            );
+        }
     }
 }
