@@ -263,12 +263,7 @@ pub fn read_spec_file(path: &Path) -> Result<Resolved, Vec<SweepError>> {
 /// error alone, as toml stops at it; else every value outside its range, in the order of
 /// the keys).
 pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<SweepError>> {
-    let spec: Spec = toml::from_str(text).map_err(|e| {
-        vec![SweepError::Toml {
-            file: file.to_string(),
-            message: e.to_string().trim_end().to_string(),
-        }]
-    })?;
+    let spec = parse_spec(text, file)?;
     let mut errors = Vec::new();
     let mut bad = |key: &str, value: String, allowed: String| {
         errors.push(SweepError::BadValue {
@@ -281,7 +276,74 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             allowed,
         });
     };
-    let base = match spec.base.as_str() {
+    let base = resolve_base(&spec.base, folder, &mut bad);
+    let table = crate::bed::experiment::table_5_1();
+    let conditions = resolve_conditions(&spec.conditions, &table, &mut bad);
+    check_run_times(&spec, &mut bad);
+    check_section_lengths(&spec.section, &mut bad);
+    let height = resolve_height(&spec.section, base.as_ref(), &mut bad);
+    let dims = column_lengths(&spec, height);
+    let cell_size = resolve_cell_size(&spec.section, base.as_ref(), height, &dims, &mut bad);
+    let cell_ratio = resolve_cell_ratio(&spec.section, base.as_ref(), cell_size, &dims, &mut bad);
+    check_section_beads(&spec.section, &mut bad);
+    check_probe_window(spec.probe_window, height, &mut bad);
+    check_settle(&spec.settle, height, &mut bad);
+    check_seeds(&spec.seeds, &conditions, base.as_ref(), &mut bad);
+    check_full_sections(&spec.full_section, &table, &mut bad);
+    match base {
+        Some(base) if errors.is_empty() => Ok(Resolved {
+            spec,
+            file: file.to_string(),
+            base,
+            conditions,
+            height,
+            cell_size,
+            cell_ratio,
+        }),
+        _ => Err(errors),
+    }
+}
+
+/// Parses the spec's text against the schema: a syntax error, an unknown key, a wrong type
+/// or a missing key of a `[[full_section]]` is toml's message (with its line), the only
+/// error returned.
+fn parse_spec(text: &str, file: &str) -> Result<Spec, Vec<SweepError>> {
+    toml::from_str(text).map_err(|e| {
+        vec![SweepError::Toml {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        }]
+    })
+}
+
+/// Whether `v` is finite and above zero.
+fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+/// What a label of Table 5.1 looks like, for the messages on `conditions`, `full_section`.
+fn labels(table: &[Condition]) -> String {
+    format!(
+        "a label of Table 5.1, \"<flow>LPM <current>A\", from \"{}\" to \"{}\" (`magbed bed` lists the 56)",
+        table[0].case,
+        table[table.len() - 1].case
+    )
+}
+
+/// Whether `label` is one of Table 5.1's.
+fn known(table: &[Condition], label: &str) -> bool {
+    table.iter().any(|c| c.case == label)
+}
+
+/// Resolves `base`: `"thesis-sample"` or `"default"` (the embedded cases), else a TOML case
+/// file read from `folder`; one that does not read is an error carrying the case's own
+/// message, and no base case.
+fn resolve_base(
+    base: &str,
+    folder: &Path,
+    bad: &mut impl FnMut(&str, String, String),
+) -> Option<Case> {
+    match base {
         "thesis-sample" => Some(Case::thesis_sample()),
         "default" => Some(Case::default_case()),
         other => {
@@ -300,33 +362,34 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
                 }
             }
         }
-    };
-    let table = crate::bed::experiment::table_5_1();
-    let labels = || {
-        format!(
-            "a label of Table 5.1, \"<flow>LPM <current>A\", from \"{}\" to \"{}\" (`magbed bed` lists the 56)",
-            table[0].case,
-            table[table.len() - 1].case
-        )
-    };
-    let known = |label: &str| table.iter().any(|c| c.case == label);
-    let conditions: Vec<Condition> = match &spec.conditions {
-        Conditions::Word(w) if w == "all" => table.clone(),
+    }
+}
+
+/// Resolves `conditions` to the planned rows of Table 5.1, in the table's order: `"all"`
+/// (any other word is an error) or a non-empty list of the table's labels, each once
+/// (every unknown or repeated label is an error at its index).
+fn resolve_conditions(
+    conditions: &Conditions,
+    table: &[Condition],
+    bad: &mut impl FnMut(&str, String, String),
+) -> Vec<Condition> {
+    match conditions {
+        Conditions::Word(w) if w == "all" => table.to_vec(),
         Conditions::Word(w) => {
             bad(
                 "conditions",
                 format!("\"{w}\""),
-                format!("\"all\" or a list of labels, each {}", labels()),
+                format!("\"all\" or a list of labels, each {}", labels(table)),
             );
             Vec::new()
         }
         Conditions::List(list) => {
             for (k, label) in list.iter().enumerate() {
-                if !known(label) {
+                if !known(table, label) {
                     bad(
                         &format!("conditions[{k}]"),
                         format!("\"{label}\""),
-                        labels(),
+                        labels(table),
                     );
                 } else if list[..k].contains(label) {
                     bad(
@@ -349,8 +412,13 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
                 .cloned()
                 .collect()
         }
-    };
-    let positive = |v: f64| v.is_finite() && v > 0.0;
+    }
+}
+
+/// Checks the run's times and rates: `end_time` > 0, `window` > 0 and at most `end_time`,
+/// `checkpoint_every` > 0, `frame_rate` (if given) ≥ 0, `particle_steps_per_second` > 0,
+/// each finite.
+fn check_run_times(spec: &Spec, bad: &mut impl FnMut(&str, String, String)) {
     if !positive(spec.end_time) {
         bad(
             "end_time",
@@ -388,27 +456,41 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             "> 0 particle-steps per second".into(),
         );
     }
-    let s = &spec.section;
+}
+
+/// Checks the cross-section: `section.width` and `section.depth` > 0 m, finite.
+fn check_section_lengths(s: &Section, bad: &mut impl FnMut(&str, String, String)) {
     for (key, v) in [("section.width", s.width), ("section.depth", s.depth)] {
         if !positive(v) {
             bad(key, v.to_string(), "> 0 m".into());
         }
     }
+}
+
+/// Resolves the column's height: `section.height` (> 0 m, finite) or else the base case's;
+/// NaN without either.
+fn resolve_height(
+    s: &Section,
+    base: Option<&Case>,
+    bad: &mut impl FnMut(&str, String, String),
+) -> f64 {
     let height = s
         .height
-        .or(base.as_ref().map(|b| b.column.height))
+        .or(base.map(|b| b.column.height))
         .unwrap_or(f64::NAN);
     if let Some(h) = s.height
         && !positive(h)
     {
         bad("section.height", h.to_string(), "> 0 m".into());
     }
-    let cell_size = s
-        .cell_size
-        .or(base
-            .as_ref()
-            .map(|b| b.column.width / b.column.cells[0] as f64))
-        .unwrap_or(f64::NAN);
+    height
+}
+
+/// The lengths the fluid cell edge must divide, named for its message: the section's width
+/// and depth and the column's `height`, and the full section's width and depth when there
+/// are `[[full_section]]` runs.
+fn column_lengths(spec: &Spec, height: f64) -> Vec<(&'static str, f64)> {
+    let s = &spec.section;
     let mut dims = vec![
         ("section.width", s.width),
         ("section.depth", s.depth),
@@ -418,6 +500,23 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
         dims.push(("the full section's width", THESIS_SECTION[0]));
         dims.push(("the full section's depth", THESIS_SECTION[1]));
     }
+    dims
+}
+
+/// Resolves the fluid cell edge: `section.cell_size` or else the base case's cell width;
+/// it must be > 0 m and, when the height is known, divide every length of `dims` that is
+/// > 0 (the misfits are named in the error).
+fn resolve_cell_size(
+    s: &Section,
+    base: Option<&Case>,
+    height: f64,
+    dims: &[(&str, f64)],
+    bad: &mut impl FnMut(&str, String, String),
+) -> f64 {
+    let cell_size = s
+        .cell_size
+        .or(base.map(|b| b.column.width / b.column.cells[0] as f64))
+        .unwrap_or(f64::NAN);
     if !positive(cell_size) {
         bad("section.cell_size", cell_size.to_string(), "> 0 m".into());
     } else if positive(height) {
@@ -437,9 +536,22 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             );
         }
     }
+    cell_size
+}
+
+/// Resolves the fluid cells per voidage cell: `section.cell_ratio` or else the base case's
+/// (1 without either); with a cell edge > 0 it must be ≥ 1 and divide the cell count along
+/// every length of `dims` that the edge divides.
+fn resolve_cell_ratio(
+    s: &Section,
+    base: Option<&Case>,
+    cell_size: f64,
+    dims: &[(&str, f64)],
+    bad: &mut impl FnMut(&str, String, String),
+) -> usize {
     let cell_ratio = s
         .cell_ratio
-        .or(base.as_ref().map(|b| b.column.cell_ratio))
+        .or(base.map(|b| b.column.cell_ratio))
         .unwrap_or(1);
     if positive(cell_size) {
         let counts: Vec<usize> = dims
@@ -454,6 +566,12 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             );
         }
     }
+    cell_ratio
+}
+
+/// Checks the section's beads: `section.beads_per_area` > 0 (finite), `section.max_fill`
+/// in (0, 1], `section.particles` (if given) at least 1.
+fn check_section_beads(s: &Section, bad: &mut impl FnMut(&str, String, String)) {
     if !positive(s.beads_per_area) {
         bad(
             "section.beads_per_area",
@@ -475,7 +593,16 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             "at least 1 bead (or leave it out to use beads_per_area)".into(),
         );
     }
-    if let (Some([lo, hi]), true) = (spec.probe_window, positive(height))
+}
+
+/// Checks `probe_window` (if given, and the column's height is known): 0 ≤ its bottom < its
+/// top ≤ the column's height.
+fn check_probe_window(
+    probe_window: Option<[f64; 2]>,
+    height: f64,
+    bad: &mut impl FnMut(&str, String, String),
+) {
+    if let (Some([lo, hi]), true) = (probe_window, positive(height))
         && !(lo.is_finite() && lo >= 0.0 && hi > lo && hi <= height)
     {
         bad(
@@ -484,7 +611,12 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             format!("0 ≤ probe_window[0] < probe_window[1] ≤ the column's height ({height} m)"),
         );
     }
-    if let Some(f) = spec.settle.fill_height
+}
+
+/// Checks `[settle]`: `fill_height` (if given) > 0 m and at most the column's height,
+/// `max_time` > 0 s, `tolerance` > 0, each finite.
+fn check_settle(settle: &Settle, height: f64, bad: &mut impl FnMut(&str, String, String)) {
+    if let Some(f) = settle.fill_height
         && !(positive(f) && f <= height)
     {
         bad(
@@ -493,21 +625,31 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             format!("> 0 m and at most the column's height ({height} m)"),
         );
     }
-    if !positive(spec.settle.max_time) {
+    if !positive(settle.max_time) {
         bad(
             "settle.max_time",
-            spec.settle.max_time.to_string(),
+            settle.max_time.to_string(),
             "> 0 s".into(),
         );
     }
-    if !positive(spec.settle.tolerance) {
+    if !positive(settle.tolerance) {
         bad(
             "settle.tolerance",
-            spec.settle.tolerance.to_string(),
+            settle.tolerance.to_string(),
             "> 0 (a kinetic energy per bead in m g' d_p)".into(),
         );
     }
-    for (k, label) in spec.seeds.conditions.iter().enumerate() {
+}
+
+/// Checks `[seeds]`: each of `seeds.conditions` among the planned `conditions`; each of
+/// `seeds.extra` other than the base case's seed and the extra seeds before it.
+fn check_seeds(
+    seeds: &Seeds,
+    conditions: &[Condition],
+    base: Option<&Case>,
+    bad: &mut impl FnMut(&str, String, String),
+) {
+    for (k, label) in seeds.conditions.iter().enumerate() {
         if !conditions.iter().any(|c| &c.case == label) {
             bad(
                 &format!("seeds.conditions[{k}]"),
@@ -516,9 +658,9 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             );
         }
     }
-    let base_seed = base.as_ref().map(|b| b.method.seed);
-    for (k, seed) in spec.seeds.extra.iter().enumerate() {
-        if Some(*seed) == base_seed || spec.seeds.extra[..k].contains(seed) {
+    let base_seed = base.map(|b| b.method.seed);
+    for (k, seed) in seeds.extra.iter().enumerate() {
+        if Some(*seed) == base_seed || seeds.extra[..k].contains(seed) {
             bad(
                 &format!("seeds.extra[{k}]"),
                 seed.to_string(),
@@ -529,25 +671,21 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
             );
         }
     }
-    for (k, run) in spec.full_section.iter().enumerate() {
-        if !known(&run.condition) {
+}
+
+/// Checks the `[[full_section]]` runs: each one's condition a label of Table 5.1.
+fn check_full_sections(
+    full_section: &[FullRun],
+    table: &[Condition],
+    bad: &mut impl FnMut(&str, String, String),
+) {
+    for (k, run) in full_section.iter().enumerate() {
+        if !known(table, &run.condition) {
             bad(
                 &format!("full_section[{k}].condition"),
                 format!("\"{}\"", run.condition),
-                labels(),
+                labels(table),
             );
         }
-    }
-    match base {
-        Some(base) if errors.is_empty() => Ok(Resolved {
-            spec,
-            file: file.to_string(),
-            base,
-            conditions,
-            height,
-            cell_size,
-            cell_ratio,
-        }),
-        _ => Err(errors),
     }
 }
