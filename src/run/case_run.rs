@@ -67,7 +67,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use super::checkpoint::{self, Checkpoint, RunCounters};
-use super::coupled::{Coupled, RunError};
+use super::coupled::{Coupled, CoupledSnapshot, RunError};
 use super::invariants;
 use crate::case::Case;
 use crate::output::OutputError;
@@ -297,6 +297,46 @@ pub fn run_with(
     restart: Option<(&Checkpoint, &Path)>,
     progress: &mut dyn Progress,
 ) -> Result<Summary, RunError> {
+    let every = checkpoint_interval(options)?;
+    std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
+    let (coupled, counters, restarted_from) = start(case, base, every, restart)?;
+    let mut run = Running::open(
+        case,
+        out,
+        options,
+        every,
+        coupled,
+        counters,
+        restart.is_some(),
+    )?;
+    let at_start = run.start_figures(restart.is_none(), progress)?;
+    let (failure, good) = run.advance(progress);
+    let failure = failure.or_else(|| run.close_completed());
+    let (status, error, outcome) = match failure {
+        None => ("completed", None, Ok(())),
+        Some((e, back)) => {
+            let (status, message) = run.close_failed(&e, back.then_some(good), progress);
+            (status, Some(message), Err(e))
+        }
+    };
+    progress.finish();
+    let summary = run.summary(status, error, &at_start, restarted_from)?;
+    let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Serialise {
+        what: "the summary",
+        reason: e.to_string(),
+    })?;
+    json.push('\n');
+    let written = crate::output::write_atomically(&out.join("summary.json"), json.as_bytes());
+    // A run that failed reports its own error (its summary may be what could not be written:
+    // the caller finds no summary.json); a completed one, that its summary was not written.
+    outcome?;
+    written?;
+    Ok(summary)
+}
+
+/// The checkpoint interval of `options` in simulated seconds (infinite: no periodic
+/// checkpoints); an interval that is not a finite number of seconds > 0 is refused.
+fn checkpoint_interval(options: &RunOptions) -> Result<f64, RunError> {
     if let Some(every) = options.checkpoint_every
         && !(every.is_finite() && every > 0.0)
     {
@@ -306,9 +346,20 @@ pub fn run_with(
             allowed: "must be a finite number of seconds > 0",
         });
     }
-    std::fs::create_dir_all(out).map_err(|e| io_error(out, e))?;
-    let every = options.checkpoint_every.unwrap_or(f64::INFINITY);
-    let (mut coupled, mut c, restarted_from) = match restart {
+    Ok(options.checkpoint_every.unwrap_or(f64::INFINITY))
+}
+
+/// The start or the restart: the case built into a coupled bed with fresh counters (the
+/// first periodic checkpoint `every` seconds on), or a checkpoint of this case put back
+/// with its counters (the next periodic checkpoint `every` seconds on if it had none); and
+/// the path of the checkpoint restarted from.
+fn start(
+    case: &Case,
+    base: &Path,
+    every: f64,
+    restart: Option<(&Checkpoint, &Path)>,
+) -> Result<(Coupled, RunCounters, Option<String>), RunError> {
+    Ok(match restart {
         None => (
             build(case, base)?,
             RunCounters {
@@ -332,250 +383,388 @@ pub fn run_with(
             }
             (coupled, counters, Some(path.display().to_string()))
         }
-    };
-    let mut series = Series::open(out, restart.map(|_| c.series_bytes))?;
-    // Warnings that arose during the run; the first unstable explicit drag is one.
-    let mut run_warnings: Vec<String> = Vec::new();
-    let start_voidage = voidage_from_height(coupled.engine().state().positions(), case)?;
-    let start_interior = interior_voidage(coupled.engine().state().positions(), case)?;
-    if restart.is_none()
-        && let Some(w) = dense_start_warning(case, start_interior.unwrap_or(start_voidage))
-    {
-        progress.warn(&w);
-        run_warnings.push(w);
+    })
+}
+
+/// The error that stopped the loop, and whether the state must go back to the last good
+/// one (the failed step left it partly advanced).
+type Failure = (RunError, bool);
+
+/// The state before the fluid step under way and its counters: what a failed step puts
+/// back.
+struct LastGood {
+    state: CoupledSnapshot,
+    counters: RunCounters,
+}
+
+/// What the summary keeps of the run's start: the voidages of the bed it starts from, when
+/// it started and the particle steps done before (a restart's).
+struct AtStart {
+    voidage: f64,
+    interior: Option<f64>,
+    instant: Instant,
+    step: u64,
+}
+
+/// A run under way: its case, folder and options, the coupled bed with its counters, the
+/// open time series, and what the run gathers for its summary and its error.
+struct Running<'a> {
+    case: &'a Case,
+    out: &'a Path,
+    options: &'a RunOptions,
+    /// Simulated seconds between periodic checkpoints (infinite: none).
+    every: f64,
+    /// The case's end time, s.
+    end: f64,
+    /// Simulated seconds between frames (infinite: none).
+    frame_dt: f64,
+    /// The integrator's limit of the explicit particle drag's `Δt K/m`.
+    drag_limit: f64,
+    coupled: Coupled,
+    c: RunCounters,
+    series: Series,
+    /// Warnings that arose during the run; the first unstable explicit drag is one.
+    warnings: Vec<String>,
+    /// The checkpoint written last, if any (the summary's `final_checkpoint`).
+    last_checkpoint: Option<PathBuf>,
+    /// Whether the unstable-drag warning was given.
+    drag_warned: bool,
+    /// The stiffest explicit exchange so far and when, told with an error.
+    stiffest_exchange: Option<(super::ExchangeStiffness, f64)>,
+}
+
+impl<'a> Running<'a> {
+    /// The run's outputs opened for the coupled bed and its counters: `timeseries.csv`, new
+    /// or (`restarted`) cut back to where it stood at the checkpoint ([`Series::open`]).
+    fn open(
+        case: &'a Case,
+        out: &'a Path,
+        options: &'a RunOptions,
+        every: f64,
+        coupled: Coupled,
+        c: RunCounters,
+        restarted: bool,
+    ) -> Result<Running<'a>, RunError> {
+        let series = Series::open(out, restarted.then_some(c.series_bytes))?;
+        Ok(Running {
+            case,
+            out,
+            options,
+            every,
+            end: case.control.end_time,
+            frame_dt: if case.output.frame_rate > 0.0 {
+                1.0 / case.output.frame_rate
+            } else {
+                f64::INFINITY
+            },
+            drag_limit: super::DragStiffness::limit(case.method.integrator),
+            coupled,
+            c,
+            series,
+            warnings: Vec::new(),
+            last_checkpoint: None,
+            drag_warned: false,
+            stiffest_exchange: None,
+        })
     }
-    let started = Instant::now();
-    let start_step = coupled.engine().step_count();
-    let end = case.control.end_time;
-    let frame_dt = if case.output.frame_rate > 0.0 {
-        1.0 / case.output.frame_rate
-    } else {
-        f64::INFINITY
-    };
-    let dt = coupled.fluid().config.dt;
-    let mut good = coupled.snapshot();
-    let mut good_c = c.clone();
-    let mut last_checkpoint: Option<PathBuf> = None;
-    // The error that stopped the loop, and whether the state must go back to the last good
-    // one (the failed step left it partly advanced).
-    let mut failure: Option<(RunError, bool)> = None;
-    let mut drag_warned = false;
-    let drag_limit = super::DragStiffness::limit(case.method.integrator);
-    // The stiffest explicit exchange so far and when, told with an error.
-    let mut stiffest_exchange: Option<(super::ExchangeStiffness, f64)> = None;
-    while coupled.fluid().state.time < end - 0.5 * dt {
-        if coupled.fluid().state.time >= c.next_frame - 1e-12 {
-            if let Err(e) = write_frames(&coupled, case, out, &c.frames.to_string())
-                .and_then(|()| add_radial_frame(&coupled, case, &mut c))
-            {
-                failure = Some((e, false));
-                break;
-            }
-            c.frames += 1;
-            c.next_frame += frame_dt;
-        }
-        c.series_bytes = series.bytes();
-        coupled.snapshot_into(&mut good);
-        good_c.clone_from(&c);
-        let report = match coupled.fluid_step() {
-            Ok(r) => r,
-            Err(e) => {
-                failure = Some((e, true));
-                break;
-            }
-        };
-        c.fluid_steps += 1;
-        if let Some(s) = report.explicit_drag
-            && s.value > drag_limit
-            && !drag_warned
-        {
-            let w = unstable_drag_warning(&s, drag_limit, coupled.fluid().state.time);
+
+    /// The start's figures: the voidages of the bed the run starts from, with the warning of
+    /// a close-packed start denser than random close packing (`fresh`: not on a restart),
+    /// then the clock started and the particle steps done so far.
+    fn start_figures(
+        &mut self,
+        fresh: bool,
+        progress: &mut dyn Progress,
+    ) -> Result<AtStart, RunError> {
+        let voidage = voidage_from_height(self.coupled.engine().state().positions(), self.case)?;
+        let interior = interior_voidage(self.coupled.engine().state().positions(), self.case)?;
+        if fresh && let Some(w) = dense_start_warning(self.case, interior.unwrap_or(voidage)) {
             progress.warn(&w);
-            run_warnings.push(w);
-            drag_warned = true;
+            self.warnings.push(w);
+        }
+        Ok(AtStart {
+            voidage,
+            interior,
+            instant: Instant::now(),
+            step: self.coupled.engine().step_count(),
+        })
+    }
+
+    /// The loop: fluid steps ([`Running::step`]) until the end time or a failure; returns
+    /// the failure, if any, and the last good state.
+    fn advance(&mut self, progress: &mut dyn Progress) -> (Option<Failure>, LastGood) {
+        let dt = self.coupled.fluid().config.dt;
+        let mut good = LastGood {
+            state: self.coupled.snapshot(),
+            counters: self.c.clone(),
+        };
+        while self.coupled.fluid().state.time < self.end - 0.5 * dt {
+            if let Err(failure) = self.step(&mut good, progress) {
+                return (Some(failure), good);
+            }
+        }
+        (None, good)
+    }
+
+    /// One iteration of the loop: the frame if one is due, the state kept as the last good
+    /// one, the fluid step, its stiffness watched, the run-time checks if due, its row of the
+    /// time series, the periodic checkpoint if due, and the stop signal.
+    fn step(&mut self, good: &mut LastGood, progress: &mut dyn Progress) -> Result<(), Failure> {
+        if self.coupled.fluid().state.time >= self.c.next_frame - 1e-12 {
+            self.frame().map_err(|e| (e, false))?;
+        }
+        self.c.series_bytes = self.series.bytes();
+        self.coupled.snapshot_into(&mut good.state);
+        good.counters.clone_from(&self.c);
+        let report = self.coupled.fluid_step().map_err(|e| (e, true))?;
+        self.c.fluid_steps += 1;
+        self.watch_stiffness(&report, progress);
+        if self.case.checks.every > 0
+            && self.c.fluid_steps.is_multiple_of(self.case.checks.every)
+            && let Err(v) = invariants::check(&self.coupled, &report, self.c.fluid_steps)
+        {
+            return Err((v.into(), true));
+        }
+        self.record(&report, progress).map_err(|e| (e, true))?;
+        self.checkpoint_if_due().map_err(|e| (e, false))?;
+        self.check_stop().map_err(|e| (e, false))
+    }
+
+    /// The frame that is due: its files written, added to the radial map, and the next one
+    /// set.
+    fn frame(&mut self) -> Result<(), RunError> {
+        write_frames(
+            &self.coupled,
+            self.case,
+            self.out,
+            &self.c.frames.to_string(),
+        )
+        .and_then(|()| add_radial_frame(&self.coupled, self.case, &mut self.c))?;
+        self.c.frames += 1;
+        self.c.next_frame += self.frame_dt;
+        Ok(())
+    }
+
+    /// How stiff the explicit coupling of the step (`report`) was: the warning of the first
+    /// unstable explicit particle drag, and the stiffest explicit exchange so far
+    ///
+    fn watch_stiffness(&mut self, report: &super::CoupledReport, progress: &mut dyn Progress) {
+        if let Some(s) = report.explicit_drag
+            && s.value > self.drag_limit
+            && !self.drag_warned
+        {
+            let w = unstable_drag_warning(&s, self.drag_limit, self.coupled.fluid().state.time);
+            progress.warn(&w);
+            self.warnings.push(w);
+            self.drag_warned = true;
         }
         if let Some(s) = report.explicit_exchange
-            && stiffest_exchange
+            && self
+                .stiffest_exchange
                 .is_none_or(|(t, _): (super::ExchangeStiffness, f64)| s.value > t.value)
         {
-            stiffest_exchange = Some((s, coupled.fluid().state.time));
-        }
-        if case.checks.every > 0
-            && c.fluid_steps % case.checks.every == 0
-            && let Err(v) = invariants::check(&coupled, &report, c.fluid_steps)
-        {
-            failure = Some((v.into(), true));
-            break;
-        }
-        let row = match series_row(&coupled, &report, case).and_then(|row| {
-            series.append(&row)?;
-            Ok(row)
-        }) {
-            Ok(row) => row,
-            Err(e) => {
-                failure = Some((e, true));
-                break;
-            }
-        };
-        progress.update(coupled.fluid().state.time, end, &row);
-        c.last_row = Some(row);
-        c.series_bytes = series.bytes();
-        if coupled.fluid().state.time >= c.next_checkpoint - 1e-12 {
-            while c.next_checkpoint <= coupled.fluid().state.time + 1e-12 {
-                c.next_checkpoint += every;
-            }
-            match series
-                .flush()
-                .and_then(|()| write_checkpoint(&coupled, case, &c, out))
-            {
-                Ok(path) => {
-                    checkpoint::prune(&out.join("checkpoints"), options.keep_checkpoints);
-                    last_checkpoint = Some(path);
-                }
-                Err(e) => {
-                    failure = Some((e, false));
-                    break;
-                }
-            }
-        }
-        if let Some(stop) = &options.stop {
-            let signal = stop.load(Ordering::SeqCst);
-            if signal != 0 {
-                failure = Some((
-                    RunError::Interrupted {
-                        signal: signal as i32,
-                        time: coupled.fluid().state.time,
-                        fluid_step: c.fluid_steps,
-                    },
-                    false,
-                ));
-                break;
-            }
+            self.stiffest_exchange = Some((s, self.coupled.fluid().state.time));
         }
     }
-    // The end: the final frame, the radial map and the final checkpoint. A failure to write
-    // them is a failure of the run like any other (the state is good: nothing goes back).
-    if failure.is_none() {
-        let before_final_frame = c.clone();
-        let finished = series
+
+    /// The step's row of the time series: appended to `timeseries.csv`, told to the
+    /// progress, and kept in the counters with the file's length.
+    fn record(
+        &mut self,
+        report: &super::CoupledReport,
+        progress: &mut dyn Progress,
+    ) -> Result<(), RunError> {
+        let row = series_row(&self.coupled, report, self.case).and_then(|row| {
+            self.series.append(&row)?;
+            Ok(row)
+        })?;
+        progress.update(self.coupled.fluid().state.time, self.end, &row);
+        self.c.last_row = Some(row);
+        self.c.series_bytes = self.series.bytes();
+        Ok(())
+    }
+
+    /// The periodic checkpoint if one is due: the next one set, the time series flushed, the
+    /// checkpoint written and the older ones beyond [`RunOptions::keep_checkpoints`] removed.
+    fn checkpoint_if_due(&mut self) -> Result<(), RunError> {
+        if self.coupled.fluid().state.time >= self.c.next_checkpoint - 1e-12 {
+            while self.c.next_checkpoint <= self.coupled.fluid().state.time + 1e-12 {
+                self.c.next_checkpoint += self.every;
+            }
+            let path = self
+                .series
+                .flush()
+                .and_then(|()| write_checkpoint(&self.coupled, self.case, &self.c, self.out))?;
+            checkpoint::prune(&self.out.join("checkpoints"), self.options.keep_checkpoints);
+            self.last_checkpoint = Some(path);
+        }
+        Ok(())
+    }
+
+    /// The stop signal ([`RunOptions::stop`]): once set, [`RunError::Interrupted`].
+    fn check_stop(&self) -> Result<(), RunError> {
+        if let Some(stop) = &self.options.stop {
+            let signal = stop.load(Ordering::SeqCst);
+            if signal != 0 {
+                return Err(RunError::Interrupted {
+                    signal: signal as i32,
+                    time: self.coupled.fluid().state.time,
+                    fluid_step: self.c.fluid_steps,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The end of a run that reached its end time: the final frame, the radial map and the
+    /// final checkpoint. A failure to write them is a failure of the run like any other (the
+    /// state is good: nothing goes back).
+    fn close_completed(&mut self) -> Option<Failure> {
+        let before_final_frame = self.c.clone();
+        let finished = self
+            .series
             .flush()
-            .and_then(|()| write_frames(&coupled, case, out, &c.frames.to_string()))
             .and_then(|()| {
-                let mut with_last = c.clone();
-                add_radial_frame(&coupled, case, &mut with_last)?;
-                write_radial_map(&with_last.radial, out)
+                write_frames(
+                    &self.coupled,
+                    self.case,
+                    self.out,
+                    &self.c.frames.to_string(),
+                )
+            })
+            .and_then(|()| {
+                let mut with_last = self.c.clone();
+                add_radial_frame(&self.coupled, self.case, &mut with_last)?;
+                write_radial_map(&with_last.radial, self.out)
             });
         match finished {
             Ok(()) => {
-                c.frames += 1;
-                if options.checkpoint_every.is_some() {
-                    match write_checkpoint(&coupled, case, &before_final_frame, out) {
-                        Ok(path) => last_checkpoint = Some(path),
-                        Err(e) => failure = Some((e, false)),
+                self.c.frames += 1;
+                if self.options.checkpoint_every.is_some() {
+                    match write_checkpoint(&self.coupled, self.case, &before_final_frame, self.out)
+                    {
+                        Ok(path) => self.last_checkpoint = Some(path),
+                        Err(e) => return Some((e, false)),
                     }
                 }
+                None
             }
-            Err(e) => failure = Some((e, false)),
+            Err(e) => Some((e, false)),
         }
     }
-    let mut status = "completed";
-    let mut error = None;
-    let outcome = match failure {
-        None => Ok(()),
-        Some((e, back)) => {
-            if back {
-                // The snapshot was taken of this very bed, so it always fits.
-                let _ = coupled.restore(&good);
-                c = good_c;
-            }
-            status = if matches!(e, RunError::Interrupted { .. }) {
-                "interrupted"
-            } else {
-                "failed"
-            };
-            let mut message = e.to_string();
-            if drag_warned {
-                message.push_str(&format!(
-                    " (after the warning: {UNSTABLE_DRAG}; method.implicit_drag = true, magbed run --implicit-drag, treats the drag implicitly)"
-                ));
-            }
-            if let Some((s, t)) = stiffest_exchange
-                && matches!(
-                    e,
-                    RunError::Particles(_)
-                        | RunError::Fluid(_)
-                        | RunError::Model(_)
-                        | RunError::Invariant(_)
-                )
-            {
-                message.push_str(&format!("; {}", exchange_note(&s, t)));
-            }
-            let _ = series.flush();
-            // An interrupted run's radial map so far (a failed run's frames may not be).
-            if matches!(e, RunError::Interrupted { .. })
-                && let Err(w) = write_radial_map(&c.radial, out)
-            {
-                message.push_str(&format!("; the radial map could not be written: {w}"));
-            }
-            if back && let Err(w) = write_frames(&coupled, case, out, "last_good") {
-                message.push_str(&format!("; the last good frames could not be written: {w}"));
-            }
-            match write_checkpoint(&coupled, case, &c, out) {
-                Ok(path) => last_checkpoint = Some(path),
-                Err(w) => {
-                    message.push_str(&format!("; the final checkpoint could not be written: {w}"))
-                }
-            }
-            progress.failed(&message);
-            error = Some(message);
-            Err(e)
+
+    /// The end of a run stopped by `e`: the last good state put back (`good`: the failed
+    /// step left the state partly advanced), the time series flushed, an interrupted run's
+    /// radial map, the last good frames and the final checkpoint written, and the message
+    /// ([`Running::failure_message`], with what could not be written) told to the progress.
+    /// Returns the run's status and the message.
+    fn close_failed(
+        &mut self,
+        e: &RunError,
+        good: Option<LastGood>,
+        progress: &mut dyn Progress,
+    ) -> (&'static str, String) {
+        let back = good.is_some();
+        if let Some(good) = good {
+            // The snapshot was taken of this very bed, so it always fits.
+            let _ = self.coupled.restore(&good.state);
+            self.c = good.counters;
         }
-    };
-    progress.finish();
-    let wall = started.elapsed().as_secs_f64();
-    let final_bed = write_final_bed(&coupled, case, status, out).ok();
-    let particle_steps = coupled.engine().step_count();
-    let n = coupled.engine().state().len();
-    let last = c.last_row.as_ref();
-    let state_sha256 = coupled.state_sha256()?;
-    let summary = Summary {
-        case: case.name.clone(),
-        particles: n,
-        time: coupled.fluid().state.time,
-        fluid_steps: c.fluid_steps,
-        particle_steps,
-        bed_height: last.map_or(0.0, |r| r.bed_height),
-        voidage_from_height: last.map_or(1.0, |r| r.voidage_from_height),
-        start_voidage_from_height: start_voidage,
-        start_voidage_interior: start_interior,
-        final_bed: final_bed.map(|p| p.display().to_string()),
-        drag_factor: coupled.config().forces.drag_factor,
-        wall_seconds: wall,
-        particle_steps_per_second: if wall > 0.0 {
-            n as f64 * (particle_steps - start_step) as f64 / wall
+        let status = if matches!(e, RunError::Interrupted { .. }) {
+            "interrupted"
         } else {
-            0.0
-        },
-        frames: c.frames,
-        warnings: case.warnings().into_iter().chain(run_warnings).collect(),
-        status: status.into(),
-        error,
-        state_sha256,
-        final_checkpoint: last_checkpoint.map(|p| p.display().to_string()),
-        restarted_from,
-        output_folder: out.display().to_string(),
-        inputs: SummaryInputs::of(case),
-        units: summary_units(),
-    };
-    let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Serialise {
-        what: "the summary",
-        reason: e.to_string(),
-    })?;
-    json.push('\n');
-    let written = crate::output::write_atomically(&out.join("summary.json"), json.as_bytes());
-    // A run that failed reports its own error (its summary may be what could not be written:
-    // the caller finds no summary.json); a completed one, that its summary was not written.
-    outcome?;
-    written?;
-    Ok(summary)
+            "failed"
+        };
+        let mut message = self.failure_message(e);
+        let _ = self.series.flush();
+        // An interrupted run's radial map so far (a failed run's frames may not be).
+        if matches!(e, RunError::Interrupted { .. })
+            && let Err(w) = write_radial_map(&self.c.radial, self.out)
+        {
+            message.push_str(&format!("; the radial map could not be written: {w}"));
+        }
+        if back && let Err(w) = write_frames(&self.coupled, self.case, self.out, "last_good") {
+            message.push_str(&format!("; the last good frames could not be written: {w}"));
+        }
+        match write_checkpoint(&self.coupled, self.case, &self.c, self.out) {
+            Ok(path) => self.last_checkpoint = Some(path),
+            Err(w) => {
+                message.push_str(&format!("; the final checkpoint could not be written: {w}"))
+            }
+        }
+        progress.failed(&message);
+        (status, message)
+    }
+
+    /// The message of the error `e` that stopped the run, with what the run knows of its
+    /// cause: the unstable-drag warning given before it, and with an error of the
+    /// beads, the fluid, the model or an invariant, the stiffest explicit exchange.
+    fn failure_message(&self, e: &RunError) -> String {
+        let mut message = e.to_string();
+        if self.drag_warned {
+            message.push_str(&format!(
+                " (after the warning: {UNSTABLE_DRAG}; method.implicit_drag = true, magbed run --implicit-drag, treats the drag implicitly)"
+            ));
+        }
+        if let Some((s, t)) = self.stiffest_exchange
+            && matches!(
+                e,
+                RunError::Particles(_)
+                    | RunError::Fluid(_)
+                    | RunError::Model(_)
+                    | RunError::Invariant(_)
+            )
+        {
+            message.push_str(&format!("; {}", exchange_note(&s, t)));
+        }
+        message
+    }
+
+    /// The run's summary (its `status`, and the `error` of a run that stopped early): the
+    /// wall-clock time since the start, the bed written to `final_bed.txt`, the final
+    /// figures, the throughput and the digest of the final state.
+    fn summary(
+        self,
+        status: &str,
+        error: Option<String>,
+        at_start: &AtStart,
+        restarted_from: Option<String>,
+    ) -> Result<Summary, RunError> {
+        let (case, coupled, c) = (self.case, &self.coupled, &self.c);
+        let wall = at_start.instant.elapsed().as_secs_f64();
+        let final_bed = write_final_bed(coupled, case, status, self.out).ok();
+        let particle_steps = coupled.engine().step_count();
+        let n = coupled.engine().state().len();
+        let last = c.last_row.as_ref();
+        let state_sha256 = coupled.state_sha256()?;
+        Ok(Summary {
+            case: case.name.clone(),
+            particles: n,
+            time: coupled.fluid().state.time,
+            fluid_steps: c.fluid_steps,
+            particle_steps,
+            bed_height: last.map_or(0.0, |r| r.bed_height),
+            voidage_from_height: last.map_or(1.0, |r| r.voidage_from_height),
+            start_voidage_from_height: at_start.voidage,
+            start_voidage_interior: at_start.interior,
+            final_bed: final_bed.map(|p| p.display().to_string()),
+            drag_factor: coupled.config().forces.drag_factor,
+            wall_seconds: wall,
+            particle_steps_per_second: if wall > 0.0 {
+                n as f64 * (particle_steps - at_start.step) as f64 / wall
+            } else {
+                0.0
+            },
+            frames: c.frames,
+            warnings: case.warnings().into_iter().chain(self.warnings).collect(),
+            status: status.into(),
+            error,
+            state_sha256,
+            final_checkpoint: self.last_checkpoint.map(|p| p.display().to_string()),
+            restarted_from,
+            output_folder: self.out.display().to_string(),
+            inputs: SummaryInputs::of(case),
+            units: summary_units(),
+        })
+    }
 }
