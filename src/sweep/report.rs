@@ -766,13 +766,14 @@ pub fn markdown(report: &Report) -> String {
     md
 }
 
-/// Simulated against measured voidage, with and without the correction (Figs. 5.15/5.17):
+/// Simulated voidage of the bed interior (the headline estimator, [`Row::voidage_interior`])
+/// against measured, with and without the correction (Figs. 5.15/5.17):
 /// the diagonal and the ±10 % height-error curves `ε = 1 − (1 − ε_meas)/(1 ± 0.1)`.
 fn draw_parity(rows: &[Row], path: &Path) -> Result<(), DrawError> {
     let root = canvas(path, (900, 900))?;
     let all: Vec<f64> = rows
         .iter()
-        .flat_map(|r| [Some(r.voidage_measured), r.voidage_height.map(|m| m.mean)])
+        .flat_map(|r| [Some(r.voidage_measured), r.voidage_interior.map(|m| m.mean)])
         .flatten()
         .collect();
     let lo = (all.iter().cloned().fold(1.0, f64::min) - 0.05).clamp(0.3, 0.9);
@@ -784,7 +785,7 @@ fn draw_parity(rows: &[Row], path: &Path) -> Result<(), DrawError> {
         lo..hi,
         (
             "measured voidage ε [-]",
-            "simulated voidage ε (95 % height) [-]",
+            "simulated voidage ε of the bed interior [-]",
         ),
     )?;
     chart
@@ -806,7 +807,7 @@ fn draw_parity(rows: &[Row], path: &Path) -> Result<(), DrawError> {
                 });
         }
     }
-    let point = |r: &Row| r.voidage_height.map(|m| (r.voidage_measured, m.mean));
+    let point = |r: &Row| r.voidage_interior.map(|m| (r.voidage_measured, m.mean));
     let full: Vec<&Row> = rows.iter().filter(|r| r.section != "reduced").collect();
     if !full.is_empty() {
         chart
@@ -855,7 +856,7 @@ fn first_seed<'r>(rows: &[&'r Row]) -> Vec<&'r Row> {
         .collect()
 }
 
-/// The bed-height error `height_ratio − 1` (%) against Б, one series per flow rate (Fig.
+/// The bed-height error `height_ratio_interior − 1` (%, the headline estimator) against Б, one series per flow rate (Fig.
 /// 5.16), of the runs with (`correction`) or without the correction, and those without a field.
 fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), DrawError> {
     let root = canvas(path, (900, 700))?;
@@ -863,11 +864,13 @@ fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), 
     // belongs to both plots.
     let these: Vec<&Row> = rows
         .iter()
-        .filter(|r| (r.correction == correction || r.b0 == 0.0) && r.height_ratio.is_some())
+        .filter(|r| {
+            (r.correction == correction || r.b0 == 0.0) && r.height_ratio_interior.is_some()
+        })
         .collect();
     let errors: Vec<f64> = these
         .iter()
-        .filter_map(|r| r.height_ratio.map(|h| 100.0 * (h - 1.0)))
+        .filter_map(|r| r.height_ratio_interior.map(|h| 100.0 * (h - 1.0)))
         .collect();
     let y_lo = errors.iter().cloned().fold(-15.0, f64::min) - 5.0;
     let top = errors.iter().cloned().fold(15.0, f64::max) + 5.0;
@@ -884,7 +887,7 @@ fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), 
         y_lo..y_hi,
         (
             "chain strength Б [-]",
-            "bed height error (1−ε_meas)/(1−ε_sim) − 1 [%]",
+            "bed height error (1−ε_meas)/(1−ε_interior) − 1 [%]",
         ),
     )?;
     let grey = RGBColor(140, 140, 140);
@@ -903,7 +906,7 @@ fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), 
     }
     let first = first_seed(&these);
     let point = |r: &&Row| {
-        r.height_ratio
+        r.height_ratio_interior
             .map(|h| (r.chain_strength, 100.0 * (h - 1.0)))
     };
     let mut flows: Vec<u32> = these.iter().map(|r| r.flow_lpm).collect();
