@@ -693,7 +693,7 @@ pub fn markdown(report: &Report) -> String {
     if !groups.is_empty() {
         let _ = writeln!(
             md,
-            "## Seeds\n\nThe standard deviation of ε from the height over a condition's seeds, against the mean of their block standard errors (the two should be alike if the block errors are right).\n\n| section | condition | correction | seeds | ε_height per seed | sd over seeds | mean block SE |\n|---|---|---|---|---|---|---|"
+            "## Seeds\n\nThe standard deviation of the interior's ε over a condition's seeds, against the mean of their block standard errors (the two should be alike if the block errors are right).\n\n| section | condition | correction | seeds | ε_interior per seed | sd over seeds | mean block SE |\n|---|---|---|---|---|---|---|"
         );
         for (section, case, corr) in &groups {
             let these: Vec<&Row> = report
@@ -703,11 +703,11 @@ pub fn markdown(report: &Report) -> String {
                 .collect();
             let means: Vec<f64> = these
                 .iter()
-                .filter_map(|r| r.voidage_height.map(|m| m.mean))
+                .filter_map(|r| r.voidage_interior.map(|m| m.mean))
                 .collect();
             let ses: Vec<f64> = these
                 .iter()
-                .filter_map(|r| r.voidage_height.and_then(|m| m.se))
+                .filter_map(|r| r.voidage_interior.and_then(|m| m.se))
                 .collect();
             let mu = means.iter().sum::<f64>() / means.len().max(1) as f64;
             let sd = if means.len() > 1 {
