@@ -191,7 +191,19 @@ one() {
     dir=$1
     line=$(grep -E " job $dir( |\$)" "$RUNS/jobs.txt")
     every=$(echo "$line" | sed -n 's/.*--checkpoint-every \([^ ]*\).*/\1/p')
-    sh -c "$line" || return 0   # a failed run is reported by status and report
+    # an extension stopped on its way (its series past the case's end time) goes on to the
+    # end it was extending to, the next 4 s mark past it; `sweep job` would restart it to
+    # the case's end time, which lies behind its checkpoint
+    end=$(sed -n 's/^end_time = *\([0-9.eE+-]*\).*/\1/p' "$dir/case.toml")
+    ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+    t=$(awk -F, 'NR > 1 { t = $1 } END { print t }' "$dir/timeseries.csv" 2>/dev/null)
+    if [ -n "$ck" ] && [ -n "$t" ] && ! grep -q '"status": *"\(completed\|failed\)"' "$dir/summary.json" 2>/dev/null &&
+        awk -v t="$t" -v e="$end" 'BEGIN { exit !(t + 1e-9 >= e) }'; then
+        to=$(awk -v t="$t" -v e="$end" -v s="$step" 'BEGIN { print e + (int((t - e) / s) + 1) * s }')
+        "$BIN" run --restart "$ck" ${every:+--checkpoint-every "$every"} --end-time "$to" || return 0
+    else
+        sh -c "$line" || return 0   # a failed run is reported by status and report
+    fi
     alone=$RUNS/alone/$(basename "$dir")
     mkdir -p "$alone"
     ln -sfn "$dir" "$alone/$(basename "$dir")"
