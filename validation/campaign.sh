@@ -22,7 +22,8 @@
 #   are deterministic: the same binary and case give the same files);
 # - an interrupted job resumes from its checkpoint in RUNS; `park` keeps the newest checkpoint
 #   of each run still to go on under validation/results/campaign/parked/ for another machine,
-#   and a kept run that still drifts without its checkpoint here runs again from its start;
+#   and a kept run that still drifts without its checkpoint here runs again from its start
+#   when its turn comes (`one`);
 # - the settled beds are settled again where missing (deterministic: the same bed);
 # - each job is run to a bed that holds still before the next starts (`one`), so a session
 #   that ends leaves at most JOBS runs under way.
@@ -57,12 +58,18 @@ freeze() {
     echo "$commit" > "$RUNS/bin/COMMIT"
 }
 
-drifting() {
-    # whether kept run $1 still drifts (by the kept report) and would be carried on by extend
-    awk -F, -v j="$1" -v d="$drift" -v s="$step" -v m="$max" '
-        NR > 1 && $1 == j && $10 == "completed" && $11 == "false" && $27 != "" &&
-        ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { found = 1 }
-        END { exit !found }' "$KEEP/report.csv" 2>/dev/null
+still_drifting() {
+    # the runs of report CSV $1 that extend carries on: completed, not partial, their bed
+    # height drifting more than DRIFT across the window and STEP s more within MAX_TIME; a
+    # line each, the job and the end time to go on to
+    awk -F, -v d="$drift" -v s="$step" -v m="$max" '
+        NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
+        ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { printf "%s %.6g\n", $1, $12 + s }' "$1"
+}
+
+newest_checkpoint() {
+    # the newest checkpoint of run folder $1 (empty without one)
+    ls "$1"/checkpoints/*.mbck 2>/dev/null | tail -n 1
 }
 
 unpark() {
@@ -93,12 +100,7 @@ restore() {
             cmp -s "$kept/case.toml" "$dest/case.toml" || { echo "campaign.sh: kept run $job has another case.toml than the plan's" >&2; exit 1; }
             [ -f "$dest/summary.json" ] && continue
             [ -d "$KEEP/parked/$job" ] && continue
-            if drifting "$job"; then
-                # to be carried on, but its checkpoints stayed on another machine: it runs
-                # again from its start (the same run, deterministic), then extend carries it on
-                echo "campaign.sh: $job still drifts and has no checkpoint here: it runs again" >&2
-                continue
-            fi
+            # one that still drifts runs again from its start when its turn comes (one)
             gzip -dc "$kept/timeseries.csv.gz" > "$dest/timeseries.csv"
             cp "$kept/summary.json" "$dest/summary.json"
             touch "$dest/summary.json"   # newer than the series: completed, not running
@@ -126,10 +128,10 @@ park() {
     pkill -TERM -f "^$BIN " 2>/dev/null || true
     while pgrep -f "^$BIN " > /dev/null; do sleep 1; done
     "$BIN" sweep report "$RUNS" > /dev/null
-    awk -F, -v d="$drift" -v s="$step" -v m="$max" '
-        NR > 1 && ($10 == "interrupted" || $10 == "running") { print $1 }
-        NR > 1 && $10 == "completed" && $11 == "false" && $27 != "" &&
-        ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { print $1 }' "$RUNS/report/report.csv" > "$RUNS/park.txt"
+    {
+        awk -F, 'NR > 1 && ($10 == "interrupted" || $10 == "running") { print $1 }' "$RUNS/report/report.csv"
+        still_drifting "$RUNS/report/report.csv" | cut -d' ' -f1
+    } > "$RUNS/park.txt"
     mkdir -p "$KEEP/parked"
     for parked in "$KEEP"/parked/*/; do
         [ -d "$parked" ] || continue
@@ -137,7 +139,7 @@ park() {
     done
     while read -r job; do
         dir=$RUNS/$job
-        ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+        ck=$(newest_checkpoint "$dir")
         [ -n "$ck" ] || continue
         dest=$KEEP/parked/$job
         [ -f "$dest/$(basename "$ck").gz" ] && continue
@@ -195,7 +197,7 @@ one() {
     # end it was extending to, the next 4 s mark past it; `sweep job` would restart it to
     # the case's end time, which lies behind its checkpoint
     end=$(sed -n 's/^end_time = *\([0-9.eE+-]*\).*/\1/p' "$dir/case.toml")
-    ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+    ck=$(newest_checkpoint "$dir")
     t=$(awk -F, 'NR > 1 { t = $1 } END { print t }' "$dir/timeseries.csv" 2>/dev/null)
     if [ -n "$ck" ] && [ -n "$t" ] && ! grep -q '"status": *"\(completed\|failed\)"' "$dir/summary.json" 2>/dev/null &&
         awk -v t="$t" -v e="$end" 'BEGIN { exit !(t + 1e-9 >= e) }'; then
@@ -209,12 +211,9 @@ one() {
     ln -sfn "$dir" "$alone/$(basename "$dir")"
     while :; do
         "$BIN" sweep report "$alone" > /dev/null
-        to=$(awk -F, -v d="$drift" -v s="$step" -v m="$max" '
-            NR == 2 && $10 == "completed" && $11 == "false" && $27 != "" &&
-            ($27 > d || $27 < -d) && $12 + s <= m + 1e-9 { printf "%.6g\n", $12 + s }
-        ' "$alone/report/report.csv")
+        to=$(still_drifting "$alone/report/report.csv" | cut -d' ' -f2)
         [ -n "$to" ] || return 0   # steady, at MAX_TIME, failed or stopped by a signal
-        ck=$(ls "$dir"/checkpoints/*.mbck 2>/dev/null | tail -n 1)
+        ck=$(newest_checkpoint "$dir")
         if [ -z "$ck" ]; then
             # put back from its kept copy, its checkpoints on another machine: again from its
             # start (deterministic: the same run), then on
