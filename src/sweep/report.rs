@@ -443,15 +443,6 @@ pub fn headline(rows: &[Row], section: &str) -> Headline {
     }
 }
 
-/// The current of a Table 5.1 label (`"8LPM 30A"` → 30), A.
-fn current_of(case: &str) -> Option<u32> {
-    case.split_whitespace()
-        .nth(1)?
-        .strip_suffix('A')?
-        .parse()
-        .ok()
-}
-
 /// The trend with Б per flow rate as a Markdown table: a row per flow rate, a column per
 /// current (Б grows with it), each cell the interior's height ratio with the correction and
 /// without it (`on / off`; the first seed of each condition, runs that have not reached
@@ -462,6 +453,8 @@ pub fn trend_table(rows: &[Row], section: &str) -> String {
         .iter()
         .filter(|r| r.section == section && !r.partial)
         .collect();
+    let table = crate::bed::experiment::table_5_1();
+    let current_of = |case: &str| table.iter().find(|c| c.case == case).map(|c| c.current_a);
     let mut flows: Vec<u32> = chosen.iter().map(|r| r.flow_lpm).collect();
     flows.sort_unstable();
     flows.dedup();
