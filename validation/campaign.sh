@@ -4,7 +4,7 @@
 #
 #   sh validation/campaign.sh            # all of it: build, plan, settle, run, collect, report
 #   sh validation/campaign.sh extend     # every job again: the runs whose bed still drifts (> 1 %) go on
-#   sh validation/campaign.sh appendix_e # App. E's maps at 8 LPM from the runs' checkpoints
+#   sh validation/campaign.sh appendix_e # App. E's maps at 8 LPM of the runs' windows
 #   sh validation/campaign.sh collect    # copy the completed runs into validation/results/campaign/
 #   sh validation/campaign.sh report     # collect, then the report into validation/results/campaign/
 #   sh validation/campaign.sh park       # stop the runs and keep what is to go on (another machine)
@@ -235,41 +235,68 @@ extend() {
 }
 
 appendix_e() {
-    # App. E at 8 LPM, every current, with the correction: the radial map of each run's last
-    # checkpoints (the window's last seconds) out to 4 r_p (8 r_p does not fit between the
-    # reduced section's z-walls), its polar picture and the chain signature against B0.
-    # Needs the checkpoints, so it runs where the runs ran; the kept maps stay.
+    # App. E at 8 LPM, every current, with the correction: the radial map of each run's
+    # averaging window (its last WINDOW s, the report's; the checkpoints every 0.5 s in it)
+    # out to 4 r_p (8 r_p does not fit between the reduced section's z-walls), its polar
+    # picture and the chain signature against B0. A run whose checkpoints of its window are
+    # not on this machine (kept from another, or carried on past them) runs again from its
+    # start to its kept end into RUNS/appendix_e/<job>, and its final state must be the kept
+    # one's (state_sha256) before it is mapped. A map of the run's window stays.
     (cd "$ROOT" && cargo build --release --bin magbed)
     now=${CARGO_TARGET_DIR:-$ROOT/target}/release/magbed
     out=$KEEP/appendix_e
-    mkdir -p "$out"
+    window=${WINDOW:-2}
+    mkdir -p "$out" "$RUNS/appendix_e"
     for dir in "$RUNS"/reduced_8LPM_*A_on; do
         job=$(basename "$dir")
-        [ -f "$out/$job/radial_summary.json" ] && continue
-        grep -q '"status": *"completed"' "$dir/summary.json" 2>/dev/null || continue
-        set -- "$dir"/checkpoints/*.mbck
-        [ -f "$1" ] || continue
+        kept=$KEEP/runs/$job
+        [ -f "$kept/summary.json" ] || continue
+        end=$(simulated "$kept")
+        from=$(awk -v e="$end" -v w="$window" 'BEGIN { print e - w }')
+        if [ -f "$out/$job/radial_summary.json" ] &&
+            [ "$(map_times "$out/$job/radial_summary.json")" = "$(awk -v f="$from" -v e="$end" 'BEGIN { for (t = f; t <= e + 1e-9; t += 0.5) printf "%s ", t + 0 }')" ]; then
+            continue
+        fi
+        again=$RUNS/appendix_e/$job
+        keep=$(awk -v w="$window" 'BEGIN { print int(w / 0.5 + 1e-9) + 1 }')
+        if [ ! -f "$again/summary.json" ] || ! grep -q '"status": *"completed"' "$again/summary.json"; then
+            echo "campaign.sh: $job runs again from its start to $end s for its window's checkpoints" >&2
+            nice -n "$NICE" "$BIN" run "$dir/case.toml" --out "$again" --overwrite --end-time "$end" \
+                --checkpoint-every 0.5 --keep-checkpoints "$keep" > "$again.log" 2>&1 || {
+                echo "campaign.sh: $job failed to run again (see $again.log)" >&2; continue; }
+        fi
+        [ "$(grep '"state_sha256"' "$again/summary.json")" = "$(grep '"state_sha256"' "$kept/summary.json")" ] || {
+            echo "campaign.sh: $job run again ends in another state than its kept run: not mapped" >&2; continue; }
+        set -- $(ls "$again"/checkpoints/*.mbck | tail -n "$keep")
+        rm -rf "$out/$job"
         "$now" radial "$@" --out "$out/$job" --extent 4
     done
     {
-        echo "job,current_a,b0_t,frames,signature,signature_se,along,across"
+        echo "job,current_a,b0_t,from_s,to_s,frames,signature,signature_se,along,across"
         for f in "$out"/reduced_8LPM_*A_on/radial_summary.json; do
             [ -f "$f" ] || continue
             job=$(basename "$(dirname "$f")")
             amps=$(echo "$job" | sed 's/reduced_8LPM_\([0-9]*\)A_on/\1/')
-            b0=$(sed -n 's/^b0 = \[[^,]*, *\([^,]*\),.*/\1/p' "$RUNS/$job/case.toml" 2>/dev/null || true)
-            awk -v job="$job" -v a="$amps" -v b="$b0" '
+            b0=$(sed -n 's/^b0 = \[[^,]*, *\([^,]*\),.*/\1/p' "$KEEP/runs/$job/case.toml" 2>/dev/null || true)
+            set -- $(map_times "$f")
+            first=$1; eval "last=\${$#}"
+            awk -v job="$job" -v a="$amps" -v b="$b0" -v t0="$first" -v t1="$last" '
                 /"frames"/ { gsub(/[ ,]/, "", $2); fr = $2 }
                 /"along"/ { gsub(/[ ,]/, "", $2); al = $2 }
                 /"across"/ { gsub(/[ ,]/, "", $2); ac = $2 }
                 /"ratio"/ { gsub(/[ ,]/, "", $2); r = $2 }
                 /"standard_error"/ { gsub(/[ ,]/, "", $2); se = $2 }
-                END { printf "%s,%s,%s,%s,%s,%s,%s,%s\n", job, a, b, fr, r, se, al, ac }
+                END { printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", job, a, b, t0, t1, fr, r, se, al, ac }
             ' FS=: "$f"
         done | sort -t, -k2 -n
     } > "$out/signature.csv"
     "$now" plot "$out/signature.csv" --x b0_t --y signature --err signature_se \
         --title "App. E at 8 LPM: chain signature against B0 (T)" --out "$out/signature.png"
+}
+
+map_times() {
+    # the checkpoint times (s) a radial_summary.json $1 maps, on one line
+    awk '/"times_s"/ { on = 1; next } on && /\]/ { exit } on { gsub(/[ ,]/, ""); printf "%s ", $0 + 0 }' "$1"
 }
 
 simulated() {
