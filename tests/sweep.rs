@@ -637,3 +637,52 @@ fn the_trend_table_puts_each_condition_under_its_flow_rate_and_current() {
     assert!(t.contains("| 10 LPM | – | 1.00 |"), "{t}");
     assert_eq!(report::trend_table(&rows, "full"), "");
 }
+
+#[test]
+fn the_full_section_is_set_beside_the_reduced_runs_of_its_condition() {
+    // By hand: the reduced section ran 8LPM 60A with the correction at three seeds, interior
+    // ε 0.62, 0.63, 0.64 (sample sd 0.0100); the full section at the first seed reads 0.65
+    // (+0.0300 on the reduced run of the same seed); 14LPM 60A without the correction ran
+    // on the full section only (no counterpart: dashes); a full run not at its end is left out.
+    let at = |section: &str, case: &str, seed: u64, interior: f64| {
+        let mut r = headline_row(case, true, (1.0, 1.0), 0.0);
+        r.section = section.into();
+        r.seed = seed;
+        r.voidage_interior = Some(report::Mean {
+            mean: interior,
+            se: Some(0.0008),
+            n: 40,
+        });
+        r
+    };
+    let mut partial = at("full", "8LPM 0A", 2005, 0.7);
+    partial.partial = true;
+    let mut lone = at("full", "14LPM 60A", 2005, 0.75);
+    lone.correction = false;
+    let rows = vec![
+        at("reduced", "8LPM 60A", 2005, 0.62),
+        at("reduced", "8LPM 60A", 2006, 0.63),
+        at("reduced", "8LPM 60A", 2007, 0.64),
+        at("full", "8LPM 60A", 2005, 0.65),
+        lone,
+        partial,
+    ];
+    let t = report::section_table(&rows);
+    assert!(
+        t.contains(
+            "| full | 8LPM 60A | true | 0.6500 ± 0.0008 | 0.6200 ± 0.0008 | +0.0300 | 0.0100 |"
+        ),
+        "{t}"
+    );
+    assert!(
+        t.contains("| full | 14LPM 60A | false | 0.7500 ± 0.0008 | – | – | – |"),
+        "{t}"
+    );
+    assert!(!t.contains("8LPM 0A"), "{t}");
+    assert_eq!(report::section_table(&rows[..3]), "");
+    let md = report::markdown(&report::Report {
+        rows,
+        missing: vec![],
+    });
+    assert!(md.contains("## What the reduced section moves"), "{md}");
+}

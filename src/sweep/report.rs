@@ -502,6 +502,83 @@ pub fn trend_table(rows: &[Row], section: &str) -> String {
     md
 }
 
+/// What the reduced section moves, as a Markdown table: each completed run of another
+/// section (the thesis's full one) beside the reduced section's run of the same condition,
+/// correction and seed, with the difference of the interior's voidage and, where the
+/// reduced section ran the condition with more seeds, the standard deviation over those
+/// seeds (what a difference between runs is to be read against). Empty without such a run.
+pub fn section_table(rows: &[Row]) -> String {
+    let others: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.section != "reduced" && !r.partial)
+        .collect();
+    if others.is_empty() {
+        return String::new();
+    }
+    let mean = |m: &Option<Mean>| m.map(|m| m.mean);
+    let with_se = |m: &Option<Mean>| match m {
+        Some(Mean {
+            mean, se: Some(se), ..
+        }) => format!("{mean:.4} ± {se:.4}"),
+        Some(Mean { mean, se: None, .. }) => format!("{mean:.4}"),
+        None => "–".into(),
+    };
+    let mut md = String::from(
+        "The interior's ε of each run on the other section beside the reduced section's run of the same condition, correction and seed (± block standard errors); the seeds' sd: the standard deviation of the interior's ε over the reduced section's seeds of that condition (`–` with one seed):\n\n| section | condition | correction | ε interior | reduced | difference | seeds' sd | ε height | reduced | carried | reduced | drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in others {
+        let reduced: Vec<&Row> = rows
+            .iter()
+            .filter(|o| {
+                o.section == "reduced"
+                    && !o.partial
+                    && o.case == r.case
+                    && o.correction == r.correction
+            })
+            .collect();
+        let same = reduced.iter().find(|o| o.seed == r.seed);
+        let seeds: Vec<f64> = reduced
+            .iter()
+            .filter_map(|o| mean(&o.voidage_interior))
+            .collect();
+        let sd = sample_sd(&seeds).map_or("–".into(), |sd| format!("{sd:.4}"));
+        let difference = match (
+            mean(&r.voidage_interior),
+            same.and_then(|o| mean(&o.voidage_interior)),
+        ) {
+            (Some(a), Some(b)) => format!("{:+.4}", a - b),
+            _ => "–".into(),
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {difference} | {sd} | {} | {} | {} | {} | {} |",
+            r.section,
+            r.case,
+            r.correction,
+            with_se(&r.voidage_interior),
+            same.map_or("–".into(), |o| with_se(&o.voidage_interior)),
+            f4(&r.voidage_height),
+            same.map_or("–".into(), |o| f4(&o.voidage_height)),
+            f4(&r.weight_carried),
+            same.map_or("–".into(), |o| f4(&o.weight_carried)),
+            r.height_drift.map_or("–".into(), pct),
+        );
+    }
+    md.push('\n');
+    md
+}
+
+/// The sample standard deviation of `values` (n − 1 in the denominator); `None` for fewer
+/// than two.
+fn sample_sd(values: &[f64]) -> Option<f64> {
+    if values.len() < 2 {
+        return None;
+    }
+    let mu = values.iter().sum::<f64>() / values.len() as f64;
+    let var = values.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / (values.len() - 1) as f64;
+    Some(var.sqrt())
+}
+
 /// Whether a run's bed holds still across its window ([`STEADY_DRIFT`]).
 fn steady(r: &Row) -> bool {
     r.height_drift.is_some_and(|d| d.abs() <= STEADY_DRIFT)
@@ -667,6 +744,11 @@ pub fn markdown(report: &Report) -> String {
         }
         md.push_str(&trend_table(&report.rows, section));
     }
+    let sections_compared = section_table(&report.rows);
+    if !sections_compared.is_empty() {
+        let _ = writeln!(md, "## What the reduced section moves\n");
+        md.push_str(&sections_compared);
+    }
     // The seeds: the spread of a condition's window means over its seeds against their
     // block standard errors.
     let mut groups: Vec<(String, String, bool)> = Vec::new();
@@ -702,13 +784,7 @@ pub fn markdown(report: &Report) -> String {
                 .iter()
                 .filter_map(|r| r.voidage_interior.and_then(|m| m.se))
                 .collect();
-            let mu = means.iter().sum::<f64>() / means.len().max(1) as f64;
-            let sd = if means.len() > 1 {
-                (means.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / (means.len() - 1) as f64)
-                    .sqrt()
-            } else {
-                f64::NAN
-            };
+            let sd = sample_sd(&means).unwrap_or(f64::NAN);
             let _ = writeln!(
                 md,
                 "| {section} | {case} | {corr} | {} | {} | {sd:.4} | {:.4} |",
