@@ -302,6 +302,24 @@ fn sh(line: &str) -> (bool, String) {
     )
 }
 
+/// `sh validation/campaign.sh one DIR/JOB` (a job to its end, then on by STEP s while its
+/// bed drifts by more than DRIFT) with RUNS = `dir`, whose `bin/magbed` the campaign's
+/// binary is, and `env` (DRIFT, STEP, MAX_TIME); returns (success, stderr).
+fn campaign_one(dir: &Path, job: &str, env: &[(&str, &str)]) -> (bool, String) {
+    let out = Command::new("sh")
+        .arg(fixture("validation/campaign.sh"))
+        .arg("one")
+        .arg(dir.join(job))
+        .env("RUNS", dir)
+        .envs(env.iter().copied())
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
 fn line_of<'a>(lines: &'a [String], job: &str) -> &'a str {
     lines
         .iter()
@@ -385,13 +403,15 @@ fn a_ci_size_campaign_runs_resumes_and_shows_the_trends() {
         "reduced_8LPM_60A_off",
     );
     // Two at a time, as `parallel -j 2` would: the no-field job then the uncorrected one
-    // on one side, the corrected one interrupted and resumed on the other.
+    // on one side, the corrected one interrupted and resumed on the other. The uncorrected
+    // one runs as the campaign runs a job (`campaign.sh one`, from no output at all), with a
+    // drift bound of 100 % that no bed exceeds: its line only.
+    std::fs::create_dir_all(dir.join("bin")).unwrap();
+    std::os::unix::fs::symlink(BIN, dir.join("bin/magbed")).unwrap();
     let first = {
-        let (a, b) = (
-            line_of(&lines, plain).to_string(),
-            line_of(&lines, off).to_string(),
-        );
-        std::thread::spawn(move || [sh(&a), sh(&b)])
+        let a = line_of(&lines, plain).to_string();
+        let runs = dir.clone();
+        std::thread::spawn(move || [sh(&a), campaign_one(&runs, off, &[("DRIFT", "1")])])
     };
     let stopped = interrupt_after_first_checkpoint(line_of(&lines, on), &dir.join(on));
     assert!(stopped.contains("starting afresh"), "{stopped}");
@@ -523,6 +543,32 @@ fn a_ci_size_campaign_runs_resumes_and_shows_the_trends() {
     }
     let csv = std::fs::read_to_string(dir.join("report/report.csv")).unwrap();
     assert_eq!(csv.lines().count(), 4, "{csv}");
+
+    // The campaign's extension: with a drift bound of 0 every bed still drifts, so `one`
+    // carries the completed corrected job on from its last checkpoint by STEP = 0.2 s at a
+    // time up to MAX_TIME = 0.8 s (0.6 → 0.8; 1.0 would pass it), every fluid
+    // step once in its series.
+    let (ok, err) = campaign_one(
+        &dir,
+        on,
+        &[("DRIFT", "0"), ("STEP", "0.2"), ("MAX_TIME", "0.8")],
+    );
+    assert!(ok, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join(on).join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed", "{err}");
+    assert!(
+        (summary["time"].as_f64().unwrap() - 0.8).abs() < 1e-9,
+        "{summary}"
+    );
+    let series = std::fs::read_to_string(dir.join(on).join("timeseries.csv")).unwrap();
+    let times: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]));
+    assert_eq!(times.len(), 80);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -198,7 +198,7 @@ one() {
     # the case's end time, which lies behind its checkpoint
     end=$(sed -n 's/^end_time = *\([0-9.eE+-]*\).*/\1/p' "$dir/case.toml")
     ck=$(newest_checkpoint "$dir")
-    t=$(awk -F, 'NR > 1 { t = $1 } END { print t }' "$dir/timeseries.csv" 2>/dev/null)
+    t=$(awk -F, 'NR > 1 { t = $1 } END { print t }' "$dir/timeseries.csv" 2>/dev/null || true)   # none before its first run
     if [ -n "$ck" ] && [ -n "$t" ] && ! grep -q '"status": *"\(completed\|failed\)"' "$dir/summary.json" 2>/dev/null &&
         awk -v t="$t" -v e="$end" 'BEGIN { exit !(t + 1e-9 >= e) }'; then
         to=$(awk -v t="$t" -v e="$end" -v s="$step" 'BEGIN { print e + (int((t - e) / s) + 1) * s }')
@@ -338,7 +338,7 @@ report() {
     cp "$KEEP/report.csv" "$ROOT/validation/results/campaign.csv"
 }
 
-case $what in all|extend|one)
+case $what in all|extend)
     command -v parallel > /dev/null || {
         echo "campaign.sh: GNU parallel runs the campaign's jobs and is not installed (Debian: apt-get install parallel)" >&2; exit 1; } ;;
 esac
