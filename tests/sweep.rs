@@ -320,6 +320,23 @@ fn campaign_one(dir: &Path, job: &str, env: &[(&str, &str)]) -> (bool, String) {
     )
 }
 
+/// Asserts that the time series in `folder` has `rows` rows at strictly rising times: every
+/// fluid step once (a restart cuts the series back to its checkpoint before going on).
+fn assert_every_step_once(folder: &Path, rows: usize) {
+    let series = std::fs::read_to_string(folder.join("timeseries.csv")).unwrap();
+    let times: Vec<f64> = series
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        times.windows(2).all(|w| w[1] > w[0]),
+        "{}",
+        folder.display()
+    );
+    assert_eq!(times.len(), rows, "{}", folder.display());
+}
+
 fn line_of<'a>(lines: &'a [String], job: &str) -> &'a str {
     lines
         .iter()
@@ -453,14 +470,7 @@ fn a_ci_size_campaign_runs_resumes_and_shows_the_trends() {
     }
     // Every fluid step once in the resumed series: the restart cut it back to its
     // checkpoint.
-    let series = std::fs::read_to_string(dir.join(on).join("timeseries.csv")).unwrap();
-    let times: Vec<f64> = series
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap().parse().unwrap())
-        .collect();
-    assert!(times.windows(2).all(|w| w[1] > w[0]));
-    assert_eq!(times.len(), (SIM_TIME / 0.01).round() as usize);
+    assert_every_step_once(&dir.join(on), (SIM_TIME / 0.01).round() as usize);
 
     let status = Command::new(BIN)
         .args(["sweep", "status"])
@@ -561,14 +571,7 @@ fn a_ci_size_campaign_runs_resumes_and_shows_the_trends() {
         (summary["time"].as_f64().unwrap() - 0.8).abs() < 1e-9,
         "{summary}"
     );
-    let series = std::fs::read_to_string(dir.join(on).join("timeseries.csv")).unwrap();
-    let times: Vec<f64> = series
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap().parse().unwrap())
-        .collect();
-    assert!(times.windows(2).all(|w| w[1] > w[0]));
-    assert_eq!(times.len(), 80);
+    assert_every_step_once(&dir.join(on), 80);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
