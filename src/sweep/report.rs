@@ -516,13 +516,6 @@ pub fn section_table(rows: &[Row]) -> String {
         return String::new();
     }
     let mean = |m: &Option<Mean>| m.map(|m| m.mean);
-    let with_se = |m: &Option<Mean>| match m {
-        Some(Mean {
-            mean, se: Some(se), ..
-        }) => format!("{mean:.4} ± {se:.4}"),
-        Some(Mean { mean, se: None, .. }) => format!("{mean:.4}"),
-        None => "–".into(),
-    };
     let mut md = String::from(
         "The interior's ε of each run on the other section beside the reduced section's run of the same condition, correction and seed (± block standard errors); the seeds' sd: the standard deviation of the interior's ε over the reduced section's seeds of that condition (`–` with one seed):\n\n| section | condition | correction | ε interior | reduced | difference | seeds' sd | ε height | reduced | carried | reduced | drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
@@ -555,8 +548,8 @@ pub fn section_table(rows: &[Row]) -> String {
             r.section,
             r.case,
             r.correction,
-            with_se(&r.voidage_interior),
-            same.map_or("–".into(), |o| with_se(&o.voidage_interior)),
+            f4(&r.voidage_interior),
+            same.map_or("–".into(), |o| f4(&o.voidage_interior)),
             f4(&r.voidage_height),
             same.map_or("–".into(), |o| f4(&o.voidage_height)),
             f4(&r.weight_carried),
