@@ -246,6 +246,7 @@ appendix_e() {
     now=${CARGO_TARGET_DIR:-$ROOT/target}/release/magbed
     out=$KEEP/appendix_e
     window=${WINDOW:-2}
+    apart=0.5   # s between the checkpoints mapped
     mkdir -p "$out" "$RUNS/appendix_e"
     for dir in "$RUNS"/reduced_8LPM_*A_on; do
         job=$(basename "$dir")
@@ -254,15 +255,15 @@ appendix_e() {
         end=$(simulated "$kept")
         from=$(awk -v e="$end" -v w="$window" 'BEGIN { print e - w }')
         if [ -f "$out/$job/radial_summary.json" ] &&
-            [ "$(map_times "$out/$job/radial_summary.json")" = "$(awk -v f="$from" -v e="$end" 'BEGIN { for (t = f; t <= e + 1e-9; t += 0.5) printf "%s ", t + 0 }')" ]; then
+            [ "$(map_times "$out/$job/radial_summary.json")" = "$(awk -v f="$from" -v e="$end" -v s="$apart" 'BEGIN { for (t = f; t <= e + 1e-9; t += s) printf "%s ", t + 0 }')" ]; then
             continue
         fi
         again=$RUNS/appendix_e/$job
-        keep=$(awk -v w="$window" 'BEGIN { print int(w / 0.5 + 1e-9) + 1 }')
+        keep=$(awk -v w="$window" -v s="$apart" 'BEGIN { print int(w / s + 1e-9) + 1 }')
         if [ ! -f "$again/summary.json" ] || ! grep -q '"status": *"completed"' "$again/summary.json"; then
             echo "campaign.sh: $job runs again from its start to $end s for its window's checkpoints" >&2
             nice -n "$NICE" "$BIN" run "$dir/case.toml" --out "$again" --overwrite --end-time "$end" \
-                --checkpoint-every 0.5 --keep-checkpoints "$keep" > "$again.log" 2>&1 || {
+                --checkpoint-every "$apart" --keep-checkpoints "$keep" > "$again.log" 2>&1 || {
                 echo "campaign.sh: $job failed to run again (see $again.log)" >&2; continue; }
         fi
         [ "$(grep '"state_sha256"' "$again/summary.json")" = "$(grep '"state_sha256"' "$kept/summary.json")" ] || {
