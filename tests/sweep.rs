@@ -141,9 +141,39 @@ fn the_campaign_spec_is_104_runs_in_about_ten_cpu_hours() {
     assert!((8.0..=11.0).contains(&hours), "{hours} CPU h");
     // Two extra seeds at three conditions (8LPM 0A once, the two 60A ones twice each).
     assert_eq!(group("reduced, extra seeds").runs, 2 * (1 + 2 + 2));
+    // The four full-section runs of the issue by the sample's explicit coupling, and two of
+    // them again with the fluid's side of the drag implicit, each with its reduced
+    // counterpart by that exchange.
     let full = group("full");
-    assert_eq!((full.runs, full.beads), (4, 48_750));
+    assert_eq!((full.runs, full.beads), (6, 48_750));
+    assert_eq!(group("reduced, another drag exchange").runs, 2);
     assert_eq!(p.beds.len(), 4);
+    let by = |name: &str| p.jobs.iter().find(|j| j.name == name).unwrap();
+    for name in [
+        "reduced_8LPM_0A_on_implicit_fluid",
+        "reduced_14LPM_60A_off_implicit_fluid",
+        "full_8LPM_0A_on_implicit_fluid",
+        "full_14LPM_60A_off_implicit_fluid",
+    ] {
+        let m = &by(name).case.method;
+        assert!(m.implicit_drag && !m.implicit_drag_particles, "{name}");
+        assert!(
+            by(name)
+                .case
+                .name
+                .ends_with(", drag exchange implicit-fluid"),
+            "{name}"
+        );
+    }
+    // The others keep the sample's explicit exchange and their names.
+    for name in [
+        "reduced_8LPM_0A_on",
+        "full_8LPM_0A_on",
+        "full_14LPM_60A_off",
+    ] {
+        assert!(!by(name).case.method.implicit_drag, "{name}");
+    }
+    assert_eq!(p.jobs.len(), 104 + 10 + 2 + 6);
     // The column: the thesis's 0.45 m (90 cells of 5 mm) except at 14 LPM, whose loosest
     // bed (0A, ε 0.824 measured) is 7800 · π (2.63 mm)³/6 / (0.04 · 0.02 m²) = 0.09287 m of
     // solid, 0.5277 m high, and needs 0.6208 m to fill at most 85 % of its column: 125
@@ -603,6 +633,7 @@ fn headline_row(
         section: "reduced".into(),
         correction,
         seed: 2005,
+        drag: magbed::sweep::spec::DragExchange::Explicit,
         flow_lpm: 8,
         u0: 0.027,
         b0: 0.0,
@@ -719,12 +750,12 @@ fn the_full_section_is_set_beside_the_reduced_runs_of_its_condition() {
     let t = report::section_table(&rows);
     assert!(
         t.contains(
-            "| full | 8LPM 60A | true | 0.6500 ± 0.0008 | 0.6200 ± 0.0008 | +0.0300 | 0.0100 |"
+            "| full | 8LPM 60A | true | explicit | 0.6500 ± 0.0008 | 0.6200 ± 0.0008 | +0.0300 | 0.0100 |"
         ),
         "{t}"
     );
     assert!(
-        t.contains("| full | 14LPM 60A | false | 0.7500 ± 0.0008 | – | – | – |"),
+        t.contains("| full | 14LPM 60A | false | explicit | 0.7500 ± 0.0008 | – | – | – |"),
         "{t}"
     );
     assert!(!t.contains("8LPM 0A"), "{t}");
@@ -734,4 +765,58 @@ fn the_full_section_is_set_beside_the_reduced_runs_of_its_condition() {
         missing: vec![],
     });
     assert!(md.contains("## What the reduced section moves"), "{md}");
+}
+
+#[test]
+fn a_run_by_another_drag_exchange_is_compared_with_its_own_kind_only() {
+    use magbed::sweep::spec::DragExchange;
+    // By hand: the reduced section ran 8LPM 0A explicitly at three seeds (interior ε 0.680,
+    // 0.681, 0.682: sample sd 0.0010) and once with the fluid's side implicit (0.690, height
+    // ratio 1.30); the full section ran it with the fluid's side implicit (0.700). 8LPM 60A
+    // ran on the reduced section with the fluid's side implicit only (ratio 1.30: the first
+    // and only run of its condition, which a rule by order alone would count). The full run
+    // is set beside the implicit reduced one (+0.0100), the seeds' sd is the explicit seeds'
+    // and says so, and the headline, the trend and the seeds' table leave the reduced runs
+    // by the other exchange out (the campaign's is the first reduced run's, explicit).
+    let at = |section: &str, seed: u64, drag: DragExchange, interior: f64, ratio: f64| {
+        let mut r = headline_row("8LPM 0A", true, (ratio, ratio), 0.0);
+        r.section = section.into();
+        r.seed = seed;
+        r.drag = drag;
+        r.voidage_interior = Some(report::Mean {
+            mean: interior,
+            se: Some(0.0005),
+            n: 40,
+        });
+        r
+    };
+    let e = DragExchange::Explicit;
+    let f = DragExchange::ImplicitFluid;
+    let mut rows = vec![
+        at("reduced", 2005, e, 0.680, 1.00),
+        at("reduced", 2005, f, 0.690, 1.30),
+        at("reduced", 2006, e, 0.681, 1.00),
+        at("reduced", 2007, e, 0.682, 1.00),
+        at("full", 2005, f, 0.700, 1.00),
+    ];
+    let mut only = at("reduced", 2005, f, 0.690, 1.30);
+    only.case = "8LPM 60A".into();
+    rows.push(only);
+    let t = report::section_table(&rows);
+    assert!(
+        t.contains("| full | 8LPM 0A | true | implicit-fluid | 0.7000 ± 0.0005 | 0.6900 ± 0.0005 | +0.0100 | 0.0010 (explicit) |"),
+        "{t}"
+    );
+    let h = report::headline(&rows, "reduced");
+    assert_eq!((h.corrected, h.interior_corrected_within), (1, 1));
+    let trend = report::trend_table(&rows, "reduced");
+    assert!(trend.contains("| 8 LPM | 1.00 |"), "{trend}");
+    let md = report::markdown(&report::Report {
+        rows,
+        missing: vec![],
+    });
+    assert!(
+        md.contains("| reduced | 8LPM 0A | true | 3 | 0.6800, 0.6810, 0.6820 | 0.0010 |"),
+        "{md}"
+    );
 }

@@ -165,14 +165,15 @@ settle() {
 
 run() {
     # the runs of section $1; the order only: 60 A and 0 A at every flow, then the rest of 8 LPM (App. E), then the
-    # other reduced runs, then the extra seeds and the full section, so that a campaign cut
-    # short already shows the trends
+    # other reduced runs, then the extra seeds, the reduced runs by another drag exchange
+    # and the full section, so that a campaign cut short already shows the trends
     jobs=$RUNS/jobs.txt
     {
         grep -E '/reduced_[0-9]+LPM_(60|0)A_o(n|ff) ' "$jobs" || true
         grep -E '/reduced_8LPM_[0-9]+A_o(n|ff) ' "$jobs" | grep -vE '_(60|0)A_' || true
         grep -E '/reduced_[0-9]+LPM_[0-9]+A_o(n|ff) ' "$jobs" | grep -vE '_(60|0)A_|_8LPM_' || true
         grep -E '_seed[0-9]+ ' "$jobs" || true
+        grep -E '/reduced_[^ ]*_(explicit|implicit_fluid|implicit) ' "$jobs" || true
         grep -E '/full_' "$jobs" || true
     } > "$RUNS/jobs_ordered.txt"
     [ "$(wc -l < "$RUNS/jobs_ordered.txt")" -eq "$(wc -l < "$jobs")" ] || {

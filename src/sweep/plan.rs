@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::SweepError;
-use super::spec::{CorrectionChoice, Resolved, THESIS_SECTION};
+use super::spec::{CorrectionChoice, DragExchange, Resolved, THESIS_SECTION};
 use crate::bed::experiment::Condition;
 use crate::case::{Case, InitialPositions};
 
@@ -42,7 +42,9 @@ pub struct BedJob {
 /// One run of a sweep.
 #[derive(Debug, Clone)]
 pub struct Job {
-    /// The job's folder name: `<section>_<flow>LPM_<current>A_<on|off>[_seed<seed>]`.
+    /// The job's folder name: `<section>_<flow>LPM_<current>A_<on|off>[_seed<seed>]`,
+    /// and `_<exchange>` ([`DragExchange::suffix`]) by another drag exchange than the base
+    /// case's.
     pub name: String,
     /// `reduced` (the spec's section) or `full` (the thesis's 0.10 × 0.05 m).
     pub section: String,
@@ -52,6 +54,8 @@ pub struct Job {
     pub correction: bool,
     /// `method.seed` (of the settled bed it starts from).
     pub seed: u64,
+    /// How the drag is exchanged.
+    pub drag: DragExchange,
     /// The settled bed it starts from ([`BedJob::name`]).
     pub bed: String,
     /// The run's case.
@@ -61,7 +65,7 @@ pub struct Job {
 /// The arithmetic of one group of runs of equal size (a section).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Group {
-    /// `reduced`, `reduced, extra seeds` or `full`.
+    /// `reduced`, `reduced, extra seeds`, `reduced, another drag exchange` or `full`.
     pub section: String,
     /// Cross-section, width × depth, m.
     pub area: [f64; 2],
@@ -99,11 +103,13 @@ fn stem(c: &Condition) -> String {
 
 /// The jobs of a resolved spec: for each planned condition the corrections asked for (a
 /// condition without a field once), on the spec's section with the base seed; then the
-/// extra seeds at their conditions; then the full-section runs.
+/// extra seeds at their conditions; then the reduced section's runs by the drag exchanges
+/// of full-section runs other than the base case's; then the full-section runs.
 pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
     let spec = &resolved.spec;
     let base = &resolved.base;
     let seed0 = base.method.seed;
+    let drag0 = DragExchange::of(base);
     let corrections = |c: &Condition| -> Vec<bool> {
         match (spec.correction, c.b0 > 0.0) {
             (CorrectionChoice::Both, true) => vec![true, false],
@@ -126,7 +132,8 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
                    beads: usize,
                    c: &Condition,
                    correction: bool,
-                   seed: u64|
+                   seed: u64,
+                   drag: DragExchange|
      -> Result<(), SweepError> {
         let bed = format!("{section}_seed{seed}");
         let mut case = section_case(resolved, area, beads, seed, c.flow_lpm);
@@ -134,20 +141,31 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
             beds.push(bed_job(resolved, &bed, &case));
         }
         let name = format!(
-            "{section}_{}_{}{}",
+            "{section}_{}_{}{}{}",
             stem(c),
             if correction { "on" } else { "off" },
             if seed == seed0 {
                 String::new()
             } else {
                 format!("_seed{seed}")
+            },
+            if drag == drag0 {
+                String::new()
+            } else {
+                drag.suffix()
             }
         );
         case.name = format!(
-            "{} {section} section, correction {}, seed {seed}",
+            "{} {section} section, correction {}, seed {seed}{}",
             c.case,
-            if correction { "on" } else { "off" }
+            if correction { "on" } else { "off" },
+            if drag == drag0 {
+                String::new()
+            } else {
+                format!(", drag exchange {}", drag.word())
+            }
         );
+        drag.apply(&mut case);
         case.column.u_inlet = c.u0;
         case.magnetic_field.enabled = c.b0 > 0.0;
         case.magnetic_field.b0 = [0.0, c.b0, 0.0];
@@ -161,6 +179,7 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
             condition: c.clone(),
             correction,
             seed,
+            drag,
             bed,
             case,
         });
@@ -168,7 +187,7 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
     };
     for c in &resolved.conditions {
         for corr in corrections(c) {
-            add("reduced", reduced, beads_reduced, c, corr, seed0)?;
+            add("reduced", reduced, beads_reduced, c, corr, seed0, drag0)?;
         }
     }
     for seed in &spec.seeds.extra {
@@ -178,11 +197,12 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
             .filter(|c| spec.seeds.conditions.contains(&c.case))
         {
             for corr in corrections(c) {
-                add("reduced", reduced, beads_reduced, c, corr, *seed)?;
+                add("reduced", reduced, beads_reduced, c, corr, *seed, drag0)?;
             }
         }
     }
     let table = crate::bed::experiment::table_5_1();
+    let mut full = Vec::new();
     for run in &spec.full_section {
         let c = table
             .iter()
@@ -196,26 +216,34 @@ pub fn plan(resolved: &Resolved) -> Result<Plan, SweepError> {
                 value: run.condition.clone(),
                 allowed: "a label of Table 5.1".into(),
             })?;
-        add("full", THESIS_SECTION, beads_full, c, run.correction, seed0)?;
+        full.push((c, run.correction, run.drag.unwrap_or(drag0)));
+    }
+    // The reduced runs by another exchange first, so that each full run by it has its
+    // counterpart by the same method.
+    for &(c, corr, drag) in full.iter().filter(|f| f.2 != drag0) {
+        add("reduced", reduced, beads_reduced, c, corr, seed0, drag)?;
+    }
+    for &(c, corr, drag) in &full {
+        add("full", THESIS_SECTION, beads_full, c, corr, seed0, drag)?;
     }
     let dt = base.control.dt;
     let steps = (spec.end_time / dt).round();
+    let group_of = |j: &Job| -> &'static str {
+        match (j.section.as_str(), j.seed != seed0, j.drag != drag0) {
+            ("full", _, _) => "full",
+            (_, true, _) => "reduced, extra seeds",
+            (_, _, true) => "reduced, another drag exchange",
+            _ => "reduced",
+        }
+    };
     let mut groups = Vec::new();
-    for (section, extra, label, area, beads) in [
-        ("reduced", false, "reduced", reduced, beads_reduced),
-        (
-            "reduced",
-            true,
-            "reduced, extra seeds",
-            reduced,
-            beads_reduced,
-        ),
-        ("full", false, "full", THESIS_SECTION, beads_full),
+    for (label, area, beads) in [
+        ("reduced", reduced, beads_reduced),
+        ("reduced, extra seeds", reduced, beads_reduced),
+        ("reduced, another drag exchange", reduced, beads_reduced),
+        ("full", THESIS_SECTION, beads_full),
     ] {
-        let runs = jobs
-            .iter()
-            .filter(|j| j.section == section && (j.seed != seed0) == extra)
-            .count();
+        let runs = jobs.iter().filter(|j| group_of(j) == label).count();
         if runs > 0 {
             let per_run = beads as f64 * steps;
             groups.push(Group {
@@ -632,17 +660,18 @@ pub fn plan_markdown(plan: &Plan, dir: &Path) -> String {
     let _ = writeln!(md, "## Jobs\n");
     let _ = writeln!(
         md,
-        "| job | condition | section | correction | seed | beads | u0, m/s | B0, T |\n|---|---|---|---|---|---|---|---|"
+        "| job | condition | section | correction | seed | drag exchange | beads | u0, m/s | B0, T |\n|---|---|---|---|---|---|---|---|---|"
     );
     for j in &plan.jobs {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             j.name,
             j.condition.case,
             j.section,
             j.correction,
             j.seed,
+            j.drag.word(),
             j.case.particles.count,
             j.condition.u0,
             j.condition.b0

@@ -30,6 +30,7 @@ use plotters::prelude::*;
 
 use super::SweepError;
 use super::job::{State, status};
+use super::spec::DragExchange;
 use crate::bed::steady::{BedProperties, Correction, solve};
 use crate::case::Case;
 use crate::fluid_forces::drag::DragCorrection;
@@ -98,6 +99,8 @@ pub struct Row {
     pub correction: bool,
     /// `method.seed`.
     pub seed: u64,
+    /// How the drag is exchanged (`method.implicit_drag`, `method.implicit_drag_particles`).
+    pub drag: DragExchange,
     /// Nominal flow rate, LPM.
     pub flow_lpm: u32,
     /// Superficial velocity, m/s.
@@ -307,6 +310,7 @@ pub fn row(folder: &Path) -> Result<Option<Row>, SweepError> {
         case: condition.case.clone(),
         correction: case.method.drag_correction,
         seed: case.method.seed,
+        drag: DragExchange::of(&case),
         flow_lpm: condition.flow_lpm,
         u0,
         b0,
@@ -384,13 +388,14 @@ pub struct Headline {
 /// enough that its bed height drifts ≤ 1 % across the averaging window".
 pub const STEADY_DRIFT: f64 = 0.01;
 
-/// The [`Headline`] of the rows of `section` (the first seed of each condition only; runs
-/// that have not reached their end time left out).
+/// The [`Headline`] of the rows of `section` (the first run of each condition and
+/// correction only, of the reduced section by the campaign's drag exchange, `by_campaign`;
+/// runs that have not reached their end time left out).
 pub fn headline(rows: &[Row], section: &str) -> Headline {
     let mut seen: Vec<(String, bool)> = Vec::new();
     let chosen: Vec<&Row> = rows
         .iter()
-        .filter(|r| r.section == section && !r.partial)
+        .filter(|r| r.section == section && !r.partial && by_campaign(rows, r))
         .filter(|r| {
             let key = (r.case.clone(), r.correction);
             let first = !seen.contains(&key);
@@ -445,13 +450,13 @@ pub fn headline(rows: &[Row], section: &str) -> Headline {
 
 /// The trend with Б per flow rate as a Markdown table: a row per flow rate, a column per
 /// current (Б grows with it), each cell the interior's height ratio with the correction and
-/// without it (`on / off`; the first seed of each condition, runs that have not reached
-/// their end time left out; `*` marks a run whose bed still drifts by more than
+/// without it (`on / off`; the first run of each condition, of the reduced section by the
+/// campaign's drag exchange, runs that have not reached their end time left out; `*` marks a run whose bed still drifts by more than
 /// [`STEADY_DRIFT`]).
 pub fn trend_table(rows: &[Row], section: &str) -> String {
     let chosen: Vec<&Row> = rows
         .iter()
-        .filter(|r| r.section == section && !r.partial)
+        .filter(|r| r.section == section && !r.partial && by_campaign(rows, r))
         .collect();
     let table = crate::bed::experiment::table_5_1();
     let current_of = |case: &str| table.iter().find(|c| c.case == case).map(|c| c.current_a);
@@ -504,9 +509,11 @@ pub fn trend_table(rows: &[Row], section: &str) -> String {
 
 /// What the reduced section moves, as a Markdown table: each completed run of another
 /// section (the thesis's full one) beside the reduced section's run of the same condition,
-/// correction and seed, with the difference of the interior's voidage and, where the
-/// reduced section ran the condition with more seeds, the standard deviation over those
-/// seeds (what a difference between runs is to be read against). Empty without such a run.
+/// correction, seed and drag exchange, with the difference of the interior's voidage and,
+/// where the reduced section ran the condition with more seeds, the standard deviation over
+/// those seeds (what a difference between runs is to be read against; the seeds of the
+/// exchange that has the most of them, named when it is not the run's). Empty without such
+/// a run.
 pub fn section_table(rows: &[Row]) -> String {
     let others: Vec<&Row> = rows
         .iter()
@@ -517,7 +524,7 @@ pub fn section_table(rows: &[Row]) -> String {
     }
     let mean = |m: &Option<Mean>| m.map(|m| m.mean);
     let mut md = String::from(
-        "The interior's ε of each run on the other section beside the reduced section's run of the same condition, correction and seed (± block standard errors); the seeds' sd: the standard deviation of the interior's ε over the reduced section's seeds of that condition (`–` with one seed):\n\n| section | condition | correction | ε interior | reduced | difference | seeds' sd | ε height | reduced | carried | reduced | drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "The interior's ε of each run on the other section beside the reduced section's run of the same condition, correction, seed and drag exchange (± block standard errors); the seeds' sd: the standard deviation of the interior's ε over the reduced section's seeds of that condition and correction (`–` with one seed; by the exchange named where it is not the run's):\n\n| section | condition | correction | drag exchange | ε interior | reduced | difference | seeds' sd | ε height | reduced | carried | reduced | drift |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in others {
         let reduced: Vec<&Row> = rows
@@ -529,12 +536,27 @@ pub fn section_table(rows: &[Row]) -> String {
                     && o.correction == r.correction
             })
             .collect();
-        let same = reduced.iter().find(|o| o.seed == r.seed);
+        let same = reduced
+            .iter()
+            .find(|o| o.seed == r.seed && o.drag == r.drag);
+        // The seeds of the exchange with the most of them (the run's own on a tie).
+        let of = |d: DragExchange| reduced.iter().filter(|o| o.drag == d).count();
+        let seeds_drag = reduced
+            .iter()
+            .map(|o| o.drag)
+            .fold(r.drag, |best, d| if of(d) > of(best) { d } else { best });
         let seeds: Vec<f64> = reduced
             .iter()
+            .filter(|o| o.drag == seeds_drag)
             .filter_map(|o| mean(&o.voidage_interior))
             .collect();
-        let sd = sample_sd(&seeds).map_or("–".into(), |sd| format!("{sd:.4}"));
+        let sd = sample_sd(&seeds).map_or("–".into(), |sd| {
+            if seeds_drag == r.drag {
+                format!("{sd:.4}")
+            } else {
+                format!("{sd:.4} ({})", seeds_drag.word())
+            }
+        });
         let difference = match (
             mean(&r.voidage_interior),
             same.and_then(|o| mean(&o.voidage_interior)),
@@ -544,10 +566,11 @@ pub fn section_table(rows: &[Row]) -> String {
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {difference} | {sd} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {difference} | {sd} | {} | {} | {} | {} | {} |",
             r.section,
             r.case,
             r.correction,
+            r.drag.word(),
             f4(&r.voidage_interior),
             same.map_or("–".into(), |o| f4(&o.voidage_interior)),
             f4(&r.voidage_height),
@@ -559,6 +582,18 @@ pub fn section_table(rows: &[Row]) -> String {
     }
     md.push('\n');
     md
+}
+
+/// Whether row `r` of `rows` counts in the headline, the trend and the plots: every run of
+/// another section; of the reduced section those by the drag exchange of its first run (in
+/// `jobs.txt`'s order: the campaign's, the base case's). A reduced run by another exchange
+/// is the counterpart of a full-section run by it, in the section table only.
+fn by_campaign(rows: &[Row], r: &Row) -> bool {
+    r.section != "reduced"
+        || rows
+            .iter()
+            .find(|o| o.section == "reduced")
+            .is_none_or(|o| o.drag == r.drag)
 }
 
 /// The sample standard deviation of `values` (n − 1 in the denominator); `None` for fewer
@@ -616,6 +651,7 @@ pub fn csv_text(report: &Report) -> Result<String, SweepError> {
         "height_ratio_se",
         "height_ratio_model",
         "height_ratio_interior",
+        "drag_exchange",
     ];
     let err = |e: csv::Error| SweepError::Data {
         path: PathBuf::from("report.csv"),
@@ -657,6 +693,7 @@ pub fn csv_text(report: &Report) -> Result<String, SweepError> {
             opt(r.height_ratio_se),
             opt(r.height_ratio_model),
             opt(r.height_ratio_interior),
+            r.drag.word().to_string(),
         ])
         .map_err(err)?;
     }
@@ -744,14 +781,14 @@ pub fn markdown(report: &Report) -> String {
     }
     // The seeds: the spread of a condition's window means over its seeds against their
     // block standard errors.
-    let mut groups: Vec<(String, String, bool)> = Vec::new();
+    let mut groups: Vec<(String, String, bool, DragExchange)> = Vec::new();
     for r in &report.rows {
-        let key = (r.section.clone(), r.case.clone(), r.correction);
+        let key = (r.section.clone(), r.case.clone(), r.correction, r.drag);
         if !groups.contains(&key)
             && report
                 .rows
                 .iter()
-                .filter(|o| (o.section.clone(), o.case.clone(), o.correction) == key)
+                .filter(|o| (o.section.clone(), o.case.clone(), o.correction, o.drag) == key)
                 .count()
                 > 1
         {
@@ -763,11 +800,16 @@ pub fn markdown(report: &Report) -> String {
             md,
             "## Seeds\n\nThe standard deviation of the interior's ε over a condition's seeds, against the mean of their block standard errors (the two should be alike if the block errors are right).\n\n| section | condition | correction | seeds | ε_interior per seed | sd over seeds | mean block SE |\n|---|---|---|---|---|---|---|"
         );
-        for (section, case, corr) in &groups {
+        for (section, case, corr, drag) in &groups {
             let these: Vec<&Row> = report
                 .rows
                 .iter()
-                .filter(|r| &r.section == section && &r.case == case && r.correction == *corr)
+                .filter(|r| {
+                    &r.section == section
+                        && &r.case == case
+                        && r.correction == *corr
+                        && r.drag == *drag
+                })
                 .collect();
             let means: Vec<f64> = these
                 .iter()
@@ -1035,8 +1077,15 @@ pub fn write(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, SweepError> {
     };
     written.push(put("report.csv", &csv_text(report)?)?);
     written.push(put("report.md", &markdown(report))?);
-    // The pictures show the runs that reached their end time.
-    let done: Vec<Row> = report.rows.iter().filter(|r| !r.partial).cloned().collect();
+    // The pictures show the runs that reached their end time; of the reduced section those
+    // by its first run's drag exchange (the campaign's: a run by another is a comparison of
+    // methods, in the section table, not another seed).
+    let done: Vec<Row> = report
+        .rows
+        .iter()
+        .filter(|r| !r.partial && by_campaign(&report.rows, r))
+        .cloned()
+        .collect();
     let path = out.join("parity.png");
     draw_parity(&done, &path).map_err(fail(&path))?;
     written.push(path);

@@ -201,6 +201,63 @@ pub struct FullRun {
     pub condition: String,
     /// With the chaining correction (Eq. 5.2-4).
     pub correction: bool,
+    /// How the drag is exchanged; absent: the base case's. A run by another exchange than
+    /// the base case's brings the reduced section's run of its condition, correction and seed
+    /// by that exchange too, so that what the section moves is measured by one method.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag: Option<DragExchange>,
+}
+
+/// How the fluid and the beads exchange the drag in a run (`method.implicit_drag`,
+/// `method.implicit_drag_particles`; docs/DEVIATIONS.md ).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DragExchange {
+    /// App. B.2's: both sides explicit, the drag of the last fluid step.
+    Explicit,
+    /// The fluid's side implicit (the drag coefficient in the momentum matrix), the beads'
+    /// side explicit as App. B.2's.
+    ImplicitFluid,
+    /// Both sides implicit.
+    Implicit,
+}
+
+impl DragExchange {
+    /// The exchange a case runs with.
+    pub fn of(case: &Case) -> Self {
+        match (
+            case.method.implicit_drag,
+            case.method.implicit_drag_particles,
+        ) {
+            (false, _) => DragExchange::Explicit,
+            (true, false) => DragExchange::ImplicitFluid,
+            (true, true) => DragExchange::Implicit,
+        }
+    }
+
+    /// Sets `case` to run with this exchange (explicit leaves `implicit_drag_particles`
+    /// as it is: without `implicit_drag` it has no effect).
+    pub fn apply(self, case: &mut Case) {
+        case.method.implicit_drag = self != DragExchange::Explicit;
+        if self != DragExchange::Explicit {
+            case.method.implicit_drag_particles = self == DragExchange::Implicit;
+        }
+    }
+
+    /// The part of a job's name that tells a run by this exchange from the base case's
+    /// (`_implicit_fluid`).
+    pub fn suffix(self) -> String {
+        format!("_{}", self.word().replace('-', "_"))
+    }
+
+    /// The spec's word for it (`implicit-fluid`).
+    pub fn word(self) -> &'static str {
+        match self {
+            DragExchange::Explicit => "explicit",
+            DragExchange::ImplicitFluid => "implicit-fluid",
+            DragExchange::Implicit => "implicit",
+        }
+    }
 }
 
 impl Default for Spec {
@@ -289,7 +346,12 @@ pub fn read_spec(text: &str, file: &str, folder: &Path) -> Result<Resolved, Vec<
     check_probe_window(spec.probe_window, height, &mut bad);
     check_settle(&spec.settle, height, &mut bad);
     check_seeds(&spec.seeds, &conditions, base.as_ref(), &mut bad);
-    check_full_sections(&spec.full_section, &table, &mut bad);
+    check_full_sections(
+        &spec.full_section,
+        &table,
+        base.as_ref().map(DragExchange::of),
+        &mut bad,
+    );
     match base {
         Some(base) if errors.is_empty() => Ok(Resolved {
             spec,
@@ -673,10 +735,13 @@ fn check_seeds(
     }
 }
 
-/// Checks the `[[full_section]]` runs: each one's condition a label of Table 5.1.
+/// Checks the `[[full_section]]` runs: each one's condition a label of Table 5.1, and no
+/// run twice (the same condition, correction and drag exchange, an absent `drag` being the
+/// base case's `drag0`).
 fn check_full_sections(
     full_section: &[FullRun],
     table: &[Condition],
+    drag0: Option<DragExchange>,
     bad: &mut impl FnMut(&str, String, String),
 ) {
     for (k, run) in full_section.iter().enumerate() {
@@ -685,6 +750,24 @@ fn check_full_sections(
                 &format!("full_section[{k}].condition"),
                 format!("\"{}\"", run.condition),
                 labels(table),
+            );
+        }
+        let same = |o: &FullRun| {
+            o.condition == run.condition
+                && o.correction == run.correction
+                && o.drag.or(drag0) == run.drag.or(drag0)
+        };
+        if let Some(first) = full_section[..k].iter().position(same) {
+            bad(
+                &format!("full_section[{k}]"),
+                format!(
+                    "{{ condition = \"{}\", correction = {}{} }}",
+                    run.condition,
+                    run.correction,
+                    run.drag
+                        .map_or(String::new(), |d| format!(", drag = \"{}\"", d.word()))
+                ),
+                format!("a run listed once (this is full_section[{first}] again)"),
             );
         }
     }
