@@ -978,8 +978,8 @@ fn draw_height_error(rows: &[Row], correction: bool, path: &Path) -> Result<(), 
         .collect();
     let y_lo = errors.iter().cloned().fold(-15.0, f64::min) - 5.0;
     let top = errors.iter().cloned().fold(15.0, f64::max) + 5.0;
-    // Room above the points for the legend.
-    let y_hi = top + 0.4 * (top - y_lo);
+    // Room above the points for the legend (ten entries: about 40 % of the plot).
+    let y_hi = top + 0.75 * (top - y_lo);
     let x_hi = these.iter().map(|r| r.chain_strength).fold(0.1, f64::max) * 1.1;
     let mut chart = chart(
         &root,
