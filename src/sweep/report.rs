@@ -451,8 +451,8 @@ pub fn headline(rows: &[Row], section: &str) -> Headline {
 /// The trend with Б per flow rate as a Markdown table: a row per flow rate, a column per
 /// current (Б grows with it), each cell the interior's height ratio with the correction and
 /// without it (`on / off`; the first run of each condition, of the reduced section by the
-/// campaign's drag exchange, runs that have not reached their end time left out; `*` marks a run whose bed still drifts by more than
-/// [`STEADY_DRIFT`]).
+/// campaign's drag exchange, runs that have not reached their end time left out; `*` marks
+/// a run whose bed still drifts by more than [`STEADY_DRIFT`]).
 pub fn trend_table(rows: &[Row], section: &str) -> String {
     let chosen: Vec<&Row> = rows
         .iter()
@@ -780,37 +780,23 @@ pub fn markdown(report: &Report) -> String {
         md.push_str(&sections_compared);
     }
     // The seeds: the spread of a condition's window means over its seeds against their
-    // block standard errors.
-    let mut groups: Vec<(String, String, bool, DragExchange)> = Vec::new();
+    // block standard errors. The rows of each section, condition, correction and exchange,
+    // in the order of their first row; those with more than one seed are the table's.
+    let mut groups: Vec<(_, Vec<&Row>)> = Vec::new();
     for r in &report.rows {
-        let key = (r.section.clone(), r.case.clone(), r.correction, r.drag);
-        if !groups.contains(&key)
-            && report
-                .rows
-                .iter()
-                .filter(|o| (o.section.clone(), o.case.clone(), o.correction, o.drag) == key)
-                .count()
-                > 1
-        {
-            groups.push(key);
+        let key = (r.section.as_str(), r.case.as_str(), r.correction, r.drag);
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, these)) => these.push(r),
+            None => groups.push((key, vec![r])),
         }
     }
+    groups.retain(|(_, these)| these.len() > 1);
     if !groups.is_empty() {
         let _ = writeln!(
             md,
             "## Seeds\n\nThe standard deviation of the interior's ε over a condition's seeds, against the mean of their block standard errors (the two should be alike if the block errors are right).\n\n| section | condition | correction | seeds | ε_interior per seed | sd over seeds | mean block SE |\n|---|---|---|---|---|---|---|"
         );
-        for (section, case, corr, drag) in &groups {
-            let these: Vec<&Row> = report
-                .rows
-                .iter()
-                .filter(|r| {
-                    &r.section == section
-                        && &r.case == case
-                        && r.correction == *corr
-                        && r.drag == *drag
-                })
-                .collect();
+        for ((section, case, corr, _), these) in &groups {
             let means: Vec<f64> = these
                 .iter()
                 .filter_map(|r| r.voidage_interior.map(|m| m.mean))
